@@ -1,0 +1,478 @@
+#include "esr/mesh_io.h"
+
+#include "esr/errors.h"
+
+#include <OpenMesh/Core/IO/IOManager.hh>
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/IO/importer/ImporterT.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+namespace esr {
+namespace {
+
+constexpr std::size_t kExamplesPerProblem = 5;  // a message names at most this many places
+
+// Collects the places where one kind of problem occurs and throws one message naming them.
+class ProblemList {
+public:
+    explicit ProblemList(std::string what) : what_(std::move(what)) {}
+
+    void add(const std::string& where)
+    {
+        if (examples_.size() < kExamplesPerProblem) examples_.push_back(where);
+        ++count_;
+    }
+
+    void throw_if_any() const
+    {
+        if (count_ == 0) return;
+        std::ostringstream s;
+        s << count_ << " " << what_ << ": ";
+        for (std::size_t i = 0; i < examples_.size(); ++i) s << (i ? "; " : "") << examples_[i];
+        if (count_ > examples_.size()) s << "; and " << count_ - examples_.size() << " more";
+        throw InvalidInputError(s.str());
+    }
+
+private:
+    std::string what_;
+    std::vector<std::string> examples_;
+    std::size_t count_ = 0;
+};
+
+std::string describe_face(std::int64_t face, const std::array<std::int64_t, 3>& t)
+{
+    std::ostringstream s;
+    s << "face " << face << " = (" << t[0] << ", " << t[1] << ", " << t[2] << ")";
+    return s.str();
+}
+
+// Union-find over face corners, used to count the fans around each vertex.
+class DisjointSets {
+public:
+    explicit DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+    std::size_t find(std::size_t x)
+    {
+        while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];  // path halving
+        return x;
+    }
+    void unite(std::size_t a, std::size_t b) { parent_[find(a)] = find(b); }
+
+private:
+    std::vector<std::size_t> parent_;
+};
+
+struct DirectedEdge {
+    std::int64_t lo, hi;   // undirected key, lo < hi
+    std::size_t triangle;  // triangle that has it
+    int corner;            // the edge runs from corner `corner` to corner `corner + 1`
+    bool forward;          // true when the triangle traverses it lo -> hi
+};
+
+}  // namespace
+
+InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of)
+{
+    const auto& V = soup.vertices;
+    const auto& T = soup.triangles;
+    const std::int64_t n = static_cast<std::int64_t>(V.size());
+    auto source = [&](std::size_t t) {
+        return source_face_of.empty() ? static_cast<std::int64_t>(t) : source_face_of[t];
+    };
+    if (!source_face_of.empty() && source_face_of.size() != T.size())
+        throw InvalidInputError("source_face_of has " + std::to_string(source_face_of.size()) +
+                                " entries for " + std::to_string(T.size()) + " triangles");
+
+    // empty input
+    if (V.empty()) throw InvalidInputError("the mesh is empty: it has no vertices");
+    if (T.empty())
+        throw InvalidInputError("the mesh has no faces (" + std::to_string(V.size()) + " vertices)");
+
+    // coordinates
+    {
+        ProblemList bad("vertices have a non-finite coordinate (NaN or infinity)");
+        for (std::size_t i = 0; i < V.size(); ++i) {
+            const auto& p = V[i];
+            if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+                std::ostringstream s;
+                s << "vertex " << i << " = (" << p[0] << ", " << p[1] << ", " << p[2] << ")";
+                bad.add(s.str());
+            }
+        }
+        bad.throw_if_any();
+    }
+
+    // indices
+    {
+        ProblemList bad("faces refer to a vertex index out of range [0, " + std::to_string(n) + ")");
+        for (std::size_t t = 0; t < T.size(); ++t)
+            for (std::int64_t i : T[t])
+                if (i < 0 || i >= n) {
+                    bad.add(describe_face(source(t), T[t]) + " has index " + std::to_string(i));
+                    break;
+                }
+        bad.throw_if_any();
+    }
+
+    // degenerate faces: a repeated index
+    {
+        ProblemList bad("faces are degenerate (a vertex index repeats)");
+        for (std::size_t t = 0; t < T.size(); ++t) {
+            const auto& f = T[t];
+            if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) bad.add(describe_face(source(t), f));
+        }
+        bad.throw_if_any();
+    }
+
+    // duplicate faces: the same three vertices in any order
+    {
+        std::vector<std::pair<std::array<std::int64_t, 3>, std::size_t>> keyed(T.size());
+        for (std::size_t t = 0; t < T.size(); ++t) {
+            auto k = T[t];
+            std::sort(k.begin(), k.end());
+            keyed[t] = {k, t};
+        }
+        std::sort(keyed.begin(), keyed.end());
+        ProblemList bad("faces are duplicates of an earlier face (same three vertices)");
+        for (std::size_t i = 1; i < keyed.size(); ++i)
+            if (keyed[i].first == keyed[i - 1].first) {
+                const std::size_t first = keyed[i - 1].second, again = keyed[i].second;
+                bad.add(describe_face(source(again), T[again]) + " repeats " +
+                        describe_face(source(first), T[first]));
+            }
+        bad.throw_if_any();
+    }
+
+    // edges: at most two faces each, traversed in opposite directions
+    std::vector<DirectedEdge> edges;
+    edges.reserve(3 * T.size());
+    for (std::size_t t = 0; t < T.size(); ++t)
+        for (int c = 0; c < 3; ++c) {
+            const std::int64_t a = T[t][c], b = T[t][(c + 1) % 3];
+            edges.push_back({std::min(a, b), std::max(a, b), t, c, a < b});
+        }
+    std::sort(edges.begin(), edges.end(), [](const DirectedEdge& x, const DirectedEdge& y) {
+        return std::tie(x.lo, x.hi, x.triangle) < std::tie(y.lo, y.hi, y.triangle);
+    });
+    {
+        ProblemList non_manifold("edges are non-manifold (shared by more than two faces)");
+        ProblemList flipped("edges have faces of inconsistent orientation (both traverse the edge "
+                            "in the same direction; the face order must agree across every edge)");
+        for (std::size_t i = 0; i < edges.size();) {
+            std::size_t j = i;
+            while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) ++j;
+            const std::size_t uses = j - i;
+            std::ostringstream where;
+            where << "edge (" << edges[i].lo << ", " << edges[i].hi << ") in faces";
+            for (std::size_t k = i; k < j && k < i + 4; ++k) where << " " << source(edges[k].triangle);
+            if (uses > 4) where << " ...";
+            if (uses > 2) non_manifold.add(where.str());
+            else if (uses == 2 && edges[i].forward == edges[i + 1].forward) flipped.add(where.str());
+            i = j;
+        }
+        non_manifold.throw_if_any();
+        flipped.throw_if_any();
+    }
+
+    // vertices: the faces around each must form one fan. Corners of two faces across an
+    // interior edge belong to the same fan at both of its ends.
+    {
+        DisjointSets fans(3 * T.size());
+        for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
+            const DirectedEdge& x = edges[i];
+            const DirectedEdge& y = edges[i + 1];
+            if (x.lo != y.lo || x.hi != y.hi) continue;
+            // x runs from corner x.corner to x.corner+1 of its triangle; y the other way round.
+            fans.unite(3 * x.triangle + x.corner, 3 * y.triangle + (y.corner + 1) % 3);
+            fans.unite(3 * x.triangle + (x.corner + 1) % 3, 3 * y.triangle + y.corner);
+        }
+        std::vector<std::size_t> first_root(V.size(), SIZE_MAX);
+        std::vector<std::uint32_t> fan_count(V.size(), 0);
+        std::vector<std::pair<std::int64_t, std::size_t>> corner_of_vertex(3 * T.size());
+        for (std::size_t t = 0; t < T.size(); ++t)
+            for (int c = 0; c < 3; ++c) corner_of_vertex[3 * t + c] = {T[t][c], 3 * t + c};
+        std::sort(corner_of_vertex.begin(), corner_of_vertex.end());
+        ProblemList bad("vertices are non-manifold (their faces form several fans that touch "
+                        "only at the vertex)");
+        for (std::size_t i = 0; i < corner_of_vertex.size();) {
+            std::size_t j = i;
+            std::vector<std::size_t> roots;
+            while (j < corner_of_vertex.size() && corner_of_vertex[j].first == corner_of_vertex[i].first)
+                roots.push_back(fans.find(corner_of_vertex[j++].second));
+            std::sort(roots.begin(), roots.end());
+            const auto distinct = std::unique(roots.begin(), roots.end()) - roots.begin();
+            if (distinct > 1)
+                bad.add("vertex " + std::to_string(corner_of_vertex[i].first) + " joins " +
+                        std::to_string(distinct) + " fans");
+            i = j;
+        }
+        bad.throw_if_any();
+    }
+
+    // build the mesh, dropping isolated vertices
+    InputMesh result;
+    InputReport& report = result.report;
+    report.input_vertex_count = V.size();
+    report.input_face_count = source_face_of.empty()
+                                  ? T.size()
+                                  : static_cast<std::size_t>(source_face_of.back() + 1);
+    std::vector<std::int64_t> new_index(V.size(), -1);
+    for (const auto& t : T)
+        for (std::int64_t i : t) new_index[i] = 0;
+    TriMesh& mesh = result.mesh;
+    mesh.reserve(V.size(), 3 * T.size() / 2, T.size());
+    for (std::size_t i = 0; i < V.size(); ++i) {
+        if (new_index[i] < 0) {
+            ++report.isolated_vertices_dropped;
+            continue;
+        }
+        new_index[i] = static_cast<std::int64_t>(result.input_vertex_of.size());
+        result.input_vertex_of.push_back(static_cast<std::int64_t>(i));
+        mesh.add_vertex(Vec3(V[i][0], V[i][1], V[i][2]));
+    }
+    if (report.isolated_vertices_dropped > 0)
+        report.warnings.push_back(std::to_string(report.isolated_vertices_dropped) +
+                                  " isolated vertices (used by no face) were dropped");
+
+    double diag2 = 0.0;  // squared bounding-box diagonal, to make the zero-area test relative
+    {
+        Vec3 lo = mesh.point(TriMesh::VertexHandle(0)), hi = lo;
+        for (auto v : mesh.vertices()) {
+            lo.minimize(mesh.point(v));
+            hi.maximize(mesh.point(v));
+        }
+        diag2 = (hi - lo).sqrnorm();
+    }
+    for (std::size_t t = 0; t < T.size(); ++t) {
+        const TriMesh::VertexHandle a(static_cast<int>(new_index[T[t][0]]));
+        const TriMesh::VertexHandle b(static_cast<int>(new_index[T[t][1]]));
+        const TriMesh::VertexHandle c(static_cast<int>(new_index[T[t][2]]));
+        const auto f = mesh.add_face(a, b, c);
+        // The checks above leave nothing add_face could refuse.
+        ESR_CHECK(f.is_valid(), "OpenMesh refused " << describe_face(source(t), T[t]));
+        const double twice_area = ((mesh.point(b) - mesh.point(a)) % (mesh.point(c) - mesh.point(a))).norm();
+        if (twice_area <= 1e-14 * diag2) ++report.zero_area_faces;
+    }
+    if (report.zero_area_faces > 0)
+        report.warnings.push_back(std::to_string(report.zero_area_faces) +
+                                  " faces have zero area (collinear or coincident corners)");
+    return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files
+
+namespace {
+
+using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<OpenMesh::DefaultTraitsDouble>;
+
+// Lets OpenMesh's readers parse the file, but records the faces as raw index lists instead of
+// adding them to a mesh: OpenMesh would silently split non-manifold faces off, and we want to
+// name them. Vertices still go into the scratch mesh so the readers' vertex calls stay valid;
+// face attributes are ignored (no face attribute is requested, and the texture calls are
+// overridden because they would walk the halfedges of a face that does not exist).
+class RecordingImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
+public:
+    using FaceHandle = OpenMesh::FaceHandle;
+    using VertexHandle = OpenMesh::VertexHandle;
+    explicit RecordingImporter(PolyMesh& scratch) : ImporterT<PolyMesh>(scratch) {}
+
+    FaceHandle add_face(const VHandles& indices) override
+    {
+        offsets.push_back(indices_flat.size());
+        for (auto vh : indices) indices_flat.push_back(vh.idx());
+        return FaceHandle();
+    }
+    void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec2f>&) override {}
+    void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec3f>&) override {}
+    void set_face_texindex(FaceHandle, int) override {}
+    void request_face_texcoords2D() override {}
+    void set_status(FaceHandle, const OpenMesh::Attributes::StatusInfo&) override {}
+    size_t n_faces() const override { return offsets.size(); }
+
+    std::vector<std::size_t> offsets;  // face k has indices_flat[offsets[k] .. offsets[k+1])
+    std::vector<std::int64_t> indices_flat;
+};
+
+std::string lower_extension(const std::string& path)
+{
+    const auto dot = path.find_last_of('.');
+    const auto slash = path.find_last_of('/');
+    if (dot == std::string::npos || (slash != std::string::npos && slash > dot)) return "";
+    std::string ext = path.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    return ext;
+}
+
+bool is_supported(const std::string& ext)
+{
+    return ext == "off" || ext == "obj" || ext == "ply" || ext == "stl";
+}
+
+// OpenMesh's OFF reader parses coordinates as float, which costs input precision, and turns
+// a "nan" into an unreadable line. OFF is simple enough to read exactly here.
+bool read_off_exact(std::istream& in, TriangleSoup& soup, std::vector<std::int64_t>& source_face_of,
+                    std::size_t& polygons_triangulated, std::string& error)
+{
+    auto next_token = [&](std::string& tok) -> bool {
+        while (in >> tok) {
+            if (tok[0] == '#') {  // comment to end of line
+                std::string rest;
+                std::getline(in, rest);
+                continue;
+            }
+            return true;
+        }
+        return false;
+    };
+    auto to_double = [](const std::string& s, double& out) {
+        try {
+            std::size_t used = 0;
+            out = std::stod(s, &used);
+            return used == s.size();
+        } catch (const std::out_of_range&) {
+            out = s[0] == '-' ? -HUGE_VAL : HUGE_VAL;  // overflows are reported as non-finite
+            return true;
+        } catch (const std::exception&) {
+            return false;
+        }
+    };
+    auto to_int = [](const std::string& s, std::int64_t& out) {
+        try {
+            std::size_t used = 0;
+            out = std::stoll(s, &used);
+            return used == s.size();
+        } catch (const std::exception&) {
+            return false;
+        }
+    };
+
+    std::string tok;
+    if (!next_token(tok)) return error = "the file is empty", false;
+    std::int64_t nv = 0, nf = 0, ne = 0;
+    std::string counts[3];
+    if (tok == "OFF") {
+        if (!next_token(counts[0])) return error = "no vertex count after OFF", false;
+    } else if (tok.size() > 3 && tok.compare(0, 3, "OFF") == 0 && std::isdigit(static_cast<unsigned char>(tok[3]))) {
+        counts[0] = tok.substr(3);  // "OFF8 12 0" written without a space
+    } else if (tok.find("OFF") != std::string::npos) {
+        return error = "OFF variant '" + tok + "' is not supported (only plain ASCII OFF)", false;
+    } else {
+        counts[0] = tok;  // header line omitted, as some writers do
+    }
+    if (!next_token(counts[1]) || !next_token(counts[2]) || !to_int(counts[0], nv) ||
+        !to_int(counts[1], nf) || !to_int(counts[2], ne) || nv < 0 || nf < 0)
+        return error = "the OFF header must give vertex, face and edge counts", false;
+    constexpr std::int64_t kMaxElements = std::int64_t(1) << 31;
+    if (nv >= kMaxElements || nf >= kMaxElements)
+        return error = "the OFF header asks for more than 2^31 vertices or faces", false;
+
+    soup.vertices.resize(static_cast<std::size_t>(nv));
+    for (std::int64_t i = 0; i < nv; ++i) {
+        for (int k = 0; k < 3; ++k) {
+            std::string s;
+            if (!next_token(s)) return error = "the file ends inside vertex " + std::to_string(i), false;
+            if (!to_double(s, soup.vertices[i][k]))
+                return error = "vertex " + std::to_string(i) + " has an unreadable coordinate '" + s + "'", false;
+        }
+        // Skip optional per-vertex colors or normals up to the end of the line.
+        std::string rest;
+        std::getline(in, rest);
+    }
+    std::vector<std::int64_t> polygon;
+    for (std::int64_t f = 0; f < nf; ++f) {
+        std::string s;
+        std::int64_t corners = 0;
+        if (!next_token(s)) return error = "the file ends before face " + std::to_string(f), false;
+        if (!to_int(s, corners) || corners < 3 || corners > 100000)
+            return error = "face " + std::to_string(f) + " has a bad corner count '" + s + "'", false;
+        polygon.resize(static_cast<std::size_t>(corners));
+        for (auto& idx : polygon) {
+            if (!next_token(s)) return error = "the file ends inside face " + std::to_string(f), false;
+            if (!to_int(s, idx))
+                return error = "face " + std::to_string(f) + " has an unreadable index '" + s + "'", false;
+        }
+        std::string rest;
+        std::getline(in, rest);  // optional face color
+        if (corners > 3) ++polygons_triangulated;
+        for (std::int64_t k = 1; k + 1 < corners; ++k) {
+            soup.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
+            source_face_of.push_back(f);
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+InputMesh read_mesh(const std::string& path)
+{
+    const std::string ext = lower_extension(path);
+    if (!is_supported(ext))
+        throw InvalidInputError("cannot read '" + path + "': unsupported file type '" + ext +
+                                "' (use OFF, OBJ, PLY or STL)");
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw InvalidInputError("cannot read '" + path + "': the file does not exist or is not readable");
+
+    TriangleSoup soup;
+    std::vector<std::int64_t> source_face_of;
+    std::size_t polygons_triangulated = 0;
+    if (ext == "off") {
+        std::string error;
+        if (!read_off_exact(probe, soup, source_face_of, polygons_triangulated, error))
+            throw InvalidInputError("cannot read '" + path + "': " + error);
+    } else {
+        PolyMesh scratch;
+        RecordingImporter importer(scratch);
+        OpenMesh::IO::Options io_options;
+        if (!OpenMesh::IO::IOManager().read(path, importer, io_options))
+            throw InvalidInputError("cannot read '" + path + "': OpenMesh could not parse it as " + ext);
+        soup.vertices.resize(scratch.n_vertices());
+        for (auto v : scratch.vertices()) {
+            const auto& p = scratch.point(v);
+            soup.vertices[v.idx()] = {p[0], p[1], p[2]};
+        }
+        importer.offsets.push_back(importer.indices_flat.size());
+        for (std::size_t f = 0; f + 1 < importer.offsets.size(); ++f) {
+            const std::size_t begin = importer.offsets[f], end = importer.offsets[f + 1];
+            if (end - begin < 3)
+                throw InvalidInputError("'" + path + "': face " + std::to_string(f) + " has only " +
+                                        std::to_string(end - begin) + " corners");
+            if (end - begin > 3) ++polygons_triangulated;
+            for (std::size_t k = begin + 1; k + 1 < end; ++k) {
+                soup.triangles.push_back(
+                    {importer.indices_flat[begin], importer.indices_flat[k], importer.indices_flat[k + 1]});
+                source_face_of.push_back(static_cast<std::int64_t>(f));
+            }
+        }
+    }
+    try {
+        InputMesh result = build_mesh(soup, source_face_of);
+        result.report.polygons_triangulated = polygons_triangulated;
+        if (polygons_triangulated > 0)
+            result.report.warnings.push_back(std::to_string(polygons_triangulated) +
+                                             " polygons with more than three corners were triangulated");
+        return result;
+    } catch (const InvalidInputError& e) {
+        throw InvalidInputError("'" + path + "': " + e.what());
+    }
+}
+
+void write_mesh(const TriMesh& mesh, const std::string& path)
+{
+    const std::string ext = lower_extension(path);
+    if (!is_supported(ext))
+        throw InvalidInputError("cannot write '" + path + "': unsupported file type '" + ext +
+                                "' (use OFF, OBJ, PLY or STL)");
+    OpenMesh::IO::Options options;
+    if (!OpenMesh::IO::write_mesh(mesh, path, options, 17))
+        throw RemeshError("cannot write '" + path + "'");
+}
+
+}  // namespace esr
