@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The one test command: installs what is missing, builds, and runs every test suite
+# (C++ unit and regression tests under CTest, the module and CLI tests under Blender's
+# Python, and the tests inside `blender -b`). Exits non-zero when any suite fails or is empty.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+start=$(date +%s)
+bash scripts/setup_deps.sh
+bash scripts/build.sh
+PYTHON=$(scripts/blender_python.sh)
+
+echo "== C++ tests (CTest)"
+(cd build && ctest --output-on-failure --no-tests=error --timeout 600)
+
+echo "== Python module and CLI tests ($PYTHON)"
+"$PYTHON" -m pytest -p no:cacheprovider -q tests/python
+
+echo "== Blender headless tests"
+blender -b --factory-startup -noaudio -P tests/blender/run.py -- tests/blender -q
+
+echo "test.sh: all suites passed in $(( $(date +%s) - start )) s"

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(esr_test_fixtures STATIC cpp/fixtures.cpp)
+target_link_libraries(esr_test_fixtures PUBLIC esr_core)
+target_include_directories(esr_test_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+
+# Unit tests: meshes built in code, seconds in all.
+add_executable(esr_unit_tests
+  cpp/mesh_io_test.cpp
+  cpp/metrics_test.cpp
+  cpp/options_test.cpp
+  cpp/record_test.cpp
+)
+target_link_libraries(esr_unit_tests PRIVATE esr_test_fixtures GTest::gtest_main)
+target_compile_options(esr_unit_tests PRIVATE -Wall -Wextra)
+gtest_discover_tests(esr_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Regression tests: the models of ../shared/models (GTEST_SKIP when the folder is absent).
+add_executable(esr_regression_tests cpp/regression_test.cpp)
+target_link_libraries(esr_regression_tests PRIVATE esr_test_fixtures GTest::gtest_main)
+target_compile_definitions(esr_regression_tests PRIVATE ESR_MODELS_DIR="${ESR_MODELS_DIR}")
+target_compile_options(esr_regression_tests PRIVATE -Wall -Wextra)
+gtest_discover_tests(esr_regression_tests PROPERTIES LABELS regression DISCOVERY_TIMEOUT 60)

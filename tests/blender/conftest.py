@@ -1,0 +1,25 @@
+"""Fixtures for tests that run inside `blender -b` (see run.py)."""
+import os
+import pathlib
+import sys
+
+import bpy
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BUILD = pathlib.Path(os.environ.get("ESR_BUILD_DIR", ROOT / "build"))
+
+
+@pytest.fixture(autouse=True)
+def fresh_scene():
+    """Every test starts from the factory scene and leaves nothing behind."""
+    bpy.ops.wm.read_homefile(use_empty=False, app_template="")
+    yield
+    bpy.ops.wm.read_homefile(use_empty=False, app_template="")
+
+
+@pytest.fixture(scope="session")
+def native():
+    sys.path.insert(0, str(BUILD / "python"))
+    import esr_native
+    return esr_native

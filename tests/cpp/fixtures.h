@@ -1,0 +1,32 @@
+// Meshes built in code for the unit tests (after pmp's helpers.cpp). All are consistently
+// oriented with outward (or +z) normals.
+#pragma once
+
+#include "esr/mesh.h"
+
+#include <string>
+
+namespace esr::test {
+
+TriangleSoup single_triangle();          // (0,0,0) (1,0,0) (0,1,0)
+TriangleSoup equilateral_triangle();     // side 1
+TriangleSoup tetrahedron();              // closed, 4 vertices of valence 3
+TriangleSoup cube();                     // unit cube, 12 triangles, closed
+TriangleSoup icosphere(int level);       // unit sphere, 12 vertices of valence 5, others 6
+/// (nx x ny) quads over [0, sx] x [0, sy] at height z, each split by the diagonal (i,j)-(i+1,j+1).
+TriangleSoup grid(int nx, int ny, double sx = 1.0, double sy = 1.0, double z = 0.0);
+/// A closed torus of (n x m) quads, each split the same way: every vertex has valence 6.
+TriangleSoup torus(int n, int m, double major_radius = 1.0, double minor_radius = 0.3);
+/// Centre vertex 0 at the origin and `valence` rim vertices on the unit circle: an open fan.
+TriangleSoup fan(int valence);
+
+/// build_mesh(soup).mesh
+TriMesh mesh_of(const TriangleSoup& soup);
+
+/// A fresh empty folder under the system temp directory for files a test writes.
+std::string scratch_dir(const std::string& test_name);
+
+/// Writes `text` to `path` and returns path.
+std::string write_text(const std::string& path, const std::string& text);
+
+}  // namespace esr::test

@@ -1,0 +1,244 @@
+#include "esr/errors.h"
+#include "esr/mesh_io.h"
+#include "fixtures.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+using namespace esr;
+using namespace esr::test;
+
+namespace {
+
+// The message of the InvalidInputError that `f` throws, or "" when it throws nothing.
+template <class F>
+std::string error_of(F&& f)
+{
+    try {
+        f();
+    } catch (const InvalidInputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+std::string build_error(const TriangleSoup& soup)
+{
+    return error_of([&] { build_mesh(soup); });
+}
+
+}  // namespace
+
+TEST(MeshIO, BuildsClosedTetrahedron)
+{
+    const InputMesh m = build_mesh(tetrahedron());
+    EXPECT_EQ(m.mesh.n_vertices(), 4u);
+    EXPECT_EQ(m.mesh.n_faces(), 4u);
+    EXPECT_EQ(m.mesh.n_edges(), 6u);
+    EXPECT_TRUE(m.report.warnings.empty());
+    for (auto v : m.mesh.vertices()) EXPECT_FALSE(m.mesh.is_boundary(v));
+}
+
+TEST(MeshIO, EmptyInputIsRejected)
+{
+    EXPECT_NE(build_error(TriangleSoup{}).find("no vertices"), std::string::npos);
+    TriangleSoup no_faces = single_triangle();
+    no_faces.triangles.clear();
+    EXPECT_NE(build_error(no_faces).find("no faces"), std::string::npos);
+}
+
+TEST(MeshIO, NonFiniteCoordinateNamesTheVertex)
+{
+    TriangleSoup s = tetrahedron();
+    s.vertices[2][1] = std::numeric_limits<double>::quiet_NaN();
+    const std::string e = build_error(s);
+    EXPECT_NE(e.find("non-finite"), std::string::npos) << e;
+    EXPECT_NE(e.find("vertex 2"), std::string::npos) << e;
+    s.vertices[2][1] = std::numeric_limits<double>::infinity();
+    EXPECT_NE(build_error(s).find("vertex 2"), std::string::npos);
+}
+
+TEST(MeshIO, OutOfRangeAndNegativeIndicesNameTheFace)
+{
+    TriangleSoup s = tetrahedron();
+    s.triangles[3] = {0, 3, 7};
+    std::string e = build_error(s);
+    EXPECT_NE(e.find("out of range [0, 4)"), std::string::npos) << e;
+    EXPECT_NE(e.find("face 3 = (0, 3, 7) has index 7"), std::string::npos) << e;
+    s.triangles[3] = {0, -1, 2};
+    e = build_error(s);
+    EXPECT_NE(e.find("face 3 = (0, -1, 2) has index -1"), std::string::npos) << e;
+}
+
+TEST(MeshIO, DegenerateFaceIsNamed)
+{
+    TriangleSoup s = tetrahedron();
+    s.triangles.push_back({3, 3, 1});
+    const std::string e = build_error(s);
+    EXPECT_NE(e.find("degenerate"), std::string::npos) << e;
+    EXPECT_NE(e.find("face 4 = (3, 3, 1)"), std::string::npos) << e;
+}
+
+TEST(MeshIO, DuplicateFacesAreNamedInAnyOrder)
+{
+    TriangleSoup s = grid(2, 2);
+    s.triangles.push_back(s.triangles[1]);
+    std::string e = build_error(s);
+    EXPECT_NE(e.find("duplicate"), std::string::npos) << e;
+    EXPECT_NE(e.find("face 8"), std::string::npos) << e;
+    EXPECT_NE(e.find("repeats face 1"), std::string::npos) << e;
+    // The same vertices in reversed order are a duplicate too.
+    s.triangles.back() = {s.triangles[1][2], s.triangles[1][1], s.triangles[1][0]};
+    EXPECT_NE(build_error(s).find("duplicate"), std::string::npos);
+}
+
+TEST(MeshIO, NonManifoldEdgeIsNamed)
+{
+    // Three triangles on the edge (0, 1).
+    TriangleSoup s{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}};
+    const std::string e = build_error(s);
+    EXPECT_NE(e.find("non-manifold"), std::string::npos) << e;
+    EXPECT_NE(e.find("edge (0, 1) in faces 0 1 2"), std::string::npos) << e;
+}
+
+TEST(MeshIO, InconsistentOrientationIsNamed)
+{
+    TriangleSoup s = grid(1, 1);  // two triangles sharing the diagonal (0, 3)
+    std::swap(s.triangles[1][1], s.triangles[1][2]);
+    const std::string e = build_error(s);
+    EXPECT_NE(e.find("inconsistent orientation"), std::string::npos) << e;
+    EXPECT_NE(e.find("edge (0, 3) in faces 0 1"), std::string::npos) << e;
+}
+
+TEST(MeshIO, NonManifoldVertexIsNamed)
+{
+    // A bow tie: two triangles touching only at vertex 0.
+    TriangleSoup s{{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}}, {{0, 1, 2}, {0, 3, 4}}};
+    const std::string e = build_error(s);
+    EXPECT_NE(e.find("non-manifold"), std::string::npos) << e;
+    EXPECT_NE(e.find("vertex 0 joins 2 fans"), std::string::npos) << e;
+}
+
+TEST(MeshIO, TwoClosedFansAtOneVertexAreNonManifold)
+{
+    // Two tetrahedra sharing one apex: every edge is fine, the shared vertex is not.
+    TriangleSoup s = tetrahedron();
+    const TriangleSoup t = tetrahedron();
+    for (int i = 1; i < 4; ++i) s.vertices.push_back({t.vertices[i][0] + 2, t.vertices[i][1], t.vertices[i][2]});
+    auto remap = [](std::int64_t i) { return i == 0 ? std::int64_t(0) : i + 3; };
+    for (const auto& f : t.triangles) s.triangles.push_back({remap(f[0]), remap(f[1]), remap(f[2])});
+    EXPECT_NE(build_error(s).find("vertex 0 joins 2 fans"), std::string::npos);
+}
+
+TEST(MeshIO, IsolatedVerticesAreDroppedWithAWarning)
+{
+    TriangleSoup s = tetrahedron();
+    s.vertices.insert(s.vertices.begin() + 1, {5, 5, 5});  // input vertex 1 is unused now
+    for (auto& f : s.triangles)
+        for (auto& i : f)
+            if (i >= 1) ++i;
+    const InputMesh m = build_mesh(s);
+    EXPECT_EQ(m.mesh.n_vertices(), 4u);
+    EXPECT_EQ(m.report.isolated_vertices_dropped, 1u);
+    ASSERT_EQ(m.report.warnings.size(), 1u);
+    EXPECT_NE(m.report.warnings[0].find("isolated"), std::string::npos);
+    EXPECT_EQ(m.input_vertex_of, (std::vector<std::int64_t>{0, 2, 3, 4}));
+}
+
+TEST(MeshIO, CoincidentVerticesOfAManifoldMeshAreKept)
+{
+    // As in the cow: two vertices at one position, connected as a manifold. Nothing is merged.
+    TriangleSoup s{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 0}, {-1, 0, 0}, {0, -1, 0}}, {{0, 1, 2}, {3, 4, 5}}};
+    const InputMesh m = build_mesh(s);
+    EXPECT_EQ(m.mesh.n_vertices(), 6u);
+}
+
+TEST(MeshIO, ZeroAreaFacesAreKeptWithAWarning)
+{
+    TriangleSoup s{{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {1, 1, 0}}, {{0, 1, 3}, {1, 2, 3}, {0, 2, 1}}};
+    const InputMesh m = build_mesh(s);
+    EXPECT_EQ(m.report.zero_area_faces, 1u);
+    EXPECT_EQ(m.mesh.n_faces(), 3u);
+}
+
+TEST(MeshIO, SourceFaceIndicesAppearInMessages)
+{
+    TriangleSoup s = tetrahedron();
+    s.triangles[2] = {1, 1, 3};
+    EXPECT_NE(error_of([&] { build_mesh(s, {10, 11, 12, 12}); }).find("face 12 = (1, 1, 3)"), std::string::npos);
+}
+
+TEST(MeshIO, OffIsReadInFullDoublePrecision)
+{
+    const std::string dir = scratch_dir("off_precision");
+    const std::string path = write_text(dir + "/t.off",
+                                        "OFF\n# a comment\n3 1 0\n0.1234567890123456789 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    const InputMesh m = read_mesh(path);
+    EXPECT_EQ(m.mesh.point(TriMesh::VertexHandle(0))[0], std::stod("0.1234567890123456789"));
+}
+
+TEST(MeshIO, OffWithNanNamesTheVertex)
+{
+    const std::string dir = scratch_dir("off_nan");
+    const std::string path = write_text(dir + "/nan.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
+    const std::string e = error_of([&] { read_mesh(path); });
+    EXPECT_NE(e.find("vertex 1"), std::string::npos) << e;
+    EXPECT_NE(e.find("nan.off"), std::string::npos) << e;
+}
+
+TEST(MeshIO, OffTruncatedOrGarbledIsAnError)
+{
+    const std::string dir = scratch_dir("off_garbled");
+    EXPECT_NE(error_of([&] { read_mesh(write_text(dir + "/a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n")); }).find("ends"),
+              std::string::npos);
+    EXPECT_NE(error_of([&] { read_mesh(write_text(dir + "/b.off", "OFF\n3 1 0\n0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n")); })
+                  .find("unreadable coordinate 'x'"),
+              std::string::npos);
+    EXPECT_NE(error_of([&] { read_mesh(write_text(dir + "/c.off", "")); }).find("empty"), std::string::npos);
+}
+
+TEST(MeshIO, QuadsAreTriangulated)
+{
+    const std::string dir = scratch_dir("quads");
+    const std::string off = write_text(dir + "/q.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+    const InputMesh a = read_mesh(off);
+    EXPECT_EQ(a.mesh.n_faces(), 2u);
+    EXPECT_EQ(a.report.polygons_triangulated, 1u);
+    EXPECT_EQ(a.report.input_face_count, 1u);
+    const std::string obj = write_text(dir + "/q.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 2 0\nf 1 2 3 4\nf 4 3 5\n");
+    const InputMesh b = read_mesh(obj);
+    EXPECT_EQ(b.mesh.n_faces(), 3u);
+    EXPECT_EQ(b.report.polygons_triangulated, 1u);
+}
+
+TEST(MeshIO, ObjNonManifoldEdgeIsNamedNotSilentlySplit)
+{
+    const std::string dir = scratch_dir("obj_nonmanifold");
+    const std::string obj = write_text(dir + "/n.obj",
+                                       "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
+    const std::string e = error_of([&] { read_mesh(obj); });
+    EXPECT_NE(e.find("edge (0, 1) in faces 0 1 2"), std::string::npos) << e;
+}
+
+TEST(MeshIO, WriteAndReadBackEveryFormat)
+{
+    const std::string dir = scratch_dir("roundtrip");
+    const TriMesh sphere = mesh_of(icosphere(2));
+    for (const char* ext : {"off", "obj", "ply", "stl"}) {
+        SCOPED_TRACE(ext);
+        const std::string path = dir + "/sphere." + ext;
+        write_mesh(sphere, path);
+        const InputMesh back = read_mesh(path);
+        EXPECT_EQ(back.mesh.n_vertices(), sphere.n_vertices());  // STL is re-indexed by position
+        EXPECT_EQ(back.mesh.n_faces(), sphere.n_faces());
+    }
+}
+
+TEST(MeshIO, BadPathsAreInvalidInput)
+{
+    EXPECT_NE(error_of([] { read_mesh("/nonexistent/x.off"); }).find("does not exist"), std::string::npos);
+    EXPECT_NE(error_of([] { read_mesh("/tmp/x.blend"); }).find("unsupported file type 'blend'"), std::string::npos);
+    EXPECT_NE(error_of([] { read_mesh("/tmp/noextension"); }).find("unsupported"), std::string::npos);
+}

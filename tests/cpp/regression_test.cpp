@@ -1,0 +1,104 @@
+// Regression tests on the models of ../shared/models: every model is read and validated, its
+// topology matches models/SOURCES.md, and where the paper's Table 1 lists the original mesh
+// our metrics reproduce its numbers.
+#include "esr/mesh_io.h"
+#include "esr/metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+using namespace esr;
+
+namespace {
+
+std::string model_path(const std::string& name) { return std::string(ESR_MODELS_DIR) + "/" + name + ".off"; }
+
+#define REQUIRE_MODEL(name)                                                          \
+    do {                                                                             \
+        if (!std::filesystem::exists(model_path(name)))                              \
+            GTEST_SKIP() << "model " << model_path(name) << " not found";            \
+    } while (0)
+
+struct ExpectedTopology {
+    const char* name;
+    std::size_t vertices, faces, components, boundary_loops;
+    std::int64_t euler_characteristic;
+};
+
+// From models/SOURCES.md (checked there with an independent script).
+const ExpectedTopology kModels[] = {
+    {"feline", 49864, 99732, 1, 0, -2},       {"horse", 19851, 39698, 1, 0, 2},
+    {"horse48k", 48485, 96966, 1, 0, 2},      {"venus-original", 50002, 100000, 1, 0, 2},
+    {"cow", 2904, 5804, 1, 0, 2},             {"triceratops", 2832, 5660, 1, 0, 2},
+    {"helmet", 496, 1000, 1, 0, -4},          {"fandisk", 6475, 12946, 1, 0, 2},
+    {"elephant", 2775, 5558, 1, 0, -4},       {"camel", 9770, 19536, 1, 0, 2},
+    {"mushroom", 2337, 4608, 1, 1, 1},        {"knot1", 3200, 6400, 1, 0, 0},
+    {"elephant-with-holes", 2798, 4463, 1, 106, -110},
+    {"blobby_3cc", 1820, 3417, 3, 4, 2},      {"anchor", 519, 1050, 1, 0, -6},
+    {"rotor", 600, 1200, 1, 0, 0},
+};
+
+}  // namespace
+
+TEST(Models, EveryModelIsValidWithTheDocumentedTopology)
+{
+    for (const auto& m : kModels) {
+        SCOPED_TRACE(m.name);
+        if (!std::filesystem::exists(model_path(m.name))) GTEST_SKIP() << "models not found";
+        const InputMesh in = read_mesh(model_path(m.name));
+        EXPECT_TRUE(in.report.warnings.empty()) << in.report.warnings.front();
+        const MeshQuality q = measure_quality(in.mesh);
+        EXPECT_EQ(q.vertex_count, m.vertices);
+        EXPECT_EQ(q.face_count, m.faces);
+        EXPECT_EQ(q.topology.components, m.components);
+        EXPECT_EQ(q.topology.boundary_loops, m.boundary_loops);
+        EXPECT_EQ(q.topology.euler_characteristic, m.euler_characteristic);
+    }
+}
+
+TEST(Models, GenusOfClosedModels)
+{
+    REQUIRE_MODEL("feline");
+    EXPECT_EQ(measure_topology(read_mesh(model_path("feline")).mesh).genus, 2);
+    EXPECT_EQ(measure_topology(read_mesh(model_path("helmet")).mesh).genus, 3);
+    EXPECT_EQ(measure_topology(read_mesh(model_path("anchor")).mesh).genus, 4);
+    EXPECT_EQ(measure_topology(read_mesh(model_path("cow")).mesh).genus, 0);
+    EXPECT_EQ(measure_topology(read_mesh(model_path("elephant-with-holes")).mesh).genus, 3);
+}
+
+TEST(Models, OriginalRowsOfTable1AreReproduced)
+{
+    // Paper, Table 1, "(original)" rows, to the digits printed there.
+    REQUIRE_MODEL("feline");
+    const MeshQuality feline = measure_quality(read_mesh(model_path("feline")).mesh);
+    EXPECT_NEAR(feline.irregular_vertex_percent, 63.8, 0.05);
+    EXPECT_NEAR(feline.min_angle_deg, 3.8, 0.05);
+    EXPECT_NEAR(feline.mean_min_angle_deg, 40.0, 0.05);
+    const MeshQuality helmet = measure_quality(read_mesh(model_path("helmet")).mesh);
+    EXPECT_NEAR(helmet.irregular_vertex_percent, 63.9, 0.05);
+    EXPECT_NEAR(helmet.min_angle_deg, 2.33, 0.01);  // the paper truncates: 2.3358
+    EXPECT_NEAR(helmet.mean_min_angle_deg, 34.5, 0.05);
+    // The cow's angles match; its irregular % does not (paper 38.1, this file 53.2 with
+    // 1359 of 2904 vertices of valence 6): the paper's count for it is not reproducible.
+    const MeshQuality cow = measure_quality(read_mesh(model_path("cow")).mesh);
+    EXPECT_NEAR(cow.min_angle_deg, 2.8, 0.05);
+    EXPECT_NEAR(cow.mean_min_angle_deg, 30.1, 0.1);
+    EXPECT_EQ(cow.valence_histogram[6], 1359u);
+}
+
+TEST(Models, DistanceOfAModelToItselfIsZeroAndToAShiftedCopyIsTheShift)
+{
+    REQUIRE_MODEL("cow");
+    const TriMesh cow = read_mesh(model_path("cow")).mesh;
+    EXPECT_LT(surface_distance(cow, cow).hausdorff, 1e-12);
+    TriMesh moved = cow;
+    const MeshQuality q = measure_quality(cow);
+    const double shift = 1e-3 * q.bbox_diagonal;
+    for (auto v : moved.vertices()) moved.point(v) += Vec3(0, 0, shift);
+    const SurfaceDistance d = surface_distance(cow, moved);
+    // A translation by t moves no point farther than t from the other surface.
+    EXPECT_LE(d.hausdorff, 1e-3 + 1e-12);
+    EXPECT_GT(d.hausdorff, 0.2e-3);
+}

@@ -1,0 +1,150 @@
+"""The pybind11 module on numpy arrays: validation errors as ValueError, stats as dicts,
+options mirrored with field_names(), the GIL released around native work."""
+import threading
+import time
+
+import numpy as np
+import pytest
+
+
+def tetrahedron():
+    v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=np.float64)
+    f = np.array([[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]], dtype=np.int64)
+    return v, f
+
+
+def grid(n, z=0.0):
+    xs, ys = np.meshgrid(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1))
+    v = np.column_stack([xs.ravel(), ys.ravel(), np.full(xs.size, z)])
+    idx = np.arange((n + 1) * (n + 1)).reshape(n + 1, n + 1)
+    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
+    f = np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
+    return v, f
+
+
+def test_stats_of_a_tetrahedron(native):
+    s = native.mesh_stats(*tetrahedron())
+    assert s["vertices"] == 4 and s["faces"] == 4
+    assert s["valence_histogram"] == {"3": 4}
+    assert s["min_angle_deg"] == pytest.approx(45.0)
+    assert s["max_angle_deg"] == pytest.approx(90.0)
+    assert s["topology"] == {"components": 1, "boundary_loops": 0, "euler_characteristic": 2, "genus": 0}
+
+
+def test_float32_and_int32_arrays_are_accepted(native):
+    v, f = tetrahedron()
+    s = native.mesh_stats(v.astype(np.float32), f.astype(np.int32))
+    assert s["faces"] == 4
+
+
+def test_distance_between_shifted_planes(native):
+    a, fa = grid(4)
+    b, fb = grid(6, z=0.1)
+    s = native.mesh_stats(a, fa, b, fb, samples=20000)
+    assert s["distance"]["hausdorff_over_bbox_diag"] == pytest.approx(0.1 / np.sqrt(2), rel=1e-9)
+    assert s["distance"]["rms_over_bbox_diag"] == pytest.approx(0.1 / np.sqrt(2), rel=1e-9)
+    assert s["original"]["vertices"] == 25 and s["other"]["vertices"] == 49
+
+
+@pytest.mark.parametrize(
+    "change, expected",
+    [
+        (lambda v, f: (v, np.vstack([f, [[0, 0, 1]]])), "face 4 = (0, 0, 1)"),
+        (lambda v, f: (v, np.vstack([f, [[0, 1, 9]]])), "has index 9"),
+        (lambda v, f: (v, np.vstack([f, [[0, -1, 2]]])), "has index -1"),
+        (lambda v, f: (np.where(np.arange(12).reshape(4, 3) == 4, np.nan, v), f), "vertex 1 = (1, nan, 0)"),
+        (lambda v, f: (v, np.vstack([f, f[:1]])), "duplicate"),
+        (lambda v, f: (v, np.vstack([f[0, ::-1], f[1:]])), "inconsistent orientation"),
+        (lambda v, f: (v[:0], f[:0]), "no vertices"),
+        (lambda v, f: (v, f[:0]), "no faces"),
+    ],
+)
+def test_bad_input_raises_value_error_naming_the_place(native, change, expected):
+    v, f = change(*tetrahedron())
+    with pytest.raises(ValueError, match=expected.replace("(", r"\(").replace(")", r"\)")):
+        native.validate_mesh(np.asarray(v), np.asarray(f))
+
+
+def test_shapes_and_dtypes_are_checked(native):
+    v, f = tetrahedron()
+    with pytest.raises(ValueError, match=r"vertices must have shape \(n, 3\)"):
+        native.mesh_stats(v[:, :2], f)
+    with pytest.raises(ValueError, match="faces must hold integers"):
+        native.mesh_stats(v, f.astype(np.float64))
+    with pytest.raises(ValueError, match="both other_vertices and other_faces"):
+        native.mesh_stats(v, f, other_vertices=v)
+
+
+def test_isolated_vertices_are_dropped_with_a_warning(native):
+    v, f = tetrahedron()
+    report = native.validate_mesh(np.vstack([v, [[9, 9, 9]]]), f)
+    assert report["isolated_vertices_dropped"] == 1
+    assert "isolated" in report["warnings"][0]
+
+
+def test_options_mirror_the_native_struct(native):
+    names = native.RemeshOptions.field_names()
+    assert len(names) == len(set(names)) == 14
+    o = native.RemeshOptions()
+    for n in names:
+        assert hasattr(o, n)
+    assert o.area_steps == 6 and o.angle_iterations == 6 and o.random_seed == 42
+    assert o.feature_angle_rad == pytest.approx(np.radians(45))
+    o.validate()
+    o.area_steps = 0
+    with pytest.raises(ValueError, match="area_steps must be in"):
+        o.validate()
+
+
+def test_exception_hierarchy(native):
+    assert issubclass(native.RemeshError, RuntimeError)
+    assert issubclass(native.Cancelled, native.RemeshError)
+
+
+def test_gil_is_released_during_native_work(native):
+    """A Python thread keeps running while mesh_stats works. With the GIL held it could not
+    run at all during the call."""
+    v, f = grid(60)
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(1)
+            time.sleep(0.0005)
+
+    t = threading.Thread(target=count)
+    t.start()
+    while not ticks:
+        time.sleep(0.001)
+    before = len(ticks)
+    start = time.perf_counter()
+    native.mesh_stats(v, f, v, f, samples=400000)
+    elapsed = time.perf_counter() - start
+    during = len(ticks) - before
+    done.set()
+    t.join()
+    assert elapsed > 0.05, "the call was too short to tell"
+    assert during >= 10, f"only {during} ticks in {elapsed:.3f} s"
+
+
+def test_cow_stats_match_the_cli(native, cli, models):
+    import json
+    import subprocess
+
+    from_cli = json.loads(subprocess.run([cli, "--stats", str(models / "cow.off")], check=True,
+                                         capture_output=True, text=True).stdout)
+    v, f = read_off(models / "cow.off")
+    from_module = native.mesh_stats(v, f)
+    for key in ("vertices", "faces", "irregular_percent", "min_angle_deg", "mean_min_angle_deg", "topology"):
+        assert from_module[key] == pytest.approx(from_cli[key]) if isinstance(from_cli[key], float) \
+            else from_module[key] == from_cli[key]
+
+
+def read_off(path):
+    tokens = [t for line in open(path) for t in line.split("#")[0].split()]
+    assert tokens[0] == "OFF"
+    nv, nf = int(tokens[1]), int(tokens[2])
+    v = np.array(tokens[4:4 + 3 * nv], dtype=np.float64).reshape(nv, 3)
+    rest = np.array(tokens[4 + 3 * nv:], dtype=np.int64).reshape(nf, 4)
+    return v, rest[:, 1:]
