@@ -6,6 +6,14 @@ add_library(esr_core STATIC
   esr/metrics.cpp
   esr/record.cpp
   esr/stats_report.cpp
+  esr/features.cpp
+  esr/pn_triangles.cpp
+  esr/fidelity.cpp
+  esr/parameterization.cpp
+  esr/patch_pool.cpp
+  esr/work_mesh.cpp
+  esr/surface_map.cpp
+  esr/relocation.cpp
 )
 target_include_directories(esr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(esr_core PUBLIC OpenMeshCore Eigen3::Eigen)

@@ -11,7 +11,13 @@ add_executable(esr_unit_tests
   cpp/metrics_test.cpp
   cpp/options_test.cpp
   cpp/record_test.cpp
+  cpp/features_test.cpp
+  cpp/pn_triangles_test.cpp
+  cpp/fidelity_test.cpp
+  cpp/parameterization_test.cpp
+  cpp/relocation_test.cpp
 )
+target_compile_definitions(esr_unit_tests PRIVATE ESR_MODELS_DIR="${ESR_MODELS_DIR}")
 target_link_libraries(esr_unit_tests PRIVATE esr_test_fixtures GTest::gtest_main)
 target_compile_options(esr_unit_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(esr_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -113,6 +113,39 @@ TriangleSoup torus(int n, int m, double major_radius, double minor_radius)
     return s;
 }
 
+TriangleSoup cube_grid(int n)
+{
+    TriangleSoup s;
+    std::map<std::array<int, 3>, std::int64_t> index;  // integer lattice point -> vertex
+    auto vertex = [&](std::array<int, 3> g) {
+        auto it = index.find(g);
+        if (it != index.end()) return it->second;
+        const auto id = static_cast<std::int64_t>(s.vertices.size());
+        s.vertices.push_back({double(g[0]) / n, double(g[1]) / n, double(g[2]) / n});
+        index[g] = id;
+        return id;
+    };
+    // Each side: fixed axis `a` at 0 or n, and two in-plane axes ordered so the normal points out.
+    for (int a = 0; a < 3; ++a)
+        for (int side = 0; side < 2; ++side) {
+            int u = (a + 1) % 3, w = (a + 2) % 3;
+            if (side == 0) std::swap(u, w);
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j) {
+                    auto at = [&](int di, int dj) {
+                        std::array<int, 3> g{};
+                        g[a] = side * n;
+                        g[u] = i + di;
+                        g[w] = j + dj;
+                        return vertex(g);
+                    };
+                    s.triangles.push_back({at(0, 0), at(1, 0), at(1, 1)});
+                    s.triangles.push_back({at(0, 0), at(1, 1), at(0, 1)});
+                }
+        }
+    return s;
+}
+
 TriangleSoup fan(int valence)
 {
     TriangleSoup s;

@@ -17,6 +17,9 @@ TriangleSoup icosphere(int level);       // unit sphere, 12 vertices of valence 
 TriangleSoup grid(int nx, int ny, double sx = 1.0, double sy = 1.0, double z = 0.0);
 /// A closed torus of (n x m) quads, each split the same way: every vertex has valence 6.
 TriangleSoup torus(int n, int m, double major_radius = 1.0, double minor_radius = 0.3);
+/// The surface of the unit cube [0,1]^3 with an n x n grid on each side: 12 crease edges
+/// chains, 8 corners, (n-1) curve vertices per cube edge, (n-1)^2 smooth vertices per side.
+TriangleSoup cube_grid(int n);
 /// Centre vertex 0 at the origin and `valence` rim vertices on the unit circle: an open fan.
 TriangleSoup fan(int valence);
 

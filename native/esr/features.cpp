@@ -1,0 +1,177 @@
+#include "esr/features.h"
+
+#include "esr/errors.h"
+
+#include <cmath>
+#include <string>
+
+namespace esr {
+
+Vec3 face_normal(const TriMesh& mesh, TriMesh::FaceHandle f)
+{
+    const auto h = mesh.halfedge_handle(f);
+    const Vec3& a = mesh.point(mesh.from_vertex_handle(h));
+    const Vec3& b = mesh.point(mesh.to_vertex_handle(h));
+    const Vec3& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
+    Vec3 n = (b - a) % (c - a);
+    const double len = n.norm();
+    return len > 0.0 ? n / len : Vec3(0.0);
+}
+
+double corner_angle(const TriMesh& mesh, TriMesh::HalfedgeHandle h)
+{
+    const Vec3& v = mesh.point(mesh.to_vertex_handle(h));
+    const Vec3 a = mesh.point(mesh.from_vertex_handle(h)) - v;
+    const Vec3 b = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))) - v;
+    return std::atan2((a % b).norm(), a | b);
+}
+
+namespace {
+
+double angle_between(const Vec3& a, const Vec3& b) { return std::atan2((a % b).norm(), a | b); }
+
+// The feature edges at v in counter-clockwise order, as outgoing halfedges.
+int count_feature_edges(const TriMesh& m, const std::vector<char>& feature, TriMesh::VertexHandle v)
+{
+    int n = 0;
+    for (auto h : m.voh_range(v)) n += feature[m.edge_handle(h).idx()] != 0;
+    return n;
+}
+
+// Angle-weighted sector normals at v: walk the outgoing halfedges counter-clockwise starting at a
+// feature edge; the faces between two consecutive feature edges form one sector.
+void sector_normals(const TriMesh& m, const std::vector<char>& feature, const std::vector<Vec3>& fn,
+                    TriMesh::VertexHandle v, std::vector<Vec3>& corner_normal)
+{
+    TriMesh::HalfedgeHandle start;
+    for (auto h : m.voh_range(v))
+        if (feature[m.edge_handle(h).idx()]) {
+            start = h;
+            break;
+        }
+    if (!start.is_valid()) start = m.halfedge_handle(v);  // smooth vertex: one sector all round
+    if (!start.is_valid()) return;                       // isolated vertex
+
+    std::vector<TriMesh::HalfedgeHandle> sector;  // corner halfedges (pointing to v)
+    Vec3 sum(0.0);
+    auto close_sector = [&] {
+        const double len = sum.norm();
+        Vec3 n = len > 0.0 ? sum / len : Vec3(0.0);
+        if (len == 0.0 && !sector.empty()) n = fn[m.face_handle(sector.front()).idx()];
+        for (auto c : sector) corner_normal[c.idx()] = n;
+        sector.clear();
+        sum = Vec3(0.0);
+    };
+    auto h = start;
+    const std::size_t valence = m.valence(v);
+    for (std::size_t step = 0; step <= valence; ++step) {
+        if (m.face_handle(h).is_valid()) {
+            // The face on the left of outgoing h; its corner at v is prev(h).
+            const auto corner = m.prev_halfedge_handle(h);
+            sector.push_back(corner);
+            sum += corner_angle(m, corner) * fn[m.face_handle(h).idx()];
+        }
+        h = m.ccw_rotated_halfedge_handle(h);
+        if (h == start) break;
+        if (feature[m.edge_handle(h).idx()]) close_sector();
+    }
+    close_sector();
+}
+
+}  // namespace
+
+Features detect_features(const TriMesh& m, const FeatureOptions& options,
+                         const std::vector<std::pair<int, int>>& marked_edges)
+{
+    Features out;
+    out.is_feature_edge.assign(m.n_edges(), 0);
+    out.vertex_type.assign(m.n_vertices(), VertexType::Smooth);
+    out.curve_of_edge.assign(m.n_edges(), -1);
+    out.corner_normal.assign(m.n_halfedges(), Vec3(0.0));
+
+    std::vector<Vec3> fn(m.n_faces());
+    for (auto f : m.faces()) fn[f.idx()] = face_normal(m, f);
+
+    // feature edges: boundary, dihedral angle, marked
+    for (auto e : m.edges()) {
+        if (m.is_boundary(e)) {
+            out.is_feature_edge[e.idx()] = 1;
+            continue;
+        }
+        const auto f0 = m.face_handle(m.halfedge_handle(e, 0));
+        const auto f1 = m.face_handle(m.halfedge_handle(e, 1));
+        if (angle_between(fn[f0.idx()], fn[f1.idx()]) > options.feature_angle_rad) out.is_feature_edge[e.idx()] = 1;
+    }
+    for (const auto& [a, b] : marked_edges) {
+        const int n = static_cast<int>(m.n_vertices());
+        if (a < 0 || b < 0 || a >= n || b >= n)
+            throw InvalidInputError("marked edge (" + std::to_string(a) + ", " + std::to_string(b) +
+                                    ") refers to a vertex out of range [0, " + std::to_string(n) + ")");
+        const auto h = m.find_halfedge(TriMesh::VertexHandle(a), TriMesh::VertexHandle(b));
+        if (!h.is_valid())
+            throw InvalidInputError("marked edge (" + std::to_string(a) + ", " + std::to_string(b) +
+                                    ") is not an edge of the mesh");
+        out.is_feature_edge[m.edge_handle(h).idx()] = 1;
+    }
+    for (char f : out.is_feature_edge) out.feature_edge_count += f != 0;
+
+    // vertex classes
+    for (auto v : m.vertices()) {
+        const int n_feature = count_feature_edges(m, out.is_feature_edge, v);
+        VertexType type = VertexType::Smooth;
+        if (n_feature == 2) {
+            type = VertexType::Curve;
+            // a sharp turn of the curve makes a corner
+            Vec3 ends[2];
+            int k = 0;
+            for (auto h : m.voh_range(v))
+                if (out.is_feature_edge[m.edge_handle(h).idx()]) ends[k++] = m.point(m.to_vertex_handle(h));
+            const Vec3& x = m.point(v);
+            if (angle_between(x - ends[0], ends[1] - x) > options.corner_angle_rad) type = VertexType::Corner;
+            // a boundary vertex with a single face is the tip of a spike
+            if (m.is_boundary(v) && m.valence(v) == 2) type = VertexType::Corner;
+        } else if (n_feature != 0) {
+            type = VertexType::Corner;
+        }
+        out.vertex_type[v.idx()] = type;
+        out.corner_count += type == VertexType::Corner;
+        out.curve_vertex_count += type == VertexType::Curve;
+    }
+
+    // sector normals
+    for (auto v : m.vertices()) sector_normals(m, out.is_feature_edge, fn, v, out.corner_normal);
+
+    // feature curves: chains from a corner to a corner, then closed loops
+    auto walk = [&](TriMesh::HalfedgeHandle h) {
+        FeatureCurve curve;
+        curve.arc_length.push_back(0.0);
+        const int id = static_cast<int>(out.curves.size());
+        for (std::size_t step = 0; step < m.n_edges(); ++step) {
+            const auto e = m.edge_handle(h);
+            if (out.curve_of_edge[e.idx()] >= 0) break;  // back at the start of a loop
+            out.curve_of_edge[e.idx()] = id;
+            curve.halfedges.push_back(h);
+            curve.arc_length.push_back(curve.arc_length.back() + m.calc_edge_length(e));
+            const auto v = m.to_vertex_handle(h);
+            if (out.vertex_type[v.idx()] != VertexType::Curve) break;  // reached a corner
+            TriMesh::HalfedgeHandle next;
+            for (auto g : m.voh_range(v))
+                if (out.is_feature_edge[m.edge_handle(g).idx()] && m.edge_handle(g) != e) next = g;
+            ESR_CHECK(next.is_valid(), "curve vertex " << v.idx() << " has one feature edge");
+            h = next;
+        }
+        curve.closed = m.to_vertex_handle(curve.halfedges.back()) == m.from_vertex_handle(curve.halfedges.front()) &&
+                       out.vertex_type[m.from_vertex_handle(curve.halfedges.front()).idx()] == VertexType::Curve;
+        out.curves.push_back(std::move(curve));
+    };
+    for (auto v : m.vertices()) {
+        if (out.vertex_type[v.idx()] != VertexType::Corner) continue;
+        for (auto h : m.voh_range(v))
+            if (out.is_feature_edge[m.edge_handle(h).idx()] && out.curve_of_edge[m.edge_handle(h).idx()] < 0) walk(h);
+    }
+    for (auto e : m.edges())
+        if (out.is_feature_edge[e.idx()] && out.curve_of_edge[e.idx()] < 0) walk(m.halfedge_handle(e, 0));
+    return out;
+}
+
+}  // namespace esr

@@ -1,0 +1,66 @@
+// esr/features.h: feature edges, vertex classes, feature curves and per-corner (sector)
+// normals of the original mesh M_O (paper §2, ALGORITHM.md §2.2-2.5).
+#pragma once
+
+#include "esr/mesh.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace esr {
+
+/// How a vertex may move (ALGORITHM.md §2.4).
+enum class VertexType : std::uint8_t {
+    Smooth,  // no feature edge: moves in 2-D on the surface
+    Curve,   // exactly two feature edges: slides along its curve
+    Corner,  // one, or three or more feature edges, or a sharp turn: never moves
+};
+
+/// A maximal chain of feature edges between corners, or a closed loop without corners.
+struct FeatureCurve {
+    /// Original halfedges in walking order; halfedges[j] runs from point j to point j+1.
+    std::vector<TriMesh::HalfedgeHandle> halfedges;
+    /// arc_length[j] = length of the chain up to point j (size halfedges.size() + 1).
+    std::vector<double> arc_length;
+    bool closed = false;
+
+    double length() const { return arc_length.back(); }
+};
+
+struct Features {
+    std::vector<char> is_feature_edge;     // per original edge; boundary edges are features
+    std::vector<VertexType> vertex_type;   // per original vertex
+    std::vector<int> curve_of_edge;        // per original edge: index into curves, or -1
+    std::vector<FeatureCurve> curves;
+    /// Unit normal of each face corner, one per halfedge h: the corner of face(h) at
+    /// to_vertex(h). Angle-weighted over the sector of faces around the vertex that is bounded
+    /// by feature edges ("as if the mesh was cut along the feature edges", paper §2).
+    std::vector<Vec3> corner_normal;
+    std::size_t feature_edge_count = 0;
+    std::size_t corner_count = 0;
+    std::size_t curve_vertex_count = 0;
+
+    bool is_feature(TriMesh::EdgeHandle e) const { return is_feature_edge[e.idx()] != 0; }
+    VertexType type(TriMesh::VertexHandle v) const { return vertex_type[v.idx()]; }
+};
+
+struct FeatureOptions {
+    double feature_angle_rad = 0.7853981633974483;  // theta_feat: crease if normals differ more
+    double corner_angle_rad = 0.7853981633974483;   // theta_corner: curve turning angle => corner
+};
+
+/// Finds the features of `original`: edges whose face normals differ by more than the feature
+/// angle, every edge in `marked_edges` (pairs of vertex indices, e.g. Blender's sharp edges),
+/// and every boundary edge. Throws InvalidInputError when a marked pair is not an edge.
+Features detect_features(const TriMesh& original, const FeatureOptions& options,
+                         const std::vector<std::pair<int, int>>& marked_edges = {});
+
+/// Unit normal of a face from its corners (zero vector for a degenerate face).
+Vec3 face_normal(const TriMesh& mesh, TriMesh::FaceHandle f);
+
+/// The interior angle of face(h) at to_vertex(h), in radians.
+double corner_angle(const TriMesh& mesh, TriMesh::HalfedgeHandle h);
+
+}  // namespace esr

@@ -1,0 +1,237 @@
+#include "esr/relocation.h"
+
+#include "esr/errors.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace esr {
+
+void MoveStats::count(MoveRefusal r)
+{
+    switch (r) {
+    case MoveRefusal::None: ++moved; break;
+    case MoveRefusal::OutsideKernel: ++outside_kernel; break;
+    case MoveRefusal::PatchFailed: ++patch_failed; break;
+    case MoveRefusal::FoldOver: ++fold_over; break;
+    case MoveRefusal::Inadmissible: ++inadmissible; break;
+    }
+}
+
+namespace {
+
+constexpr double kMinScaledAngle = 1e-6;
+
+double angle_between(const Vec3& a, const Vec3& b) { return std::atan2((a % b).norm(), a | b); }
+
+Eigen::Vector2d polar(double r, double phi) { return {r * std::cos(phi), r * std::sin(phi)}; }
+
+}  // namespace
+
+bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star)
+{
+    const TriMesh& m = work.mesh;
+    star = StarMap{};
+    star.center = v;
+    const VertexType type = work.type(v);
+    if (type == VertexType::Corner) return false;
+
+    // Outgoing halfedges counter-clockwise. Boundary fans start after the gap; curve stars
+    // start at a feature edge so that the curve neighbours land at phi = 0 and phi = pi.
+    TriMesh::HalfedgeHandle start;
+    star.closed = !m.is_boundary(v);
+    if (!star.closed) {
+        for (auto h : m.voh_range(v))
+            if (!m.face_handle(h).is_valid()) start = m.ccw_rotated_halfedge_handle(h);
+    } else if (type == VertexType::Curve) {
+        for (auto h : m.voh_range(v))
+            if (work.is_feature(m.edge_handle(h))) {
+                start = h;
+                break;
+            }
+    } else {
+        start = m.halfedge_handle(v);
+    }
+    if (!start.is_valid()) return false;
+
+    std::vector<double> theta;  // 3-D angle at v of triangle (v, v_j, v_j+1)
+    const Vec3& x = m.point(v);
+    auto h = start;
+    const std::size_t valence = m.valence(v);
+    for (std::size_t step = 0; step < valence; ++step) {
+        star.ring.push_back(m.to_vertex_handle(h));
+        star.radius.push_back((m.point(m.to_vertex_handle(h)) - x).norm());
+        if (work.is_feature(m.edge_handle(h)) && type == VertexType::Curve) {
+            if (star.curve_forward < 0) star.curve_forward = static_cast<int>(star.ring.size() - 1);
+            else star.curve_backward = static_cast<int>(star.ring.size() - 1);
+        }
+        if (m.face_handle(h).is_valid()) {
+            const auto next = m.ccw_rotated_halfedge_handle(h);
+            theta.push_back(angle_between(m.point(m.to_vertex_handle(h)) - x, m.point(m.to_vertex_handle(next)) - x));
+        }
+        h = m.ccw_rotated_halfedge_handle(h);
+    }
+    const int k = static_cast<int>(star.ring.size());
+    if (k < 2 || (star.closed && k < 3)) return false;
+    if (type == VertexType::Curve && (star.curve_forward < 0 || star.curve_backward < 0)) return false;
+
+    // scaled angles: 2 pi all round; pi for each side of a curve; pi for a boundary fan
+    std::vector<double> scaled(theta.size());
+    auto scale_range = [&](int from, int to, double total) {  // triangles [from, to)
+        double sum = 0.0;
+        for (int j = from; j < to; ++j) sum += theta[j];
+        if (!(sum > 0.0)) return false;
+        for (int j = from; j < to; ++j) scaled[j] = theta[j] * total / sum;
+        return true;
+    };
+    const int n_tri = static_cast<int>(theta.size());
+    bool ok;
+    if (!star.closed) {
+        // a boundary vertex of M is always a curve vertex (boundary edges are features)
+        ok = scale_range(0, n_tri, M_PI);
+        star.curve_forward = 0;
+        star.curve_backward = k - 1;
+    } else if (type == VertexType::Curve) {
+        ok = scale_range(0, star.curve_backward, M_PI) && scale_range(star.curve_backward, n_tri, M_PI);
+    } else {
+        ok = scale_range(0, n_tri, 2.0 * M_PI);
+    }
+    if (!ok) return false;
+    for (double a : scaled)
+        if (!(a > kMinScaledAngle && a < M_PI - kMinScaledAngle)) return false;
+
+    star.phi.resize(k);
+    star.p.resize(k);
+    double phi = 0.0;
+    for (int j = 0; j < k; ++j) {
+        star.phi[j] = phi;
+        star.p[j] = polar(star.radius[j], phi);
+        if (j < n_tri) phi += scaled[j];
+    }
+    double sum_r = 0.0;
+    for (double r : star.radius) sum_r += r;
+    star.mean_radius = sum_r / k;
+    return true;
+}
+
+namespace {
+
+// p lies strictly inside every star triangle's kernel condition.
+bool in_kernel(const StarMap& star, const Eigen::Vector2d& p, double eps)
+{
+    const double min_area = eps * star.mean_radius * star.mean_radius;
+    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+        const int a = static_cast<int>(j), b = star.next(static_cast<int>(j));
+        if (!(orient2d(p, star.p[a], star.p[b]) > min_area)) return false;
+    }
+    return true;
+}
+
+// The star triangle (by polar angle) that contains p, and p's barycentrics in (0, p_j, p_j+1).
+int containing_triangle(const StarMap& star, const Eigen::Vector2d& p, Bary& b)
+{
+    double a = std::atan2(p.y(), p.x());
+    if (a < 0.0) a += 2.0 * M_PI;
+    const int n = static_cast<int>(star.triangle_count());
+    const int k = static_cast<int>(star.ring.size());
+    int j = n - 1;
+    for (int i = 0; i < n; ++i) {
+        const double end = i + 1 < k ? star.phi[i + 1] : 2.0 * M_PI;  // the last one closes the ring
+        if (a < end) {
+            j = i;
+            break;
+        }
+    }
+    const Eigen::Vector2d o(0.0, 0.0);
+    const Eigen::Vector2d& q1 = star.p[j];
+    const Eigen::Vector2d& q2 = star.p[star.next(j)];
+    const double area = orient2d(o, q1, q2);
+    b = clamp_bary({orient2d(p, q1, q2) / area, orient2d(p, q2, o) / area, orient2d(p, o, q1) / area});
+    return j;
+}
+
+}  // namespace
+
+MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& target,
+                        const MoveOptions& options, MoveStats& stats)
+{
+    TriMesh& m = work.mesh;
+    const auto v = star.center;
+    const bool on_curve = work.type(v) == VertexType::Curve;
+    Eigen::Vector2d goal = on_curve ? Eigen::Vector2d(target.x(), 0.0) : target;
+
+    // §6.5: back off towards the current position until the target is in the kernel
+    bool inside = in_kernel(star, goal, options.kernel_epsilon);
+    int halvings = 0;
+    while (!inside && halvings < options.max_halvings) {
+        goal *= 0.5;
+        ++halvings;
+        inside = in_kernel(star, goal, options.kernel_epsilon);
+    }
+    auto refuse = [&](MoveRefusal r) {
+        stats.count(r);
+        return r;
+    };
+    if (!inside) return refuse(MoveRefusal::OutsideKernel);
+
+    // lift onto M_O
+    SurfacePoint new_point;
+    double new_arc = work.arc(v);
+    if (on_curve) {
+        // 1-D, by arc length along the original curve (ALGORITHM.md §6.4)
+        const double t = goal.x();
+        const int toward = t > 0.0 ? star.curve_forward : star.curve_backward;
+        const double r = star.radius[toward];
+        const double lambda = std::min(r > 0.0 ? std::abs(t) / r : 0.0, 0.9);
+        new_arc = work.arc(v) + lambda * map.arc_offset(work, v, star.ring[toward]);
+        new_point = map.point_on_curve(work.curve(v), new_arc);
+    } else {
+        Bary b;
+        const int j = containing_triangle(star, goal, b);
+        const auto lifted = map.lift(work, {v, star.ring[j], star.ring[star.next(j)]}, b, 0);
+        if (!lifted) return refuse(MoveRefusal::PatchFailed);
+        new_point = *lifted;
+    }
+    const Vec3 new_x = map.position(new_point);
+
+    // validate the 3-D star: no fold-over, every face admissible (§4.1, §4.3)
+    const Vec3 old_x = m.point(v);
+    const SurfacePoint old_point = work.surface(v);
+    const double old_arc = work.arc(v);
+    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+        const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
+        const Vec3 old_n = (m.point(a) - old_x) % (m.point(b) - old_x);
+        const Vec3 new_n = (m.point(a) - new_x) % (m.point(b) - new_x);
+        if (!((old_n | new_n) > 0.0)) return refuse(MoveRefusal::FoldOver);
+    }
+    // evaluate the side normals with the vertex at its new place
+    work.surface(v) = new_point;
+    if (on_curve) work.set_curve_position(v, work.curve(v), new_arc);
+    m.point(v) = new_x;
+    bool admissible = true;
+    for (std::size_t j = 0; j < star.triangle_count() && admissible; ++j) {
+        const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
+        FaceSample f;
+        f.x[0] = new_x;
+        f.x[1] = m.point(a);
+        f.x[2] = m.point(b);
+        Vec3 nf = (f.x[1] - f.x[0]) % (f.x[2] - f.x[0]);
+        const double len = nf.norm();
+        if (len > 0.0) nf /= len;
+        f.n[0] = map.normal_facing(work, v, nf);
+        f.n[1] = map.normal_facing(work, a, nf);
+        f.n[2] = map.normal_facing(work, b, nf);
+        admissible = is_admissible(f, options.fidelity, map.min_twice_area());
+    }
+    if (!admissible) {
+        work.surface(v) = old_point;
+        if (on_curve) work.set_curve_position(v, work.curve(v), old_arc);
+        m.point(v) = old_x;
+        return refuse(MoveRefusal::Inadmissible);
+    }
+    if (halvings > 0) ++stats.backed_off;
+    stats.count(MoveRefusal::None);
+    return MoveRefusal::None;
+}
+
+}  // namespace esr

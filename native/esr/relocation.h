@@ -1,0 +1,72 @@
+// esr/relocation.h: the local 2-D map of a vertex star (paper §3.1, ALGORITHM.md §5) and the
+// relocation primitive that moves a vertex inside that map and lifts it back onto M_O
+// (§3.2, ALGORITHM.md §6.4-6.5, §7).
+#pragma once
+
+#include "esr/fidelity.h"
+#include "esr/surface_map.h"
+#include "esr/work_mesh.h"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <vector>
+
+namespace esr {
+
+/// The star of a vertex v of M flattened around v = (0, 0): edge lengths kept, angles at v
+/// scaled to sum 2 pi (interior), or pi per side of a feature curve, or pi for a boundary fan.
+struct StarMap {
+    TriMesh::VertexHandle center;
+    std::vector<TriMesh::VertexHandle> ring;  // neighbours v_0..v_{k-1}, counter-clockwise
+    std::vector<Eigen::Vector2d> p;           // their positions in the map
+    std::vector<double> phi;                  // their polar angles, phi[0] = 0, increasing
+    std::vector<double> radius;               // |x(v_j) - x(v)|
+    bool closed = true;  // false for a boundary fan: triangles (v, v_j, v_j+1) for j < k - 1
+    /// Curve vertices: the ring indices of the two curve neighbours, at phi = 0 and phi = pi.
+    int curve_forward = -1, curve_backward = -1;
+    double mean_radius = 0.0;
+
+    std::size_t triangle_count() const { return closed ? ring.size() : ring.size() - 1; }
+    int next(int j) const { return (j + 1) % static_cast<int>(ring.size()); }
+};
+
+/// Builds the map of `v`. False (and no map) for corners and for stars whose scaled angles
+/// fall outside (1e-6, pi - 1e-6), e.g. a valence-3 vertex with one dominant angle.
+bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star);
+
+/// Why a move was not made. A refused move leaves M exactly as it was.
+enum class MoveRefusal {
+    None,
+    OutsideKernel,  // the 2-D target folds a star triangle (even after back-off)
+    PatchFailed,    // no patch could be built to lift the point
+    FoldOver,       // a star face would turn over in 3-D
+    Inadmissible,   // a star face would fail E_smth or E_dist
+};
+
+struct MoveStats {
+    std::size_t moved = 0;
+    std::size_t outside_kernel = 0;
+    std::size_t patch_failed = 0;
+    std::size_t fold_over = 0;
+    std::size_t inadmissible = 0;
+    std::size_t backed_off = 0;  // moved, but only part of the way (§6.5 halving)
+
+    std::size_t refused() const { return outside_kernel + patch_failed + fold_over + inadmissible; }
+    void count(MoveRefusal r);
+};
+
+struct MoveOptions {
+    FidelityThresholds fidelity;
+    int max_halvings = 4;          // §6.5 back-off: try p + tau (p_new - p), tau = 1/2, 1/4, ...
+    double kernel_epsilon = 1e-6;  // orient(p_new, p_j, p_j+1) > eps * mean_radius^2
+};
+
+/// Moves the star's centre towards `target` in the map (the x-axis for curve vertices, whose
+/// y is ignored), lifts it onto M_O and accepts it if no star face folds over or becomes
+/// inadmissible. On acceptance updates the vertex's surface point, curve position and 3-D
+/// point. Counts the outcome in `stats`.
+MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& target,
+                        const MoveOptions& options, MoveStats& stats);
+
+}  // namespace esr

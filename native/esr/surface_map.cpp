@@ -1,0 +1,163 @@
+#include "esr/surface_map.h"
+
+#include "esr/errors.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace esr {
+
+SurfaceMap::SurfaceMap(const TriMesh& original, const Features& features, const PnSurface& pn,
+                       std::size_t patch_lifetime, std::uint64_t random_seed, PatchOptions patch_options)
+    : original_(original), features_(features), pn_(pn), pool_(original, patch_lifetime, patch_options),
+      random_state_(random_seed)
+{
+    Vec3 lo(0.0), hi(0.0);
+    bool first = true;
+    for (auto v : original.vertices()) {
+        if (first) lo = hi = original.point(v);
+        lo.minimize(original.point(v));
+        hi.maximize(original.point(v));
+        first = false;
+    }
+    bbox_diagonal_ = (hi - lo).norm();
+    min_twice_area_ = 1e-12 * bbox_diagonal_ * bbox_diagonal_;
+}
+
+std::optional<SurfacePoint> SurfaceMap::lift(const WorkMesh& work, const std::array<TriMesh::VertexHandle, 3>& u,
+                                             const Bary& b, int start)
+{
+    ++stats_.lifts;
+    const SurfacePoint* s[3] = {&work.surface(u[0]), &work.surface(u[1]), &work.surface(u[2])};
+    // same original face: the map is affine there (§7 step 3)
+    if (s[0]->face == s[1]->face && s[1]->face == s[2]->face) {
+        ++stats_.same_face_lifts;
+        SurfacePoint out;
+        out.face = s[0]->face;
+        for (int c = 0; c < 3; ++c) out.bary[c] = b[0] * s[0]->bary[c] + b[1] * s[1]->bary[c] + b[2] * s[2]->bary[c];
+        out.bary = clamp_bary(out.bary);
+        return out;
+    }
+    std::array<int, 3> local{};
+    const Patch* patch = pool_.find_or_build(s[0]->face, s[1]->face, s[2]->face, local);
+    if (!patch) {
+        ++stats_.patch_failures;
+        return std::nullopt;
+    }
+    ++stats_.patch_lifts;
+    Eigen::Vector2d q = Eigen::Vector2d::Zero();
+    for (int m = 0; m < 3; ++m) q += b[m] * patch->uv_of(local[m], s[m]->bary);
+    const PatchLocation loc = locate_in_patch(*patch, q, local[std::clamp(start, 0, 2)], random_state_);
+    stats_.walk_faces_visited += static_cast<std::size_t>(loc.faces_visited);
+    stats_.walks_outside += loc.outside;
+    return SurfacePoint{patch->faces[loc.local_face], loc.bary};
+}
+
+Bary SurfaceMap::bary_on_edge(TriMesh::FaceHandle f, TriMesh::VertexHandle a, double wa, TriMesh::VertexHandle b,
+                              double wb) const
+{
+    Bary out{0.0, 0.0, 0.0};
+    const auto c = face_corners(original_, f);
+    for (int i = 0; i < 3; ++i) {
+        const auto v = original_.to_vertex_handle(c[i]);
+        if (v == a) out[i] = wa;
+        if (v == b) out[i] = wb;
+    }
+    return out;
+}
+
+SurfacePoint SurfaceMap::point_on_curve(int curve_id, double s) const
+{
+    const FeatureCurve& curve = features_.curves[curve_id];
+    const double length = curve.length();
+    if (curve.closed && length > 0.0) {
+        s = std::fmod(s, length);
+        if (s < 0.0) s += length;
+    } else {
+        s = std::clamp(s, 0.0, length);
+    }
+    const auto& S = curve.arc_length;
+    std::size_t j = static_cast<std::size_t>(std::upper_bound(S.begin(), S.end(), s) - S.begin());
+    j = std::clamp<std::size_t>(j, 1, curve.halfedges.size()) - 1;
+    const double seg = S[j + 1] - S[j];
+    const double t = seg > 0.0 ? std::clamp((s - S[j]) / seg, 0.0, 1.0) : 0.0;
+    const auto g = curve.halfedges[j];
+    SurfacePoint out;
+    out.face = original_.face_handle(g);
+    if (!out.face.is_valid()) out.face = original_.opposite_face_handle(g);
+    out.bary = bary_on_edge(out.face, original_.from_vertex_handle(g), 1.0 - t, original_.to_vertex_handle(g), t);
+    return out;
+}
+
+double SurfaceMap::arc_offset(const WorkMesh& work, TriMesh::VertexHandle v, TriMesh::VertexHandle u) const
+{
+    const int c = work.curve(v);
+    const FeatureCurve& curve = features_.curves[c];
+    const double L = curve.length();
+    const double sv = work.arc(v);
+    if (work.type(u) == VertexType::Curve && work.curve(u) == c) {
+        double d = work.arc(u) - sv;
+        if (curve.closed) {
+            if (d > 0.5 * L) d -= L;
+            if (d < -0.5 * L) d += L;
+        }
+        return d;
+    }
+    // u is a corner at one end (or both ends) of the curve
+    const int start = original_.from_vertex_handle(curve.halfedges.front()).idx();
+    const int end = original_.to_vertex_handle(curve.halfedges.back()).idx();
+    const double to_start = -sv, to_end = L - sv;
+    const bool at_start = work.origin(u) == start, at_end = work.origin(u) == end;
+    if (at_start && at_end) return std::abs(to_start) < std::abs(to_end) ? to_start : to_end;
+    if (at_start) return to_start;
+    if (at_end) return to_end;
+    return 0.0;  // not a neighbour along this curve: no motion
+}
+
+void SurfaceMap::side_normals(const WorkMesh& work, TriMesh::VertexHandle v, std::vector<Vec3>& out) const
+{
+    out.clear();
+    const SurfacePoint& p = work.surface(v);
+    switch (work.type(v)) {
+    case VertexType::Smooth: out.push_back(normal(p)); break;
+    case VertexType::Curve: {
+        const SurfacePoint here = point_on_curve(work.curve(v), work.arc(v));
+        out.push_back(normal(here));
+        // the face on the other side of the same original edge
+        const FeatureCurve& curve = features_.curves[work.curve(v)];
+        const auto& S = curve.arc_length;
+        const double s = std::clamp(work.arc(v), 0.0, curve.length());
+        std::size_t j = static_cast<std::size_t>(std::upper_bound(S.begin(), S.end(), s) - S.begin());
+        j = std::clamp<std::size_t>(j, 1, curve.halfedges.size()) - 1;
+        const auto g = curve.halfedges[j];
+        for (TriMesh::FaceHandle f : {original_.face_handle(g), TriMesh::FaceHandle(original_.opposite_face_handle(g))}) {
+            if (!f.is_valid() || f == here.face) continue;
+            const double seg = S[j + 1] - S[j];
+            const double t = seg > 0.0 ? std::clamp((s - S[j]) / seg, 0.0, 1.0) : 0.0;
+            out.push_back(pn_.normal(f, bary_on_edge(f, original_.from_vertex_handle(g), 1.0 - t,
+                                                     original_.to_vertex_handle(g), t)));
+        }
+        break;
+    }
+    case VertexType::Corner: {
+        const TriMesh::VertexHandle o(work.origin(v));
+        for (auto h : original_.vih_range(o))
+            if (original_.face_handle(h).is_valid()) out.push_back(features_.corner_normal[h.idx()]);
+        if (out.empty()) out.push_back(normal(p));
+        break;
+    }
+    }
+}
+
+Vec3 SurfaceMap::normal_facing(const WorkMesh& work, TriMesh::VertexHandle v, const Vec3& face_normal) const
+{
+    if (work.type(v) == VertexType::Smooth) return normal(work.surface(v));
+    thread_local std::vector<Vec3> candidates;
+    side_normals(work, v, candidates);
+    Vec3 best = candidates.front();
+    for (const Vec3& n : candidates)
+        if ((n | face_normal) > (best | face_normal)) best = n;
+    return best;
+}
+
+}  // namespace esr

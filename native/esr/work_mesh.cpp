@@ -1,0 +1,46 @@
+#include "esr/work_mesh.h"
+
+#include "esr/errors.h"
+
+namespace esr {
+
+WorkMesh::WorkMesh(const TriMesh& original, const Features& features) : mesh(original)
+{
+    mesh.request_vertex_status();
+    mesh.request_edge_status();
+    mesh.request_halfedge_status();
+    mesh.request_face_status();
+    mesh.add_property(surface_, kSurfaceProperty);
+    mesh.add_property(type_, kTypeProperty);
+    mesh.add_property(curve_, kCurveProperty);
+    mesh.add_property(arc_, kArcProperty);
+    mesh.add_property(origin_, kOriginProperty);
+    mesh.add_property(feature_, kFeatureProperty);
+
+    // Handles of M and M_O agree at the start: M is a copy.
+    for (auto v : mesh.vertices()) {
+        SurfacePoint sp;
+        for (auto h : original.vih_range(v))  // a halfedge into v that has a face
+            if (original.face_handle(h).is_valid()) {
+                sp.face = original.face_handle(h);
+                const auto c = face_corners(original, sp.face);
+                for (int i = 0; i < 3; ++i) sp.bary[i] = c[i] == h ? 1.0 : 0.0;
+                break;
+            }
+        ESR_CHECK(sp.face.is_valid(), "vertex " << v.idx() << " has no face");
+        surface(v) = sp;
+        set_type(v, features.type(v));
+        set_curve_position(v, -1, 0.0);
+        set_origin(v, features.type(v) == VertexType::Corner ? v.idx() : -1);
+    }
+    for (auto e : mesh.edges()) set_feature(e, features.is_feature(e));
+    for (std::size_t c = 0; c < features.curves.size(); ++c) {
+        const FeatureCurve& curve = features.curves[c];
+        for (std::size_t j = 0; j < curve.halfedges.size(); ++j) {
+            const auto v = original.from_vertex_handle(curve.halfedges[j]);
+            if (type(v) == VertexType::Curve) set_curve_position(v, static_cast<int>(c), curve.arc_length[j]);
+        }
+    }
+}
+
+}  // namespace esr

@@ -1,0 +1,61 @@
+// esr/work_mesh.h: the working mesh M and what each of its vertices knows about M_O
+// (ALGORITHM.md §1, "per-vertex data of M"). STYLE.md §5: status and properties are requested
+// once here and never released mid-pipeline; names start with "esr:".
+#pragma once
+
+#include "esr/features.h"
+#include "esr/mesh.h"
+#include "esr/pn_triangles.h"
+
+namespace esr {
+
+/// A position on M_O: an original face and barycentric coordinates in its canonical corners.
+struct SurfacePoint {
+    TriMesh::FaceHandle face;
+    Bary bary{1.0, 0.0, 0.0};
+};
+
+inline constexpr const char* kSurfaceProperty = "esr:v:surface";
+inline constexpr const char* kTypeProperty = "esr:v:type";
+inline constexpr const char* kCurveProperty = "esr:v:curve";
+inline constexpr const char* kArcProperty = "esr:v:arc";
+inline constexpr const char* kOriginProperty = "esr:v:origin";
+inline constexpr const char* kFeatureProperty = "esr:e:is_feature";
+
+class WorkMesh {
+public:
+    /// M := a copy of M_O; every vertex sits at its own corner of an incident original face,
+    /// curve vertices also know their curve and arc length, corners their original vertex.
+    WorkMesh(const TriMesh& original, const Features& features);
+    WorkMesh(const WorkMesh&) = delete;
+    WorkMesh& operator=(const WorkMesh&) = delete;
+
+    TriMesh mesh;
+
+    SurfacePoint& surface(TriMesh::VertexHandle v) { return mesh.property(surface_, v); }
+    const SurfacePoint& surface(TriMesh::VertexHandle v) const { return mesh.property(surface_, v); }
+    VertexType type(TriMesh::VertexHandle v) const { return mesh.property(type_, v); }
+    void set_type(TriMesh::VertexHandle v, VertexType t) { mesh.property(type_, v) = t; }
+    int curve(TriMesh::VertexHandle v) const { return mesh.property(curve_, v); }
+    double arc(TriMesh::VertexHandle v) const { return mesh.property(arc_, v); }
+    void set_curve_position(TriMesh::VertexHandle v, int curve, double arc)
+    {
+        mesh.property(curve_, v) = curve;
+        mesh.property(arc_, v) = arc;
+    }
+    /// The original vertex a corner of M stands on (-1 for other vertices).
+    int origin(TriMesh::VertexHandle v) const { return mesh.property(origin_, v); }
+    void set_origin(TriMesh::VertexHandle v, int original_vertex) { mesh.property(origin_, v) = original_vertex; }
+    bool is_feature(TriMesh::EdgeHandle e) const { return mesh.property(feature_, e); }
+    void set_feature(TriMesh::EdgeHandle e, bool f) { mesh.property(feature_, e) = f; }
+
+private:
+    OpenMesh::VPropHandleT<SurfacePoint> surface_;
+    OpenMesh::VPropHandleT<VertexType> type_;
+    OpenMesh::VPropHandleT<int> curve_;
+    OpenMesh::VPropHandleT<double> arc_;
+    OpenMesh::VPropHandleT<int> origin_;
+    OpenMesh::EPropHandleT<bool> feature_;
+};
+
+}  // namespace esr

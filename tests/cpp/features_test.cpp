@@ -1,0 +1,128 @@
+#include "esr/errors.h"
+#include "esr/features.h"
+#include "esr/mesh_io.h"
+#include "esr/metrics.h"
+#include "fixtures.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace esr;
+using namespace esr::test;
+
+namespace {
+std::size_t count_type(const Features& f, VertexType t)
+{
+    std::size_t n = 0;
+    for (auto x : f.vertex_type) n += x == t;
+    return n;
+}
+}  // namespace
+
+TEST(Features, CubeHasTwelveFeatureEdgesAndEightCorners)
+{
+    const TriMesh cube = mesh_of(esr::test::cube());
+    const Features f = detect_features(cube, FeatureOptions{});
+    EXPECT_EQ(f.feature_edge_count, 12u);  // the face diagonals are flat
+    EXPECT_EQ(f.corner_count, 8u);
+    EXPECT_EQ(f.curves.size(), 12u);
+    for (const auto& c : f.curves) {
+        EXPECT_FALSE(c.closed);
+        EXPECT_NEAR(c.length(), 1.0, 1e-12);
+    }
+}
+
+TEST(Features, CubeGridClassifiesCornersCurvesAndSmoothVertices)
+{
+    const int n = 4;
+    const TriMesh cube = mesh_of(cube_grid(n));
+    ASSERT_EQ(measure_topology(cube).genus, 0);
+    const Features f = detect_features(cube, FeatureOptions{});
+    EXPECT_EQ(f.feature_edge_count, 12u * n);
+    EXPECT_EQ(count_type(f, VertexType::Corner), 8u);
+    EXPECT_EQ(count_type(f, VertexType::Curve), 12u * (n - 1));
+    EXPECT_EQ(count_type(f, VertexType::Smooth), 6u * (n - 1) * (n - 1));
+    ASSERT_EQ(f.curves.size(), 12u);
+    for (const auto& c : f.curves) {
+        EXPECT_EQ(c.halfedges.size(), static_cast<std::size_t>(n));
+        EXPECT_NEAR(c.length(), 1.0, 1e-12);
+    }
+}
+
+TEST(Features, SectorNormalsAreTheSideNormalsAtACrease)
+{
+    const TriMesh cube = mesh_of(cube_grid(3));
+    const Features f = detect_features(cube, FeatureOptions{});
+    for (auto v : cube.vertices()) {
+        for (auto h : cube.vih_range(v)) {
+            if (!cube.face_handle(h).is_valid()) continue;
+            const Vec3 expected = face_normal(cube, cube.face_handle(h));  // every side is flat
+            EXPECT_NEAR((f.corner_normal[h.idx()] - expected).norm(), 0.0, 1e-12) << "vertex " << v.idx();
+        }
+    }
+}
+
+TEST(Features, IcosphereHasNoFeaturesAndRadialNormals)
+{
+    const TriMesh sphere = mesh_of(icosphere(3));
+    const Features f = detect_features(sphere, FeatureOptions{});
+    EXPECT_EQ(f.feature_edge_count, 0u);
+    EXPECT_EQ(count_type(f, VertexType::Smooth), sphere.n_vertices());
+    for (auto h : sphere.halfedges()) {
+        const Vec3 radial = sphere.point(sphere.to_vertex_handle(h)).normalized();
+        EXPECT_GT(f.corner_normal[h.idx()] | radial, std::cos(0.01));
+    }
+}
+
+TEST(Features, FlatDiskHasCurveBoundaryAndCornersWhereItTurns)
+{
+    const TriMesh disk = mesh_of(grid(4, 3));
+    const Features f = detect_features(disk, FeatureOptions{});
+    EXPECT_EQ(f.feature_edge_count, 2u * (4 + 3));  // only the boundary
+    EXPECT_EQ(count_type(f, VertexType::Corner), 4u);  // the rectangle's 90-degree turns
+    EXPECT_EQ(count_type(f, VertexType::Curve), 2u * (4 + 3) - 4u);
+    EXPECT_EQ(count_type(f, VertexType::Smooth), 3u * 2u);
+    EXPECT_EQ(f.curves.size(), 4u);
+}
+
+TEST(Features, ClosedBoundaryWithoutCornersIsOneClosedCurve)
+{
+    // An open fan is a disk whose boundary is a regular polygon: turns of 360/12 = 30 degrees.
+    const TriMesh disk = mesh_of(fan(12));
+    const Features f = detect_features(disk, FeatureOptions{});
+    EXPECT_EQ(f.corner_count, 0u);
+    ASSERT_EQ(f.curves.size(), 1u);
+    EXPECT_TRUE(f.curves[0].closed);
+    EXPECT_EQ(f.curves[0].halfedges.size(), 12u);
+}
+
+TEST(Features, MarkedEdgesAreFeaturesAndBadPairsAreNamed)
+{
+    const TriMesh disk = mesh_of(grid(4, 4));
+    // vertex 6 = (1,1) and 12 = (2,2) share a diagonal edge
+    const Features f = detect_features(disk, FeatureOptions{}, {{6, 12}});
+    EXPECT_EQ(f.feature_edge_count, 16u + 1u);
+    try {
+        detect_features(disk, FeatureOptions{}, {{0, 24}});
+        FAIL() << "no error";
+    } catch (const InvalidInputError& e) {
+        EXPECT_NE(std::string(e.what()).find("(0, 24) is not an edge"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(detect_features(disk, FeatureOptions{}, {{0, 99}}), InvalidInputError);
+}
+
+TEST(Features, DihedralThresholdIsRespected)
+{
+    // A roof: two planes meeting at 180 - 40 = 140 degrees dihedral (normals 40 degrees apart).
+    TriangleSoup s = grid(2, 2);
+    const double lift = std::tan(20.0 * M_PI / 180.0) * 0.5;
+    for (auto& p : s.vertices) p[2] = lift * (1.0 - std::abs(2.0 * p[0] - 1.0));  // ridge at x = 0.5
+    const TriMesh roof = mesh_of(s);
+    FeatureOptions strict;
+    strict.feature_angle_rad = 30.0 * M_PI / 180.0;
+    FeatureOptions loose;
+    loose.feature_angle_rad = 50.0 * M_PI / 180.0;
+    EXPECT_EQ(detect_features(roof, strict).feature_edge_count, 8u + 2u);  // boundary + ridge
+    EXPECT_EQ(detect_features(roof, loose).feature_edge_count, 8u);
+}

@@ -1,0 +1,252 @@
+// The star map and the relocation primitive: vertices move freely and stay exactly on M_O.
+#include "esr/mesh_io.h"
+#include "esr/relocation.h"
+#include "esr/triangle_tree.h"
+#include "fixtures.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <random>
+
+using namespace esr;
+using namespace esr::test;
+
+namespace {
+
+constexpr double kOnSurfaceTol = 1e-9;  // x(v) vs PN_f(b), relative to the bbox diagonal
+
+// Everything the tracking needs, built from one mesh.
+struct Reference {
+    TriMesh original;
+    Features features;
+    std::unique_ptr<PnSurface> pn;
+    std::unique_ptr<SurfaceMap> map;
+    std::unique_ptr<WorkMesh> work;
+
+    explicit Reference(TriMesh mesh, std::size_t lifetime = 0) : original(std::move(mesh))
+    {
+        features = detect_features(original, FeatureOptions{});
+        pn = std::make_unique<PnSurface>(original, features);
+        map = std::make_unique<SurfaceMap>(original, features, *pn,
+                                           lifetime ? lifetime : original.n_faces() / 5 + 1, 7);
+        work = std::make_unique<WorkMesh>(original, features);
+    }
+};
+
+// Every vertex of M is at PN_f(b) of the face it reports, with valid barycentrics.
+void expect_on_surface(const Reference& r)
+{
+    const double tol = kOnSurfaceTol * r.map->bbox_diagonal();
+    for (auto v : r.work->mesh.vertices()) {
+        const SurfacePoint& sp = r.work->surface(v);
+        ASSERT_TRUE(sp.face.is_valid());
+        ASSERT_LT(sp.face.idx(), static_cast<int>(r.original.n_faces()));
+        EXPECT_NEAR(sp.bary[0] + sp.bary[1] + sp.bary[2], 1.0, 1e-12);
+        for (double b : sp.bary) EXPECT_GE(b, 0.0);
+        EXPECT_LE((r.work->mesh.point(v) - r.map->position(sp)).norm(), tol) << "vertex " << v.idx();
+    }
+}
+
+// Random moves of every movable vertex, `passes` times; returns the move statistics.
+MoveStats random_moves(Reference& r, int passes, double step_ratio, std::uint32_t seed,
+                       const MoveOptions& options = {})
+{
+    MoveStats stats;
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI), size(0.0, step_ratio);
+    StarMap star;
+    for (int pass = 0; pass < passes; ++pass)
+        for (auto v : r.work->mesh.vertices()) {
+            if (!build_star_map(*r.work, v, star)) continue;
+            const double a = angle(rng), s = size(rng) * star.mean_radius;
+            move_vertex(*r.work, *r.map, star, Eigen::Vector2d(s * std::cos(a), s * std::sin(a)), options, stats);
+        }
+    return stats;
+}
+
+}  // namespace
+
+TEST(StarMap, KeepsLengthsAndScalesAnglesToTwoPi)
+{
+    const Reference r(mesh_of(icosphere(2)));
+    StarMap star;
+    for (auto v : r.work->mesh.vertices()) {
+        ASSERT_TRUE(build_star_map(*r.work, v, star));
+        const int k = static_cast<int>(star.ring.size());
+        EXPECT_EQ(k, static_cast<int>(r.work->mesh.valence(v)));
+        for (int j = 0; j < k; ++j) {
+            EXPECT_NEAR(star.p[j].norm(), (r.work->mesh.point(star.ring[j]) - r.work->mesh.point(v)).norm(), 1e-12);
+            EXPECT_GT(orient2d(Eigen::Vector2d::Zero(), star.p[j], star.p[star.next(j)]), 0.0);
+        }
+        EXPECT_EQ(star.phi[0], 0.0);
+    }
+}
+
+TEST(StarMap, PlanarStarIsARigidMotion)
+{
+    const Reference r(mesh_of(grid(4, 4)));
+    StarMap star;
+    const auto v = TriMesh::VertexHandle(12);  // interior, valence 6
+    ASSERT_TRUE(build_star_map(*r.work, v, star));
+    for (std::size_t i = 0; i < star.ring.size(); ++i)
+        for (std::size_t j = 0; j < star.ring.size(); ++j)
+            EXPECT_NEAR((star.p[i] - star.p[j]).norm(),
+                        (r.work->mesh.point(star.ring[i]) - r.work->mesh.point(star.ring[j])).norm(), 1e-12);
+}
+
+TEST(StarMap, CurveAndCornerVertices)
+{
+    const Reference r(mesh_of(cube_grid(3)));
+    StarMap star;
+    for (auto v : r.work->mesh.vertices()) {
+        const bool built = build_star_map(*r.work, v, star);
+        switch (r.work->type(v)) {
+        case VertexType::Corner: EXPECT_FALSE(built); break;
+        case VertexType::Curve:
+            ASSERT_TRUE(built);
+            EXPECT_NEAR(star.phi[star.curve_forward], 0.0, 1e-15);
+            EXPECT_NEAR(star.phi[star.curve_backward], M_PI, 1e-12);
+            break;
+        case VertexType::Smooth: EXPECT_TRUE(built); break;
+        }
+    }
+}
+
+TEST(StarMap, BoundaryFanSpansPi)
+{
+    const Reference r(mesh_of(grid(4, 4)));
+    StarMap star;
+    const auto v = TriMesh::VertexHandle(2);  // on the bottom edge
+    ASSERT_EQ(r.work->type(v), VertexType::Curve);
+    ASSERT_TRUE(build_star_map(*r.work, v, star));
+    EXPECT_FALSE(star.closed);
+    EXPECT_NEAR(star.phi.back(), M_PI, 1e-12);
+}
+
+TEST(Relocation, MoveOnAFlatGridStaysOnThePlaneAndKeepsDistances)
+{
+    Reference r(mesh_of(grid(4, 4)));
+    StarMap star;
+    const auto v = TriMesh::VertexHandle(12);
+    ASSERT_TRUE(build_star_map(*r.work, v, star));
+    MoveStats stats;
+    const Eigen::Vector2d target(0.03, -0.05);
+    ASSERT_EQ(move_vertex(*r.work, *r.map, star, target, MoveOptions{}, stats), MoveRefusal::None);
+    const Vec3 x = r.work->mesh.point(v);
+    EXPECT_NEAR(x[2], 0.0, 1e-15);
+    // the flat star map is an isometry, and the lift is affine inside each original face
+    for (std::size_t j = 0; j < star.ring.size(); ++j)
+        EXPECT_NEAR((x - r.work->mesh.point(star.ring[j])).norm(), (target - star.p[j]).norm(), 1e-9);
+    expect_on_surface(r);
+}
+
+TEST(Relocation, FoldingMovesAreRefusedAndCounted)
+{
+    Reference r(mesh_of(grid(4, 4)));
+    StarMap star;
+    const auto v = TriMesh::VertexHandle(12);
+    ASSERT_TRUE(build_star_map(*r.work, v, star));
+    const Vec3 before = r.work->mesh.point(v);
+    MoveStats stats;
+    MoveOptions no_backoff;
+    no_backoff.max_halvings = 0;
+    EXPECT_EQ(move_vertex(*r.work, *r.map, star, Eigen::Vector2d(5.0, 0.0), no_backoff, stats),
+              MoveRefusal::OutsideKernel);
+    EXPECT_EQ(stats.outside_kernel, 1u);
+    EXPECT_EQ(r.work->mesh.point(v), before);
+    // with the back-off of ALGORITHM.md §6.5 the same target is reached part of the way
+    EXPECT_EQ(move_vertex(*r.work, *r.map, star, Eigen::Vector2d(1.0, 0.0), MoveOptions{}, stats), MoveRefusal::None);
+    EXPECT_EQ(stats.backed_off, 1u);
+}
+
+TEST(Relocation, InadmissibleMovesAreRefused)
+{
+    // A bumpy surface with tight thresholds: moving a vertex across a ridge breaks E_smth.
+    TriangleSoup s = grid(6, 6);
+    for (auto& p : s.vertices) p[2] = 0.15 * std::sin(6.0 * p[0]);
+    Reference r(mesh_of(s));
+    MoveOptions tight;
+    tight.fidelity = FidelityThresholds::from_angles(0.02, 0.03);
+    StarMap star;
+    MoveStats stats;
+    for (auto v : r.work->mesh.vertices()) {
+        if (!build_star_map(*r.work, v, star)) continue;
+        move_vertex(*r.work, *r.map, star, Eigen::Vector2d(0.3 * star.mean_radius, 0.0), tight, stats);
+    }
+    EXPECT_GT(stats.inadmissible, 0u);
+    expect_on_surface(r);
+}
+
+TEST(Relocation, ThousandsOfRandomMovesStayOnTheSphere)
+{
+    Reference r(mesh_of(icosphere(3)));
+    const MoveStats stats = random_moves(r, 10, 0.5, 1);
+    EXPECT_GT(stats.moved, 5000u);
+    expect_on_surface(r);
+    // and the PN surface is within its approximation error of the true sphere
+    for (auto v : r.work->mesh.vertices()) EXPECT_NEAR(r.work->mesh.point(v).norm(), 1.0, 2e-3);
+    EXPECT_GT(r.map->stats().patch_lifts, 0u);
+    EXPECT_EQ(r.map->stats().patch_failures, 0u);
+    EXPECT_TRUE(r.map->pool().lists_consistent());
+}
+
+TEST(Relocation, CurveVerticesStayOnTheirCurve)
+{
+    Reference r(mesh_of(cube_grid(5)));
+    const MoveStats stats = random_moves(r, 10, 0.6, 2);
+    EXPECT_GT(stats.moved, 1000u);
+    expect_on_surface(r);
+    std::size_t curve_vertices = 0;
+    for (auto v : r.work->mesh.vertices()) {
+        const Vec3& x = r.work->mesh.point(v);
+        // a vertex on a cube edge has two coordinates in {0, 1}
+        int on_faces = 0;
+        for (int i = 0; i < 3; ++i) on_faces += std::abs(x[i]) < 1e-12 || std::abs(x[i] - 1.0) < 1e-12;
+        if (r.work->type(v) == VertexType::Curve) {
+            ++curve_vertices;
+            EXPECT_GE(on_faces, 2) << "curve vertex " << v.idx() << " left its edge: " << x;
+        } else if (r.work->type(v) == VertexType::Smooth) {
+            EXPECT_GE(on_faces, 1) << "smooth vertex " << v.idx() << " left the cube";
+        }
+    }
+    EXPECT_EQ(curve_vertices, 12u * 4u);
+}
+
+TEST(Relocation, BoundaryVerticesSlideAlongTheBoundary)
+{
+    Reference r(mesh_of(grid(6, 6)));
+    random_moves(r, 10, 0.6, 3);
+    expect_on_surface(r);
+    for (auto v : r.work->mesh.vertices()) {
+        if (r.work->type(v) != VertexType::Curve) continue;
+        const Vec3& x = r.work->mesh.point(v);
+        const double to_edge = std::min({std::abs(x[0]), std::abs(x[0] - 1), std::abs(x[1]), std::abs(x[1] - 1)});
+        EXPECT_LT(to_edge, 1e-12);
+    }
+}
+
+TEST(Relocation, TrackingOnTheCow)
+{
+    const std::string path = std::string(ESR_MODELS_DIR) + "/cow.off";
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << "no models";
+    Reference r(read_mesh(path).mesh);
+    // The cow's slivers make many of its own faces inadmissible at 20/30 degrees (the pipeline
+    // refines them first); loose thresholds here let the test exercise the tracking itself.
+    MoveOptions loose;
+    loose.fidelity = FidelityThresholds::from_angles(1.2, 1.5);
+    const MoveStats stats = random_moves(r, 5, 0.4, 4, loose);
+    EXPECT_GT(stats.moved, 10000u);
+    EXPECT_EQ(stats.patch_failed, 0u);
+    expect_on_surface(r);
+    // the PN surface stays near the flat original: no vertex drifts away from M_O
+    const TriangleTree tree(r.original);
+    for (auto v : r.work->mesh.vertices()) {
+        const auto& x = r.work->mesh.point(v);
+        const double d = std::sqrt(tree.nearest(Eigen::Vector3d(x[0], x[1], x[2])).squared_distance);
+        EXPECT_LT(d, 5e-3 * r.map->bbox_diagonal()) << "vertex " << v.idx();
+    }
+    EXPECT_TRUE(r.map->pool().lists_consistent());
+}
