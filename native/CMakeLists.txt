@@ -37,3 +37,7 @@ if(ESR_BUILD_PYTHON)
   set_target_properties(esr_native PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python")
 endif()
+
+# Measurement tools (they only report; speed goals are not tests).
+add_executable(esr-tracking-bench ${PROJECT_SOURCE_DIR}/bench/tracking_bench.cpp)
+target_link_libraries(esr-tracking-bench PRIVATE esr_core)
