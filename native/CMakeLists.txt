@@ -14,6 +14,12 @@ add_library(esr_core STATIC
   esr/work_mesh.cpp
   esr/surface_map.cpp
   esr/relocation.cpp
+  esr/density.cpp
+  esr/local_ops.cpp
+  esr/area_remeshing.cpp
+  esr/vertex_count.cpp
+  esr/regularization.cpp
+  esr/remesh.cpp
 )
 target_include_directories(esr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(esr_core PUBLIC OpenMeshCore Eigen3::Eigen)

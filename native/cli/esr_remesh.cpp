@@ -1,14 +1,19 @@
 // esr-remesh: command-line front end for scripts.
 //
+//   esr-remesh INPUT OUTPUT --target-vertices N [...]   remesh INPUT, write OUTPUT
 //   esr-remesh --stats ORIGINAL [OTHER]   quality of one mesh, or of OTHER against ORIGINAL,
 //                                         as one JSON object on stdout
 //
 // Exit status: 0 success, 2 bad input or usage (message on stderr), 1 internal error.
 #include "esr/errors.h"
 #include "esr/mesh_io.h"
+#include "esr/remesh.h"
 #include "esr/stats_report.h"
 
+#include <cmath>
+#include <type_traits>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -20,7 +25,21 @@ constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
 
 const char* kUsage =
-    "usage: esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
+    "usage: esr-remesh INPUT OUTPUT --target-vertices N [--feature-angle DEG] [--contrast G]\n"
+    "                  [--density-weights FILE] [--stats-json FILE] [--seed S] [--no-regularize]\n"
+    "       esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
+    "\n"
+    "  INPUT OUTPUT              remesh INPUT into OUTPUT (format from the extension)\n"
+    "  --target-vertices N       number of output vertices (> 0)\n"
+    "  --feature-angle DEG       crease angle between face normals (45)\n"
+    "  --contrast G              curvature adaptivity gamma, 0 = uniform (0)\n"
+    "  --density-weights FILE    one weight in [0, 1] per input vertex, one per line:\n"
+    "                            weight 1 is painted_density_ratio (4) times denser\n"
+    "  --stats-json FILE         write the remeshing statistics as JSON\n"
+    "  --seed S                  random seed; equal seeds give equal results (42)\n"
+    "  --no-regularize           skip the connectivity regularization\n"
+    "  --set NAME=VALUE          any field of RemeshOptions (angles in radians), e.g.\n"
+    "                            --set angle_iterations=10\n"
     "\n"
     "  --stats ORIGINAL [OTHER]  print the quality of ORIGINAL, or of OTHER against ORIGINAL\n"
     "                            (with Hausdorff and RMS distances over ORIGINAL's bbox diagonal)\n"
@@ -47,11 +66,105 @@ std::uint64_t parse_count(const std::string& flag, const std::string& text)
     throw UsageError(flag + " needs a non-negative integer, got '" + text + "'");
 }
 
+double parse_real(const std::string& flag, const std::string& text)
+{
+    try {
+        std::size_t used = 0;
+        const double value = std::stod(text, &used);
+        if (used == text.size() && std::isfinite(value)) return value;
+    } catch (const std::exception&) {
+    }
+    throw UsageError(flag + " needs a number, got '" + text + "'");
+}
+
+std::vector<double> read_weights(const std::string& path)
+{
+    std::ifstream in(path);
+    if (!in) throw esr::InvalidInputError("cannot read density weights '" + path + "'");
+    std::vector<double> w;
+    std::string line;
+    for (std::size_t n = 1; std::getline(in, line); ++n) {
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        try {
+            std::size_t used = 0;
+            w.push_back(std::stod(line, &used));
+        } catch (const std::exception&) {
+            throw esr::InvalidInputError("'" + path + "' line " + std::to_string(n) + ": not a number: " + line);
+        }
+    }
+    return w;
+}
+
+// --set NAME=VALUE for any RemeshOptions field (the names of RemeshOptions.field_names()).
+void set_option(esr::RemeshOptions& options, const std::string& assignment)
+{
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos) throw UsageError("--set needs NAME=VALUE, got '" + assignment + "'");
+    const std::string name = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+    bool found = false;
+    esr::for_each_option([&](const char* field, auto member, const char*) {
+        if (name != field) return;
+        found = true;
+        using T = std::remove_reference_t<decltype(options.*member)>;
+        if constexpr (std::is_same_v<T, bool>) {
+            if (text != "true" && text != "false" && text != "1" && text != "0")
+                throw UsageError("--set " + name + " needs true or false, got '" + text + "'");
+            options.*member = text == "true" || text == "1";
+        } else if constexpr (std::is_floating_point_v<T>) {
+            options.*member = parse_real("--set " + name, text);
+        } else {
+            try {
+                std::size_t used = 0;
+                const long long v = std::stoll(text, &used);
+                if (used != text.size()) throw std::invalid_argument(text);
+                options.*member = static_cast<T>(v);
+            } catch (const std::exception&) {
+                throw UsageError("--set " + name + " needs an integer, got '" + text + "'");
+            }
+        }
+    });
+    if (!found) throw UsageError("--set: no option named '" + name + "'");
+}
+
+int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options, bool target_given,
+               const std::string& weights_path, const std::string& stats_path)
+{
+    if (files.size() != 2) throw UsageError("remeshing takes INPUT and OUTPUT");
+    if (!target_given) throw UsageError("give --target-vertices N");
+    if (options.target_vertex_count <= 0)
+        throw esr::InvalidInputError("--target-vertices must be > 0, got " + std::to_string(options.target_vertex_count));
+    const esr::InputMesh input = esr::read_mesh(files[0]);
+    std::vector<double> weights;
+    if (!weights_path.empty()) {
+        const std::vector<double> given = read_weights(weights_path);
+        if (given.size() != input.report.input_vertex_count)
+            throw esr::InvalidInputError("'" + weights_path + "' has " + std::to_string(given.size()) +
+                                         " weights for " + std::to_string(input.report.input_vertex_count) +
+                                         " input vertices");
+        for (auto i : input.input_vertex_of) weights.push_back(given[static_cast<std::size_t>(i)]);
+    }
+    const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights);
+    esr::write_mesh(result.mesh, files[1]);
+    const esr::Record record = esr::remesh_stats_record(result.stats);
+    if (!stats_path.empty()) {
+        std::ofstream out(stats_path);
+        if (!out) throw esr::RemeshError("cannot write '" + stats_path + "'");
+        out << record.to_json(2) << "\n";
+    }
+    const auto& q = result.stats.quality_after;
+    std::cout << "esr-remesh: " << files[1] << ": " << q.vertex_count << " vertices, " << q.irregular_vertex_percent
+              << " % irregular, min angle " << q.min_angle_deg << ", mean min angle " << q.mean_min_angle_deg
+              << ", " << result.stats.seconds << " s\n";
+    return kExitOk;
+}
+
 int run(const std::vector<std::string>& args)
 {
     std::vector<std::string> files;
-    bool stats = false, compact = false;
+    bool stats = false, compact = false, target_given = false;
     esr::DistanceOptions distance;
+    esr::RemeshOptions options;
+    std::string weights_path, stats_path;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
         auto value = [&]() -> const std::string& {
@@ -69,7 +182,29 @@ int run(const std::vector<std::string>& args)
         } else if (a == "--samples") {
             distance.min_area_samples = parse_count(a, value());
         } else if (a == "--seed") {
-            distance.random_seed = parse_count(a, value());
+            distance.random_seed = options.random_seed = parse_count(a, value());
+        } else if (a == "--target-vertices") {
+            const std::string& v = value();
+            try {
+                std::size_t used = 0;
+                options.target_vertex_count = std::stoll(v, &used);
+                if (used != v.size()) throw std::invalid_argument(v);
+            } catch (const std::exception&) {
+                throw UsageError("--target-vertices needs an integer, got '" + v + "'");
+            }
+            target_given = true;
+        } else if (a == "--feature-angle") {
+            options.feature_angle_rad = parse_real(a, value()) * M_PI / 180.0;
+        } else if (a == "--contrast") {
+            options.density_contrast = parse_real(a, value());
+        } else if (a == "--density-weights") {
+            weights_path = value();
+        } else if (a == "--stats-json") {
+            stats_path = value();
+        } else if (a == "--no-regularize") {
+            options.regularize = false;
+        } else if (a == "--set") {
+            set_option(options, value());
         } else if (a == "--compact") {
             compact = true;
         } else if (!a.empty() && a[0] == '-') {
@@ -78,7 +213,7 @@ int run(const std::vector<std::string>& args)
             files.push_back(a);
         }
     }
-    if (!stats) throw UsageError("nothing to do: give --stats");
+    if (!stats) return run_remesh(files, options, target_given, weights_path, stats_path);
     if (files.empty() || files.size() > 2) throw UsageError("--stats takes one or two mesh files");
 
     const esr::InputMesh original = esr::read_mesh(files[0]);

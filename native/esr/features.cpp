@@ -78,6 +78,38 @@ void sector_normals(const TriMesh& m, const std::vector<char>& feature, const st
     close_sector();
 }
 
+// Removes detected feature chains that start at a dangling end (a vertex with one feature edge)
+// and reach a junction or another end within `max_edges` edges. Boundary edges stay.
+void drop_noise_chains(const TriMesh& m, std::vector<char>& feature, int max_edges)
+{
+    if (max_edges <= 0) return;
+    for (std::size_t round = 0; round < m.n_edges(); ++round) {
+        std::size_t removed = 0;
+        for (auto v : m.vertices()) {
+            if (count_feature_edges(m, feature, v) != 1) continue;
+            std::vector<TriMesh::EdgeHandle> chain;
+            TriMesh::VertexHandle at = v;
+            TriMesh::EdgeHandle came;
+            bool boundary = false;
+            for (int step = 0; step <= max_edges; ++step) {
+                TriMesh::HalfedgeHandle next;
+                for (auto h : m.voh_range(at))
+                    if (feature[m.edge_handle(h).idx()] && m.edge_handle(h) != came) next = h;
+                if (!next.is_valid()) break;
+                came = m.edge_handle(next);
+                boundary = boundary || m.is_boundary(came);
+                chain.push_back(came);
+                at = m.to_vertex_handle(next);
+                if (count_feature_edges(m, feature, at) != 2) break;
+            }
+            if (boundary || chain.empty() || static_cast<int>(chain.size()) > max_edges) continue;
+            for (auto e : chain) feature[e.idx()] = 0;
+            removed += chain.size();
+        }
+        if (removed == 0) break;
+    }
+}
+
 }  // namespace
 
 Features detect_features(const TriMesh& m, const FeatureOptions& options,
@@ -102,6 +134,7 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
         const auto f1 = m.face_handle(m.halfedge_handle(e, 1));
         if (angle_between(fn[f0.idx()], fn[f1.idx()]) > options.feature_angle_rad) out.is_feature_edge[e.idx()] = 1;
     }
+    drop_noise_chains(m, out.is_feature_edge, options.max_noise_chain_edges);
     for (const auto& [a, b] : marked_edges) {
         const int n = static_cast<int>(m.n_vertices());
         if (a < 0 || b < 0 || a >= n || b >= n)

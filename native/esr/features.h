@@ -47,13 +47,16 @@ struct Features {
 };
 
 struct FeatureOptions {
-    double feature_angle_rad = 0.7853981633974483;  // theta_feat: crease if normals differ more
+    double feature_angle_rad = 1.0471975511965976;  // theta_feat: crease if normals differ more
     double corner_angle_rad = 0.7853981633974483;   // theta_corner: curve turning angle => corner
+    /// Detected creases that end in the open after at most this many edges are dropped: on
+    /// scanned and sculpted meshes they are folds of single slivers, not creases.
+    int max_noise_chain_edges = 4;
 };
 
 /// Finds the features of `original`: edges whose face normals differ by more than the feature
-/// angle, every edge in `marked_edges` (pairs of vertex indices, e.g. Blender's sharp edges),
-/// and every boundary edge. Throws InvalidInputError when a marked pair is not an edge.
+/// angle (less short dangling chains), every edge in `marked_edges` (pairs of vertex indices,
+/// e.g. Blender's sharp edges), and every boundary edge. Throws InvalidInputError when a marked pair is not an edge.
 Features detect_features(const TriMesh& original, const FeatureOptions& options,
                          const std::vector<std::pair<int, int>>& marked_edges = {});
 

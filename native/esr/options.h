@@ -8,9 +8,9 @@ namespace esr {
 
 struct RemeshOptions {
     std::int64_t target_vertex_count = 0;  // N_target, §3.4; 0 keeps the input's count
-    double feature_angle_rad = 0.7853981633974483;    // theta_feat 45 deg: crease if face normals differ more
-    double smoothness_angle_rad = 0.3490658503988659; // theta_smth 20 deg, Eq. 1
-    double distance_angle_rad = 0.5235987755982988;   // theta_dist 30 deg, Eq. 2
+    double feature_angle_rad = 1.0471975511965976;    // theta_feat 60 deg: crease if face normals differ more
+    double smoothness_angle_rad = 0.7853981633974483; // theta_smth 45 deg, Eq. 1
+    double distance_angle_rad = 1.0471975511965976;   // theta_dist 60 deg, Eq. 2
     double curvature_alpha = 0.5;        // alpha in Psi = 1/(alpha|K| + beta H^2), beta = 1 - alpha
     double density_contrast = 0.0;       // gamma in Psi^gamma; 0 = uniform sampling
     double painted_density_ratio = 4.0;  // vertex density at painted weight 1 over weight 0

@@ -15,7 +15,20 @@ void MoveStats::count(MoveRefusal r)
     case MoveRefusal::PatchFailed: ++patch_failed; break;
     case MoveRefusal::FoldOver: ++fold_over; break;
     case MoveRefusal::Inadmissible: ++inadmissible; break;
+    case MoveRefusal::NoGain: ++no_gain; break;
     }
+}
+
+MoveStats& MoveStats::operator+=(const MoveStats& o)
+{
+    moved += o.moved;
+    outside_kernel += o.outside_kernel;
+    patch_failed += o.patch_failed;
+    fold_over += o.fold_over;
+    inadmissible += o.inadmissible;
+    no_gain += o.no_gain;
+    backed_off += o.backed_off;
+    return *this;
 }
 
 namespace {
@@ -25,6 +38,16 @@ constexpr double kMinScaledAngle = 1e-6;
 double angle_between(const Vec3& a, const Vec3& b) { return std::atan2((a % b).norm(), a | b); }
 
 Eigen::Vector2d polar(double r, double phi) { return {r * std::cos(phi), r * std::sin(phi)}; }
+
+double min_angle_of(const Vec3& a, const Vec3& b, const Vec3& c)
+{
+    return std::min({angle_between(b - a, c - a), angle_between(c - b, a - b), angle_between(a - c, b - c)});
+}
+
+double angle2d(const Eigen::Vector2d& u, const Eigen::Vector2d& w)
+{
+    return std::atan2(u.x() * w.y() - u.y() * w.x(), u.dot(w));
+}
 
 }  // namespace
 
@@ -183,7 +206,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         const int toward = t > 0.0 ? star.curve_forward : star.curve_backward;
         const double r = star.radius[toward];
         const double lambda = std::min(r > 0.0 ? std::abs(t) / r : 0.0, 0.9);
-        new_arc = work.arc(v) + lambda * map.arc_offset(work, v, star.ring[toward]);
+        new_arc = map.wrap_arc(work.curve(v), work.arc(v) + lambda * map.arc_offset(work, v, star.ring[toward]));
         new_point = map.point_on_curve(work.curve(v), new_arc);
     } else {
         Bary b;
@@ -196,6 +219,16 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
 
     // validate the 3-D star: no fold-over, every face admissible (§4.1, §4.3)
     const Vec3 old_x = m.point(v);
+    if (options.keep_min_angle) {
+        double before = M_PI, after = M_PI;
+        for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+            const Vec3& xa = m.point(star.ring[j]);
+            const Vec3& xb = m.point(star.ring[star.next(static_cast<int>(j))]);
+            before = std::min(before, min_angle_of(old_x, xa, xb));
+            after = std::min(after, min_angle_of(new_x, xa, xb));
+        }
+        if (after < before) return refuse(MoveRefusal::NoGain);
+    }
     const SurfacePoint old_point = work.surface(v);
     const double old_arc = work.arc(v);
     for (std::size_t j = 0; j < star.triangle_count(); ++j) {
@@ -232,6 +265,76 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
     if (halvings > 0) ++stats.backed_off;
     stats.count(MoveRefusal::None);
     return MoveRefusal::None;
+}
+
+bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vector2d& target)
+{
+    // A_i(x, y) = c_i + a_i x + b_i y, the signed area of (p, p_i, p_i+1); the total A = sum c_i
+    // does not depend on (x, y), so Eq. 4 is linear least squares in (x, y).
+    const std::size_t n = star.triangle_count();
+    if (mu.size() != n || n == 0) return false;
+    std::vector<double> a(n), b(n), c(n);
+    double total = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector2d& p = star.p[i];
+        const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(i))];
+        c[i] = 0.5 * (p.x() * q.y() - q.x() * p.y());
+        a[i] = 0.5 * (p.y() - q.y());
+        b[i] = 0.5 * (q.x() - p.x());
+        total += c[i];
+    }
+    double saa = 0.0, sab = 0.0, sbb = 0.0, sar = 0.0, sbr = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double r = mu[i] * total - c[i];
+        saa += a[i] * a[i];
+        sab += a[i] * b[i];
+        sbb += b[i] * b[i];
+        sar += a[i] * r;
+        sbr += b[i] * r;
+    }
+    if (star.curve_forward >= 0) {  // curve vertex: the 1-D minimiser along the x-axis
+        if (!(saa > 1e-12 * star.mean_radius * star.mean_radius * star.mean_radius * star.mean_radius)) return false;
+        target = Eigen::Vector2d(sar / saa, 0.0);
+        return true;
+    }
+    const double det = saa * sbb - sab * sab;
+    if (!(det > 1e-12 * (saa + sbb) * (saa + sbb))) return false;
+    target = Eigen::Vector2d((sbb * sar - sab * sbr) / det, (saa * sbr - sab * sar) / det);
+    return true;
+}
+
+bool angle_target(const StarMap& star, Eigen::Vector2d& target)
+{
+    const int k = static_cast<int>(star.ring.size());
+    const Eigen::Vector2d p(0.0, 0.0);
+    Eigen::Vector2d sum(0.0, 0.0);
+    double weights = 0.0;
+    // in an open fan only the inner neighbours have two star triangles
+    const int first = star.closed ? 0 : 1, last = star.closed ? k - 1 : k - 2;
+    for (int j = first; j <= last; ++j) {
+        const Eigen::Vector2d& pj = star.p[j];
+        const Eigen::Vector2d& next = star.p[(j + 1) % k];
+        const Eigen::Vector2d& prev = star.p[(j + k - 1) % k];
+        const Eigen::Vector2d to_next = next - pj, to_p = p - pj, to_prev = prev - pj;
+        // sweeping counter-clockwise at p_j from p_j+1 passes p, then reaches p_j-1
+        double plus = angle2d(to_next, to_p), minus = angle2d(to_p, to_prev);
+        if (plus < 0.0) plus += 2.0 * M_PI;
+        if (minus < 0.0) minus += 2.0 * M_PI;
+        const double alpha = plus + minus;
+        const double len_next = to_next.norm();
+        if (!(alpha > 1e-9) || !(len_next > 0.0)) return false;
+        const double half = 0.5 * alpha;
+        const Eigen::Vector2d dir = to_next / len_next;
+        const Eigen::Vector2d rotated(std::cos(half) * dir.x() - std::sin(half) * dir.y(),
+                                      std::sin(half) * dir.x() + std::cos(half) * dir.y());
+        const double w = 1.0 / (alpha * alpha);
+        sum += w * (pj + to_p.norm() * rotated);
+        weights += w;
+    }
+    if (!(weights > 0.0)) return false;
+    target = sum / weights;
+    if (star.curve_forward >= 0) target.y() = 0.0;  // curve vertices move along the x-axis
+    return true;
 }
 
 }  // namespace esr

@@ -42,6 +42,7 @@ enum class MoveRefusal {
     PatchFailed,    // no patch could be built to lift the point
     FoldOver,       // a star face would turn over in 3-D
     Inadmissible,   // a star face would fail E_smth or E_dist
+    NoGain,         // the star's smallest angle would shrink (when keep_min_angle is set)
 };
 
 struct MoveStats {
@@ -50,9 +51,11 @@ struct MoveStats {
     std::size_t patch_failed = 0;
     std::size_t fold_over = 0;
     std::size_t inadmissible = 0;
+    std::size_t no_gain = 0;
     std::size_t backed_off = 0;  // moved, but only part of the way (§6.5 halving)
 
-    std::size_t refused() const { return outside_kernel + patch_failed + fold_over + inadmissible; }
+    std::size_t refused() const { return outside_kernel + patch_failed + fold_over + inadmissible + no_gain; }
+    MoveStats& operator+=(const MoveStats& o);
     void count(MoveRefusal r);
 };
 
@@ -60,6 +63,7 @@ struct MoveOptions {
     FidelityThresholds fidelity;
     int max_halvings = 4;          // §6.5 back-off: try p + tau (p_new - p), tau = 1/2, 1/4, ...
     double kernel_epsilon = 1e-6;  // orient(p_new, p_j, p_j+1) > eps * mean_radius^2
+    bool keep_min_angle = false;   // refuse moves that lower the star's smallest 3-D angle (§15)
 };
 
 /// Moves the star's centre towards `target` in the map (the x-axis for curve vertices, whose
@@ -68,5 +72,14 @@ struct MoveOptions {
 /// point. Counts the outcome in `stats`.
 MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& target,
                         const MoveOptions& options, MoveStats& stats);
+
+/// Area-based target of Eq. 3-4 (ALGORITHM.md §6.3): the point whose star triangles' areas best
+/// match mu[j] x (total area), mu summing to 1, one per star triangle. Curve vertices get the
+/// 1-D minimiser on the x-axis (§6.4). False when the system is singular.
+bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vector2d& target);
+
+/// Weighted angle-based target (ALGORITHM.md §6.2, Surazhsky & Gotsman 2002): each neighbour
+/// proposes the point on the bisector of its star-polygon angle, weighted by 1/angle^2.
+bool angle_target(const StarMap& star, Eigen::Vector2d& target);
 
 }  // namespace esr

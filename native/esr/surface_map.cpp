@@ -66,16 +66,22 @@ Bary SurfaceMap::bary_on_edge(TriMesh::FaceHandle f, TriMesh::VertexHandle a, do
     return out;
 }
 
-SurfacePoint SurfaceMap::point_on_curve(int curve_id, double s) const
+double SurfaceMap::wrap_arc(int curve_id, double s) const
 {
     const FeatureCurve& curve = features_.curves[curve_id];
     const double length = curve.length();
     if (curve.closed && length > 0.0) {
         s = std::fmod(s, length);
         if (s < 0.0) s += length;
-    } else {
-        s = std::clamp(s, 0.0, length);
+        return s;
     }
+    return std::clamp(s, 0.0, length);
+}
+
+SurfacePoint SurfaceMap::point_on_curve(int curve_id, double s) const
+{
+    const FeatureCurve& curve = features_.curves[curve_id];
+    s = wrap_arc(curve_id, s);
     const auto& S = curve.arc_length;
     std::size_t j = static_cast<std::size_t>(std::upper_bound(S.begin(), S.end(), s) - S.begin());
     j = std::clamp<std::size_t>(j, 1, curve.halfedges.size()) - 1;
@@ -114,19 +120,52 @@ double SurfaceMap::arc_offset(const WorkMesh& work, TriMesh::VertexHandle v, Tri
     return 0.0;  // not a neighbour along this curve: no motion
 }
 
-void SurfaceMap::side_normals(const WorkMesh& work, TriMesh::VertexHandle v, std::vector<Vec3>& out) const
+double SurfaceMap::arc_on_curve(const WorkMesh& work, TriMesh::VertexHandle v, int curve_id, double near_arc) const
+{
+    if (work.type(v) == VertexType::Curve && work.curve(v) == curve_id) return work.arc(v);
+    const FeatureCurve& curve = features_.curves[curve_id];
+    const int start = original_.from_vertex_handle(curve.halfedges.front()).idx();
+    const int end = original_.to_vertex_handle(curve.halfedges.back()).idx();
+    const bool at_start = work.origin(v) == start, at_end = work.origin(v) == end;
+    if (at_start && at_end) return std::abs(near_arc) <= std::abs(curve.length() - near_arc) ? 0.0 : curve.length();
+    return at_end ? curve.length() : 0.0;
+}
+
+double SurfaceMap::arc_midpoint(const WorkMesh& work, TriMesh::VertexHandle a, TriMesh::VertexHandle b,
+                                int curve_id) const
+{
+    const FeatureCurve& curve = features_.curves[curve_id];
+    const double L = curve.length();
+    // anchor on a curve vertex when there is one, so a corner's end is chosen relative to it
+    if (!(work.type(a) == VertexType::Curve && work.curve(a) == curve_id)) std::swap(a, b);
+    const double sa = arc_on_curve(work, a, curve_id, 0.5 * L);
+    const double sb = arc_on_curve(work, b, curve_id, sa);
+    double d = sb - sa;
+    if (curve.closed) {
+        if (d > 0.5 * L) d -= L;
+        if (d < -0.5 * L) d += L;
+    }
+    return sa + 0.5 * d;
+}
+
+void SurfaceMap::side_normals(VertexType type, const SurfacePoint& p, int curve_id, double arc, int origin,
+                              std::vector<Vec3>& out) const
 {
     out.clear();
-    const SurfacePoint& p = work.surface(v);
-    switch (work.type(v)) {
+    switch (type) {
     case VertexType::Smooth: out.push_back(normal(p)); break;
     case VertexType::Curve: {
-        const SurfacePoint here = point_on_curve(work.curve(v), work.arc(v));
+        const SurfacePoint here = point_on_curve(curve_id, arc);
         out.push_back(normal(here));
         // the face on the other side of the same original edge
-        const FeatureCurve& curve = features_.curves[work.curve(v)];
+        const FeatureCurve& curve = features_.curves[curve_id];
         const auto& S = curve.arc_length;
-        const double s = std::clamp(work.arc(v), 0.0, curve.length());
+        double s = arc;
+        if (curve.closed && curve.length() > 0.0) {
+            s = std::fmod(s, curve.length());
+            if (s < 0.0) s += curve.length();
+        }
+        s = std::clamp(s, 0.0, curve.length());
         std::size_t j = static_cast<std::size_t>(std::upper_bound(S.begin(), S.end(), s) - S.begin());
         j = std::clamp<std::size_t>(j, 1, curve.halfedges.size()) - 1;
         const auto g = curve.halfedges[j];
@@ -140,7 +179,7 @@ void SurfaceMap::side_normals(const WorkMesh& work, TriMesh::VertexHandle v, std
         break;
     }
     case VertexType::Corner: {
-        const TriMesh::VertexHandle o(work.origin(v));
+        const TriMesh::VertexHandle o(origin);
         for (auto h : original_.vih_range(o))
             if (original_.face_handle(h).is_valid()) out.push_back(features_.corner_normal[h.idx()]);
         if (out.empty()) out.push_back(normal(p));
@@ -151,9 +190,15 @@ void SurfaceMap::side_normals(const WorkMesh& work, TriMesh::VertexHandle v, std
 
 Vec3 SurfaceMap::normal_facing(const WorkMesh& work, TriMesh::VertexHandle v, const Vec3& face_normal) const
 {
-    if (work.type(v) == VertexType::Smooth) return normal(work.surface(v));
+    return normal_facing(work.type(v), work.surface(v), work.curve(v), work.arc(v), work.origin(v), face_normal);
+}
+
+Vec3 SurfaceMap::normal_facing(VertexType type, const SurfacePoint& p, int curve, double arc, int origin,
+                               const Vec3& face_normal) const
+{
+    if (type == VertexType::Smooth) return normal(p);
     thread_local std::vector<Vec3> candidates;
-    side_normals(work, v, candidates);
+    side_normals(type, p, curve, arc, origin, candidates);
     Vec3 best = candidates.front();
     for (const Vec3& n : candidates)
         if ((n | face_normal) > (best | face_normal)) best = n;

@@ -47,6 +47,8 @@ public:
     /// The point at arc length s of feature curve `curve` (wrapped for closed curves, clamped
     /// for open ones): on the straight original edge, on a face of that edge.
     SurfacePoint point_on_curve(int curve, double s) const;
+    /// s taken into [0, length) on a closed curve, clamped to [0, length] on an open one.
+    double wrap_arc(int curve, double s) const;
 
     /// Arc-length offset from work vertex v (on `curve`) to its neighbour u along the curve:
     /// u's arc length minus v's, taking the shorter way round a closed curve; for a corner the
@@ -56,6 +58,15 @@ public:
     /// The surface normal at work vertex v as seen from a face of M with unit normal
     /// `face_normal`: for curve and corner vertices the side (sector) normal closest to it.
     Vec3 normal_facing(const WorkMesh& work, TriMesh::VertexHandle v, const Vec3& face_normal) const;
+    /// The same for a vertex that is not in M yet (a split's new vertex).
+    Vec3 normal_facing(VertexType type, const SurfacePoint& p, int curve, double arc, int origin,
+                       const Vec3& face_normal) const;
+
+    /// Arc length of vertex v on `curve`: its own for a curve vertex; for a corner the end of
+    /// the curve it stands on, the one nearer `near_arc` when it stands on both.
+    double arc_on_curve(const WorkMesh& work, TriMesh::VertexHandle v, int curve, double near_arc) const;
+    /// The arc length halfway between a and b along `curve` (the shorter way on a closed curve).
+    double arc_midpoint(const WorkMesh& work, TriMesh::VertexHandle a, TriMesh::VertexHandle b, int curve) const;
 
     /// Recomputes a vertex's 3-D position from its surface point.
     void place(WorkMesh& work, TriMesh::VertexHandle v) const { work.mesh.point(v) = position(work.surface(v)); }
@@ -69,7 +80,8 @@ public:
     const PatchPool& pool() const { return pool_; }
 
 private:
-    void side_normals(const WorkMesh& work, TriMesh::VertexHandle v, std::vector<Vec3>& out) const;
+    void side_normals(VertexType type, const SurfacePoint& p, int curve, double arc, int origin,
+                      std::vector<Vec3>& out) const;
     Bary bary_on_edge(TriMesh::FaceHandle f, TriMesh::VertexHandle a, double wa, TriMesh::VertexHandle b,
                       double wb) const;
 

@@ -16,6 +16,7 @@ WorkMesh::WorkMesh(const TriMesh& original, const Features& features) : mesh(ori
     mesh.add_property(arc_, kArcProperty);
     mesh.add_property(origin_, kOriginProperty);
     mesh.add_property(feature_, kFeatureProperty);
+    mesh.add_property(edge_curve_, kEdgeCurveProperty);
 
     // Handles of M and M_O agree at the start: M is a copy.
     for (auto v : mesh.vertices()) {
@@ -33,7 +34,10 @@ WorkMesh::WorkMesh(const TriMesh& original, const Features& features) : mesh(ori
         set_curve_position(v, -1, 0.0);
         set_origin(v, features.type(v) == VertexType::Corner ? v.idx() : -1);
     }
-    for (auto e : mesh.edges()) set_feature(e, features.is_feature(e));
+    for (auto e : mesh.edges()) {
+        set_feature(e, features.is_feature(e));
+        set_edge_curve(e, features.curve_of_edge[e.idx()]);
+    }
     for (std::size_t c = 0; c < features.curves.size(); ++c) {
         const FeatureCurve& curve = features.curves[c];
         for (std::size_t j = 0; j < curve.halfedges.size(); ++j) {
@@ -41,6 +45,16 @@ WorkMesh::WorkMesh(const TriMesh& original, const Features& features) : mesh(ori
             if (type(v) == VertexType::Curve) set_curve_position(v, static_cast<int>(c), curve.arc_length[j]);
         }
     }
+}
+
+std::size_t WorkMesh::live_vertex_count() const
+{
+    std::size_t n = 0;
+    for (auto v : mesh.vertices()) {
+        (void)v;
+        ++n;
+    }
+    return n;
 }
 
 }  // namespace esr

@@ -21,6 +21,7 @@ inline constexpr const char* kCurveProperty = "esr:v:curve";
 inline constexpr const char* kArcProperty = "esr:v:arc";
 inline constexpr const char* kOriginProperty = "esr:v:origin";
 inline constexpr const char* kFeatureProperty = "esr:e:is_feature";
+inline constexpr const char* kEdgeCurveProperty = "esr:e:curve";
 
 class WorkMesh {
 public:
@@ -48,6 +49,11 @@ public:
     void set_origin(TriMesh::VertexHandle v, int original_vertex) { mesh.property(origin_, v) = original_vertex; }
     bool is_feature(TriMesh::EdgeHandle e) const { return mesh.property(feature_, e); }
     void set_feature(TriMesh::EdgeHandle e, bool f) { mesh.property(feature_, e) = f; }
+    /// The original feature curve a feature edge of M follows (-1 for other edges).
+    int edge_curve(TriMesh::EdgeHandle e) const { return mesh.property(edge_curve_, e); }
+    void set_edge_curve(TriMesh::EdgeHandle e, int c) { mesh.property(edge_curve_, e) = c; }
+    /// Number of vertices not deleted (n_vertices() counts deleted ones until garbage collection).
+    std::size_t live_vertex_count() const;
 
 private:
     OpenMesh::VPropHandleT<SurfacePoint> surface_;
@@ -56,6 +62,7 @@ private:
     OpenMesh::VPropHandleT<double> arc_;
     OpenMesh::VPropHandleT<int> origin_;
     OpenMesh::EPropHandleT<bool> feature_;
+    OpenMesh::EPropHandleT<int> edge_curve_;
 };
 
 }  // namespace esr

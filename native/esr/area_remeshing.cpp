@@ -1,0 +1,94 @@
+#include "esr/area_remeshing.h"
+
+#include <deque>
+#include <vector>
+
+namespace esr {
+
+MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOptions& options)
+{
+    MoveStats stats;
+    StarMap star;
+    std::vector<double> mu;
+    const TriMesh& original = ctx.map.original();
+    for (auto v : ctx.work.mesh.vertices()) {
+        if (ctx.work.type(v) == VertexType::Corner) continue;
+        if (!build_star_map(ctx.work, v, star)) continue;
+        Eigen::Vector2d target;
+        bool ok;
+        if (mode == RelocationMode::Area) {
+            // mu'_i = (Psi(v_i) + Psi(v_i+1)) / 2 over the star triangle (v, v_i, v_i+1)
+            const std::size_t n = star.triangle_count();
+            mu.resize(n);
+            double sum = 0.0;
+            for (std::size_t i = 0; i < n; ++i) {
+                const auto& p = ctx.work.surface(star.ring[i]);
+                const auto& q = ctx.work.surface(star.ring[star.next(static_cast<int>(i))]);
+                mu[i] = 0.5 * (ctx.density.at(original, p.face, p.bary) + ctx.density.at(original, q.face, q.bary));
+                sum += mu[i];
+            }
+            for (double& x : mu) x /= sum;
+            ok = area_target(star, mu, target);
+        } else {
+            ok = angle_target(star, target);
+        }
+        if (!ok) continue;
+        move_vertex(ctx.work, ctx.map, star, target, options, stats);
+    }
+    ctx.moves += stats;
+    return stats;
+}
+
+std::size_t delaunay_flip_pass(StageContext& ctx)
+{
+    TriMesh& m = ctx.work.mesh;
+    std::deque<TriMesh::EdgeHandle> queue;
+    std::vector<char> queued(m.n_edges(), 0);
+    for (auto e : m.edges())
+        if (!ctx.work.is_feature(e)) {
+            queue.push_back(e);
+            queued[e.idx()] = 1;
+        }
+    const std::size_t budget = 20 * m.n_edges();
+    std::size_t flips = 0, steps = 0;
+    while (!queue.empty() && steps++ < budget) {
+        const auto e = queue.front();
+        queue.pop_front();
+        queued[e.idx()] = 0;
+        if (m.status(e).deleted()) continue;
+        if (ctx.ops.flip(e, true) != OpRefusal::None) continue;
+        ++flips;
+        // the four edges of the quad may now be flippable
+        const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
+        for (auto g : {m.next_halfedge_handle(h), m.prev_halfedge_handle(h), m.next_halfedge_handle(o),
+                       m.prev_halfedge_handle(o)}) {
+            const auto x = m.edge_handle(g);
+            if (!queued[x.idx()] && !ctx.work.is_feature(x)) {
+                queue.push_back(x);
+                queued[x.idx()] = 1;
+            }
+        }
+    }
+    return flips;
+}
+
+void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Stage stage)
+{
+    for (int s = 0; s < steps; ++s) {
+        for (int i = 0; i < area_iterations; ++i) relocation_pass(ctx, RelocationMode::Area, ctx.move);
+        delaunay_flip_pass(ctx);
+        ctx.progress.checkpoint(stage, static_cast<double>(s + 1) / steps);
+    }
+}
+
+void angle_based_smoothing(StageContext& ctx, int passes)
+{
+    MoveOptions monotone = ctx.move;
+    monotone.keep_min_angle = true;
+    for (int p = 0; p < passes; ++p) {
+        relocation_pass(ctx, RelocationMode::Angle, monotone);
+        ctx.progress.checkpoint(Stage::AngleSmoothing, static_cast<double>(p + 1) / passes);
+    }
+}
+
+}  // namespace esr

@@ -1,0 +1,28 @@
+// esr/area_remeshing.h: stage 2 (paper §3.3, ALGORITHM.md §12), area equalization alternated
+// with Delaunay flips, and stage 4 (§3.1, §15), angle-based smoothing; both are passes of
+// relocations in the star maps of §3.1, lifted back onto M_O.
+#pragma once
+
+#include "esr/stage_context.h"
+
+#include <cstddef>
+
+namespace esr {
+
+enum class RelocationMode { Area, Angle };
+
+/// Moves every smooth and curve vertex once (Gauss-Seidel, in vertex order) to its area- or
+/// angle-based target. Area targets use mu_i from Psi at the star's vertices (§10.5).
+MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOptions& options);
+
+/// Flips every non-feature edge whose flip raises the smallest of its six angles (§11.3), until
+/// none does; bounded by 20 x the edge count. Returns the number of flips.
+std::size_t delaunay_flip_pass(StageContext& ctx);
+
+/// n_step alternations of n_area area passes and a flip pass.
+void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Stage stage);
+
+/// m_step angle-based passes that never lower a star's smallest angle.
+void angle_based_smoothing(StageContext& ctx, int passes);
+
+}  // namespace esr

@@ -1,0 +1,315 @@
+#include "esr/local_ops.h"
+
+#include "esr/errors.h"
+#include "esr/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace esr {
+
+void OpCounts::count(OpRefusal r)
+{
+    switch (r) {
+    case OpRefusal::None: ++applied; break;
+    case OpRefusal::Topology: ++topology; break;
+    case OpRefusal::Feature: ++feature; break;
+    case OpRefusal::Geometry: ++geometry; break;
+    case OpRefusal::NoGain: ++no_gain; break;
+    case OpRefusal::PatchFailed: ++patch_failed; break;
+    case OpRefusal::Inadmissible: ++inadmissible; break;
+    }
+}
+
+double min_triangle_angle(const Vec3& a, const Vec3& b, const Vec3& c)
+{
+    double angles[3];
+    triangle_angles(a, b, c, angles);
+    return std::min({angles[0], angles[1], angles[2]});
+}
+
+namespace {
+
+Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c)
+{
+    Vec3 n = (b - a) % (c - a);
+    const double len = n.norm();
+    return len > 0.0 ? n / len : Vec3(0.0);
+}
+
+}  // namespace
+
+bool LocalOps::face_admissible(TriMesh::VertexHandle a, const Vec3& xa, TriMesh::VertexHandle b, const Vec3& xb,
+                               TriMesh::VertexHandle c, const Vec3& xc) const
+{
+    FaceSample f;
+    f.x[0] = xa;
+    f.x[1] = xb;
+    f.x[2] = xc;
+    const Vec3 nf = unit_normal(xa, xb, xc);
+    f.n[0] = map_.normal_facing(work_, a, nf);
+    f.n[1] = map_.normal_facing(work_, b, nf);
+    f.n[2] = map_.normal_facing(work_, c, nf);
+    return is_admissible(f, fidelity_, map_.min_twice_area());
+}
+
+// ---------------------------------------------------------------------------------------------
+// flip
+
+OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad)
+{
+    TriMesh& m = work_.mesh;
+    auto refuse = [&](OpRefusal r) {
+        stats_.flips.count(r);
+        return r;
+    };
+    // topology: not boundary, c != d, edge c-d not present (this excludes valence-3 ends)
+    if (!m.is_flip_ok(e)) return refuse(OpRefusal::Topology);
+    if (work_.is_feature(e)) return refuse(OpRefusal::Feature);
+    const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
+    const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+    const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
+    const auto d = m.to_vertex_handle(m.next_halfedge_handle(o));
+    const Vec3 &xa = m.point(a), &xb = m.point(b), &xc = m.point(c), &xd = m.point(d);
+
+    // geometry: the hinge map (a at 0, b on the x-axis, c above, d below) must be a strictly
+    // convex quad, else the new edge would leave the surface
+    const double ab = (xb - xa).norm();
+    if (!(ab > 0.0)) return refuse(OpRefusal::Geometry);
+    auto hinge = [&](const Vec3& x, double side) {
+        const Vec3 r = x - xa;
+        const double along = (r | (xb - xa)) / ab;
+        const double across = std::sqrt(std::max(r.sqrnorm() - along * along, 0.0));
+        return Eigen::Vector2d(along, side * across);
+    };
+    const Eigen::Vector2d pa(0.0, 0.0), pb(ab, 0.0), pc = hinge(xc, 1.0), pd = hinge(xd, -1.0);
+    const double tol = 1e-9 * ab * ab;
+    if (!(orient2d(pd, pb, pc) > tol && orient2d(pc, pa, pd) > tol)) return refuse(OpRefusal::Geometry);
+
+    // the Delaunay rule: the smallest angle must grow
+    const double before = std::min(min_triangle_angle(xa, xb, xc), min_triangle_angle(xb, xa, xd));
+    const double after = std::min(min_triangle_angle(xc, xa, xd), min_triangle_angle(xd, xb, xc));
+    if (require_gain && !(after > before + min_gain_rad)) return refuse(OpRefusal::NoGain);
+
+    // no fold-over against the faces they replace, then fidelity
+    const Vec3 old_n = unit_normal(xa, xb, xc) + unit_normal(xb, xa, xd);
+    if (!((unit_normal(xc, xa, xd) | old_n) > 0.0) || !((unit_normal(xd, xb, xc) | old_n) > 0.0))
+        return refuse(OpRefusal::Geometry);
+    if (!face_admissible(c, xc, a, xa, d, xd) || !face_admissible(d, xd, b, xb, c, xc))
+        return refuse(OpRefusal::Inadmissible);
+
+    m.flip(e);
+    return refuse(OpRefusal::None);
+}
+
+// ---------------------------------------------------------------------------------------------
+// split
+
+double LocalOps::face_error(TriMesh::FaceHandle f) const
+{
+    const TriMesh& m = work_.mesh;
+    FaceSample s;
+    TriMesh::VertexHandle v[3];
+    int i = 0;
+    for (auto x : m.fv_range(f)) v[i++] = x;
+    for (int k = 0; k < 3; ++k) s.x[k] = m.point(v[k]);
+    const Vec3 nf = unit_normal(s.x[0], s.x[1], s.x[2]);
+    for (int k = 0; k < 3; ++k) s.n[k] = map_.normal_facing(work_, v[k], nf);
+    return fidelity_error(s, fidelity_);
+}
+
+OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created, double max_error)
+{
+    TriMesh& m = work_.mesh;
+    auto refuse = [&](OpRefusal r) {
+        stats_.splits.count(r);
+        return r;
+    };
+    // orient h so that its face exists (a boundary edge has one face)
+    auto h = m.halfedge_handle(e, 0);
+    if (!m.face_handle(h).is_valid()) h = m.halfedge_handle(e, 1);
+    const auto o = m.opposite_halfedge_handle(h);
+    const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+    const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
+    const bool has_d = m.face_handle(o).is_valid();
+    const auto d = has_d ? m.to_vertex_handle(m.next_halfedge_handle(o)) : TriMesh::VertexHandle();
+    const bool feature = work_.is_feature(e);
+    const int curve = work_.edge_curve(e);
+
+    // the new vertex on the surface
+    SurfacePoint sp;
+    double arc = 0.0;
+    if (feature) {
+        if (curve < 0) return refuse(OpRefusal::Feature);
+        arc = map_.wrap_arc(curve, map_.arc_midpoint(work_, a, b, curve));
+        sp = map_.point_on_curve(curve, arc);
+    } else {
+        const auto lifted = map_.lift(work_, {a, b, c}, {0.5, 0.5, 0.0}, 0);
+        if (!lifted) return refuse(OpRefusal::PatchFailed);
+        sp = *lifted;
+    }
+    const Vec3 x = map_.position(sp);
+    const VertexType type = feature ? VertexType::Curve : VertexType::Smooth;
+
+    // geometry and fidelity of the would-be faces (a,m,c), (m,b,c), (b,m,d), (m,a,d)
+    const Vec3 &xa = m.point(a), &xb = m.point(b), &xc = m.point(c);
+    auto admissible = [&](const Vec3& x0, TriMesh::VertexHandle v1, const Vec3& x1, TriMesh::VertexHandle v2,
+                          const Vec3& x2) {
+        // the new vertex at corner 0, then two existing vertices
+        FaceSample f;
+        f.x[0] = x0;
+        f.x[1] = x1;
+        f.x[2] = x2;
+        const Vec3 nf = unit_normal(x0, x1, x2);
+        f.n[0] = map_.normal_facing(type, sp, curve, arc, -1, nf);
+        f.n[1] = map_.normal_facing(work_, v1, nf);
+        f.n[2] = map_.normal_facing(work_, v2, nf);
+        if (max_error >= 0.0) return fidelity_error(f, fidelity_) < max_error;
+        return is_admissible(f, fidelity_, map_.min_twice_area());
+    };
+    const Vec3 n_left = unit_normal(xa, xb, xc);
+    if (!((unit_normal(x, xc, xa) | n_left) > 0.0) || !((unit_normal(x, xb, xc) | n_left) > 0.0))
+        return refuse(OpRefusal::Geometry);
+    if (!admissible(x, c, xc, a, xa) || !admissible(x, b, xb, c, xc)) return refuse(OpRefusal::Inadmissible);
+    if (has_d) {
+        const Vec3& xd = m.point(d);
+        const Vec3 n_right = unit_normal(xb, xa, xd);
+        if (!((unit_normal(x, xd, xb) | n_right) > 0.0) || !((unit_normal(x, xa, xd) | n_right) > 0.0))
+            return refuse(OpRefusal::Geometry);
+        if (!admissible(x, d, xd, b, xb) || !admissible(x, a, xa, d, xd))
+            return refuse(OpRefusal::Inadmissible);
+    }
+
+    // topology: OpenMesh leaves the new elements' properties undefined, so set every one
+    const auto v = m.add_vertex(x);
+    m.split(e, v);
+    work_.surface(v) = sp;
+    work_.set_type(v, type);
+    work_.set_curve_position(v, feature ? curve : -1, arc);
+    work_.set_origin(v, -1);
+    for (auto g : m.voh_range(v)) {
+        const auto to = m.to_vertex_handle(g);
+        const bool half = to == a || to == b;  // the two halves of e; the others cross it
+        work_.set_feature(m.edge_handle(g), half && feature);
+        work_.set_edge_curve(m.edge_handle(g), half && feature ? curve : -1);
+    }
+    if (created) *created = v;
+    return refuse(OpRefusal::None);
+}
+
+// ---------------------------------------------------------------------------------------------
+// collapse
+
+OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle) const
+{
+    const TriMesh& m = work_.mesh;
+    const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+    const auto e = m.edge_handle(h);
+    // topology: the link condition and OpenMesh's boundary rules
+    if (!const_cast<TriMesh&>(m).is_collapse_ok(h)) return OpRefusal::Topology;
+    const auto o = m.opposite_halfedge_handle(h);
+    const bool boundary_edge = m.is_boundary(e);
+    const TriMesh::VertexHandle c =
+        m.face_handle(h).is_valid() ? m.to_vertex_handle(m.next_halfedge_handle(h)) : TriMesh::VertexHandle();
+    const TriMesh::VertexHandle d =
+        m.face_handle(o).is_valid() ? m.to_vertex_handle(m.next_halfedge_handle(o)) : TriMesh::VertexHandle();
+    // resulting valences: interior >= 3, boundary >= 2
+    auto min_valence = [&](TriMesh::VertexHandle v) { return m.is_boundary(v) ? 2u : 3u; };
+    const unsigned merged = m.valence(a) + m.valence(b) - (boundary_edge ? 3u : 4u);
+    if (merged < min_valence(b)) return OpRefusal::Topology;
+    for (auto x : {c, d})
+        if (x.is_valid() && m.valence(x) - 1 < min_valence(x)) return OpRefusal::Topology;
+
+    // feature rules (ALGORITHM.md §13.4 rule 3)
+    const VertexType ta = work_.type(a), tb = work_.type(b);
+    if (ta == VertexType::Corner) return OpRefusal::Feature;
+    if (ta == VertexType::Curve) {
+        if (!work_.is_feature(e) || work_.edge_curve(e) != work_.curve(a)) return OpRefusal::Feature;
+    } else if (work_.is_feature(e)) {
+        return OpRefusal::Feature;  // a smooth vertex has no feature edge: never expected
+    }
+    if (ta != VertexType::Smooth && tb != VertexType::Smooth && !work_.is_feature(e)) return OpRefusal::Feature;
+    // a's edges to c and d merge with b's: two feature edges must not become one
+    for (auto x : {c, d}) {
+        if (!x.is_valid()) continue;
+        const auto ea = m.edge_handle(m.find_halfedge(a, x));
+        const auto eb = m.edge_handle(m.find_halfedge(b, x));
+        if (work_.is_feature(ea) && work_.is_feature(eb)) return OpRefusal::Feature;
+    }
+
+    // geometry and fidelity of every face that had a and keeps existing, now with b
+    const Vec3 xb = m.point(b);
+    double smallest = M_PI;
+    for (auto g : m.voh_range(a)) {
+        const auto f = m.face_handle(g);
+        if (!f.is_valid() || f == m.face_handle(h) || f == m.face_handle(o)) continue;
+        const auto p = m.to_vertex_handle(g);
+        const auto q = m.to_vertex_handle(m.next_halfedge_handle(g));
+        const Vec3 &xp = m.point(p), &xq = m.point(q);
+        if (!((unit_normal(xb, xp, xq) | unit_normal(m.point(a), xp, xq)) > 0.0)) return OpRefusal::Geometry;
+        // no face may end up with three feature edges
+        const auto ep = m.find_halfedge(b, p), eq = m.find_halfedge(q, b);
+        const bool fp = work_.is_feature(m.edge_handle(g)) || (ep.is_valid() && work_.is_feature(m.edge_handle(ep)));
+        const bool fq = (eq.is_valid() && work_.is_feature(m.edge_handle(eq))) ||
+                        work_.is_feature(m.edge_handle(m.prev_halfedge_handle(g)));
+        if (fp && fq && work_.is_feature(m.edge_handle(m.next_halfedge_handle(g)))) return OpRefusal::Feature;
+        if (!face_admissible(b, xb, p, xp, q, xq)) return OpRefusal::Inadmissible;
+        smallest = std::min(smallest, min_triangle_angle(xb, xp, xq));
+    }
+    if (min_angle) *min_angle = smallest;
+    return OpRefusal::None;
+}
+
+OpRefusal LocalOps::collapse(TriMesh::HalfedgeHandle h)
+{
+    TriMesh& m = work_.mesh;
+    const OpRefusal r = check_collapse(h);
+    if (r != OpRefusal::None) {
+        stats_.collapses.count(r);
+        return r;
+    }
+    const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+    const auto o = m.opposite_halfedge_handle(h);
+    // the edges a-x and b-x (x = c, d) merge into one: it is a feature if either was
+    struct Merge {
+        TriMesh::VertexHandle x;
+        bool feature;
+        int curve;
+    };
+    std::vector<Merge> merges;
+    for (auto g : {h, o}) {
+        if (!m.face_handle(g).is_valid()) continue;
+        const auto x = m.to_vertex_handle(m.next_halfedge_handle(g));
+        const auto ea = m.edge_handle(m.find_halfedge(a, x));
+        const auto eb = m.edge_handle(m.find_halfedge(b, x));
+        const bool fa = work_.is_feature(ea), fb = work_.is_feature(eb);
+        merges.push_back({x, fa || fb, fa ? work_.edge_curve(ea) : work_.edge_curve(eb)});
+    }
+    m.collapse(h);
+    for (const Merge& g : merges) {
+        const auto he = m.find_halfedge(b, g.x);
+        ESR_CHECK(he.is_valid(), "collapse lost the edge to vertex " << g.x.idx());
+        work_.set_feature(m.edge_handle(he), g.feature);
+        work_.set_edge_curve(m.edge_handle(he), g.feature ? g.curve : -1);
+    }
+    stats_.collapses.count(OpRefusal::None);
+    return OpRefusal::None;
+}
+
+OpRefusal LocalOps::collapse_edge(TriMesh::EdgeHandle e)
+{
+    TriMesh& m = work_.mesh;
+    const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
+    double angle0 = -1.0, angle1 = -1.0;
+    const OpRefusal r0 = check_collapse(h0, &angle0);
+    const OpRefusal r1 = check_collapse(h1, &angle1);
+    if (r0 != OpRefusal::None && r1 != OpRefusal::None) {
+        stats_.collapses.count(r0);
+        return r0;
+    }
+    const auto h = r1 != OpRefusal::None || (r0 == OpRefusal::None && angle0 >= angle1) ? h0 : h1;
+    return collapse(h);
+}
+
+}  // namespace esr

@@ -1,0 +1,81 @@
+// esr/local_ops.h: edge flip, split and collapse on M, each checked in layers (STYLE.md §5):
+// topology (OpenMesh's is_flip_ok / is_collapse_ok, valences, feature rules), then geometry
+// (no fold-over, a convex hinge for flips, a min-angle gain in the Delaunay pass), then fidelity
+// (E_smth and E_dist on every created or changed face). They keep the surface tracking in sync.
+// A refused operation leaves M exactly as it was and is counted by reason, never thrown.
+#pragma once
+
+#include "esr/fidelity.h"
+#include "esr/surface_map.h"
+#include "esr/work_mesh.h"
+
+#include <array>
+#include <cstddef>
+
+namespace esr {
+
+enum class OpRefusal { None, Topology, Feature, Geometry, NoGain, PatchFailed, Inadmissible };
+
+struct OpCounts {
+    std::size_t applied = 0;
+    std::size_t topology = 0, feature = 0, geometry = 0, no_gain = 0, patch_failed = 0, inadmissible = 0;
+    void count(OpRefusal r);
+    std::size_t refused() const { return topology + feature + geometry + no_gain + patch_failed + inadmissible; }
+};
+
+struct LocalOpStats {
+    OpCounts flips, splits, collapses;
+};
+
+class LocalOps {
+public:
+    LocalOps(WorkMesh& work, SurfaceMap& map, FidelityThresholds fidelity)
+        : work_(work), map_(map), fidelity_(fidelity)
+    {
+    }
+
+    //  flip(e):   c          c     h = halfedge a->b of e, c on its left, d on its right;
+    //           a-h-b  =>  a | b   the new edge c-d reuses e.
+    //             d          d
+    /// `require_gain`: the Delaunay pass's rule, the smallest of the six angles must grow by
+    /// min_gain_rad (ALGORITHM.md §11.1); connectivity flips (§5) pass false.
+    OpRefusal flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad = 1e-3);
+
+    //  split(e):  c          c       the new vertex m lies on the surface at the midpoint:
+    //           a---b  =>  a-m-b     lifted through the hinge (a, b, c), or at the arc-length
+    //             d          d       midpoint of the curve for a feature edge.
+    /// Returns the new vertex through `created` when applied. With `max_error` >= 0 the new
+    /// faces need not be admissible, only of fidelity error below it (refinement of faces that
+    /// are inadmissible from the start, ALGORITHM.md §4.4).
+    OpRefusal split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created = nullptr, double max_error = -1.0);
+
+    /// err(f) of ALGORITHM.md §4.1 for a face of M (with the side normals facing it).
+    double face_error(TriMesh::FaceHandle f) const;
+
+    //  collapse(h): a -> b  removes a = from(h); b keeps its place on the surface.
+    OpRefusal collapse(TriMesh::HalfedgeHandle h);
+    /// Tries both directions of e and applies the valid one whose star keeps the larger smallest
+    /// angle.
+    OpRefusal collapse_edge(TriMesh::EdgeHandle e);
+
+    /// Checks of collapse(h) without applying it; `min_angle` receives the resulting star's
+    /// smallest angle.
+    OpRefusal check_collapse(TriMesh::HalfedgeHandle h, double* min_angle = nullptr) const;
+
+    const LocalOpStats& stats() const { return stats_; }
+    FidelityThresholds fidelity() const { return fidelity_; }
+
+private:
+    bool face_admissible(TriMesh::VertexHandle a, const Vec3& xa, TriMesh::VertexHandle b, const Vec3& xb,
+                         TriMesh::VertexHandle c, const Vec3& xc) const;
+
+    WorkMesh& work_;
+    SurfaceMap& map_;
+    FidelityThresholds fidelity_;
+    LocalOpStats stats_;
+};
+
+/// The smallest interior angle of triangle (a, b, c), radians.
+double min_triangle_angle(const Vec3& a, const Vec3& b, const Vec3& c);
+
+}  // namespace esr

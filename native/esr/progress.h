@@ -1,0 +1,41 @@
+// esr/progress.h: progress reports and cancellation (OpenMesh Observer / CGAL visitor style).
+#pragma once
+
+#include "esr/errors.h"
+
+namespace esr {
+
+enum class Stage { Preparation, VertexCount, AreaRemeshing, Regularization, AngleSmoothing, Output };
+
+inline const char* to_string(Stage s)
+{
+    switch (s) {
+    case Stage::Preparation: return "preparation";
+    case Stage::VertexCount: return "vertex count";
+    case Stage::AreaRemeshing: return "area remeshing";
+    case Stage::Regularization: return "regularization";
+    case Stage::AngleSmoothing: return "angle smoothing";
+    case Stage::Output: return "output";
+    }
+    return "?";
+}
+
+/// All no-ops by default. The driver calls stage_begin once per stage, advance with the
+/// fraction of that stage done, and cancel_requested between passes; a true answer ends the
+/// run with Cancelled. The callbacks may throw; the core is exception-safe.
+class Progress {
+public:
+    virtual ~Progress() = default;
+    virtual void stage_begin(Stage) {}
+    virtual void advance(Stage, double /*fraction*/) {}
+    virtual bool cancel_requested() { return false; }
+
+    /// Reports and throws Cancelled when asked to stop.
+    void checkpoint(Stage s, double fraction)
+    {
+        advance(s, fraction);
+        if (cancel_requested()) throw Cancelled("cancelled during " + std::string(to_string(s)));
+    }
+};
+
+}  // namespace esr

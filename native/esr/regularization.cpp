@@ -1,0 +1,363 @@
+#include "esr/regularization.h"
+
+#include "esr/area_remeshing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <vector>
+
+namespace esr {
+
+namespace {
+
+enum class EdgeKind { None = -1, Easy = 0, Long = 1, Short = 2, Drifting = 3 };
+
+class Regularizer {
+public:
+    Regularizer(StageContext& ctx, std::int64_t target, RegularizationStats& stats)
+        : ctx_(ctx), m_(ctx.work.mesh), target_(target), stats_(stats)
+    {
+    }
+
+    void run();
+
+private:
+    // valence defect delta(v) = d(v) - d_opt(v); corners count as regular and are not in R
+    bool counted(TriMesh::VertexHandle v) const { return ctx_.work.type(v) != VertexType::Corner; }
+    int delta(TriMesh::VertexHandle v) const
+    {
+        if (!counted(v)) return 0;
+        return static_cast<int>(m_.valence(v)) - (m_.is_boundary(v) ? 4 : 6);
+    }
+    // R change when the valences of `vs` change by `dv`
+    int energy_change(std::initializer_list<std::pair<TriMesh::VertexHandle, int>> changes) const
+    {
+        int d = 0;
+        for (const auto& [v, dv] : changes)
+            if (v.is_valid() && counted(v)) {
+                const int x = delta(v);
+                d += (x + dv) * (x + dv) - x * x;
+            }
+        return d;
+    }
+    int flip_energy_change(TriMesh::EdgeHandle e) const
+    {
+        const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
+        return energy_change({{m_.from_vertex_handle(h), -1},
+                              {m_.to_vertex_handle(h), -1},
+                              {m_.to_vertex_handle(m_.next_halfedge_handle(h)), +1},
+                              {m_.to_vertex_handle(m_.next_halfedge_handle(o)), +1}});
+    }
+    bool flip_possible(TriMesh::EdgeHandle e) const { return !ctx_.work.is_feature(e) && m_.is_flip_ok(e); }
+
+    EdgeKind classify(TriMesh::EdgeHandle e) const
+    {
+        if (m_.status(e).deleted()) return EdgeKind::None;
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        if (flip_possible(e) && flip_energy_change(e) < 0) return EdgeKind::Easy;
+        const int da = delta(a), db = delta(b);
+        // splits and collapses only while they keep |V| within half a percent of the target
+        const double slack = 0.005 * static_cast<double>(target_);
+        if (da > 0 && db > 0 && static_cast<double>(live_) < static_cast<double>(target_) + slack) return EdgeKind::Long;
+        if (da < 0 && db < 0 && static_cast<double>(live_) > static_cast<double>(target_) - slack) return EdgeKind::Short;
+        if ((da > 0 && db < 0) || (da < 0 && db > 0)) return EdgeKind::Drifting;
+        return EdgeKind::None;
+    }
+    int priority(EdgeKind k) const
+    {
+        // long and short tie: the one that moves |V| towards the target first
+        const bool above = static_cast<std::int64_t>(live_) > target_;
+        switch (k) {
+        case EdgeKind::Easy: return 0;
+        case EdgeKind::Long: return above ? 2 : 1;
+        case EdgeKind::Short: return above ? 1 : 2;
+        case EdgeKind::Drifting: return 3;
+        case EdgeKind::None: return 4;
+        }
+        return 4;
+    }
+    void push(TriMesh::EdgeHandle e)
+    {
+        const EdgeKind k = classify(e);
+        if (k == EdgeKind::None) return;
+        queue_.push({priority(k), e.idx()});
+    }
+    bool tabu(TriMesh::EdgeHandle e) const
+    {
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto stamp = version_[m_.from_vertex_handle(h).idx()] + version_[m_.to_vertex_handle(h).idx()];
+        return e.idx() < static_cast<int>(tabu_.size()) && tabu_[e.idx()] == stamp + 1;
+    }
+    void make_tabu(TriMesh::EdgeHandle e)
+    {
+        const auto h = m_.halfedge_handle(e, 0);
+        if (tabu_.size() < m_.n_edges()) tabu_.resize(m_.n_edges(), 0);
+        tabu_[e.idx()] = version_[m_.from_vertex_handle(h).idx()] + version_[m_.to_vertex_handle(h).idx()] + 1;
+    }
+
+    // After an operation around `seeds`: bump versions in the 2-ring (lifting tabus), smooth the
+    // 1-ring once by angles, and re-classify the edges of the 2-ring.
+    void after_change(const std::vector<TriMesh::VertexHandle>& seeds);
+    void easy_flips_around(TriMesh::VertexHandle v);
+    bool drift(TriMesh::EdgeHandle e);
+    bool drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle black, TriMesh::VertexHandle third,
+                    std::vector<TriMesh::VertexHandle>& touched);
+
+    StageContext& ctx_;
+    TriMesh& m_;
+    std::int64_t target_;
+    RegularizationStats& stats_;
+    std::size_t live_ = 0;
+    std::vector<std::uint64_t> version_;
+    std::vector<std::uint64_t> tabu_;
+    std::priority_queue<std::pair<int, int>, std::vector<std::pair<int, int>>, std::greater<>> queue_;
+};
+
+void Regularizer::after_change(const std::vector<TriMesh::VertexHandle>& seeds)
+{
+    if (version_.size() < m_.n_vertices()) version_.resize(m_.n_vertices(), 0);
+    std::vector<TriMesh::VertexHandle> ring1, ring2;
+    for (auto v : seeds) {
+        if (m_.status(v).deleted()) continue;
+        ring1.push_back(v);
+        for (auto w : m_.vv_range(v)) ring1.push_back(w);
+    }
+    std::sort(ring1.begin(), ring1.end());
+    ring1.erase(std::unique(ring1.begin(), ring1.end()), ring1.end());
+    // one angle-based smoothing iteration on the touched region (paper §5.2)
+    StarMap star;
+    MoveStats moves;
+    for (auto v : ring1) {
+        if (ctx_.work.type(v) == VertexType::Corner || !build_star_map(ctx_.work, v, star)) continue;
+        Eigen::Vector2d target;
+        if (angle_target(star, target)) move_vertex(ctx_.work, ctx_.map, star, target, ctx_.move, moves);
+    }
+    ctx_.moves += moves;
+    for (auto v : ring1) {
+        ring2.push_back(v);
+        for (auto w : m_.vv_range(v)) ring2.push_back(w);
+    }
+    std::sort(ring2.begin(), ring2.end());
+    ring2.erase(std::unique(ring2.begin(), ring2.end()), ring2.end());
+    for (auto v : ring2) {
+        ++version_[v.idx()];
+        for (auto h : m_.voh_range(v)) push(m_.edge_handle(h));
+    }
+}
+
+void Regularizer::easy_flips_around(TriMesh::VertexHandle v)
+{
+    // flip easy edges among the spokes and the link of v until none is left (each lowers R)
+    for (int round = 0; round < 16; ++round) {
+        bool flipped = false;
+        std::vector<TriMesh::EdgeHandle> edges;
+        for (auto h : m_.voh_range(v)) {
+            edges.push_back(m_.edge_handle(h));
+            if (m_.face_handle(h).is_valid()) edges.push_back(m_.edge_handle(m_.next_halfedge_handle(h)));
+        }
+        for (auto e : edges) {
+            if (classify(e) != EdgeKind::Easy) continue;
+            if (ctx_.ops.flip(e, false) == OpRefusal::None) {
+                ++stats_.easy_flips;
+                flipped = true;
+            }
+        }
+        if (!flipped) break;
+    }
+}
+
+// One side of a drifting-edge walk (ALGORITHM.md §14.4). The pair (white, black) moves across
+// the face (white, black, third) by flipping (white, third), and on in the same direction. The
+// walk is kept only if it lowers R, counting the easy flips it makes possible at its end;
+// otherwise every flip is undone, so a pair never wanders without progress.
+bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle black, TriMesh::VertexHandle third,
+                             std::vector<TriMesh::VertexHandle>& touched)
+{
+    const std::size_t max_steps =
+        std::min<std::size_t>(200, 2 * static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(live_)))));
+    std::vector<TriMesh::EdgeHandle> done;  // flips of this walk, to undo on failure
+    int energy = 0;                         // R change so far
+    auto try_easy_flips = [&](std::initializer_list<TriMesh::VertexHandle> around) {
+        for (auto v : around)
+            for (auto h : m_.voh_range(v)) {
+                const auto e = m_.edge_handle(h);
+                if (classify(e) != EdgeKind::Easy) continue;
+                const int dr = flip_energy_change(e);
+                if (ctx_.ops.flip(e, false) == OpRefusal::None) {
+                    done.push_back(e);
+                    energy += dr;
+                    break;  // the circulator is invalid after a flip at v
+                }
+            }
+    };
+    for (std::size_t step = 0; step < max_steps; ++step) {
+        const auto he = m_.find_halfedge(white, third);
+        if (!he.is_valid()) break;
+        const auto e = m_.edge_handle(he);
+        if (!flip_possible(e)) break;
+        const int dr = flip_energy_change(e);
+        if (dr > 0) break;
+        // the far vertex x of the flipped edge's other face (the one without black)
+        TriMesh::VertexHandle x;
+        for (auto g : {he, m_.opposite_halfedge_handle(he)}) {
+            if (!m_.face_handle(g).is_valid()) continue;
+            const auto opposite = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+            if (opposite != black) x = opposite;
+        }
+        if (!x.is_valid()) break;
+        if (ctx_.ops.flip(e, false) != OpRefusal::None) break;
+        done.push_back(e);
+        energy += dr;
+        ++stats_.drift_flips;
+        touched.insert(touched.end(), {white, black, third, x});
+        if (energy < 0) break;
+        // the pair met irregular vertices: stop here and see whether easy flips now lower R
+        if (!(delta(x) > 0 && delta(third) < 0)) {
+            try_easy_flips({third, x});
+            break;
+        }
+        // continue in the same direction: the face of (third, x) away from the old black
+        const auto cx = m_.find_halfedge(third, x);
+        if (!cx.is_valid()) break;
+        TriMesh::VertexHandle next_third;
+        for (TriMesh::FaceHandle f : {TriMesh::FaceHandle(m_.face_handle(cx)), TriMesh::FaceHandle(m_.opposite_face_handle(cx))}) {
+            if (!f.is_valid()) continue;
+            bool has_black = false;
+            TriMesh::VertexHandle other;
+            for (auto v : m_.fv_range(f)) {
+                if (v == black) has_black = true;
+                if (v != third && v != x) other = v;
+            }
+            if (!has_black) next_third = other;
+        }
+        if (!next_third.is_valid()) break;
+        black = third;
+        white = x;
+        third = next_third;
+    }
+    if (energy < 0) return true;
+    // undo in reverse order: vertices did not move, so every flip back is valid again
+    for (auto it = done.rbegin(); it != done.rend(); ++it)
+        if (m_.is_flip_ok(*it)) m_.flip(*it);
+    touched.clear();
+    return false;
+}
+
+bool Regularizer::drift(TriMesh::EdgeHandle e)
+{
+    const auto h = m_.halfedge_handle(e, 0);
+    auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+    if (delta(a) < 0) std::swap(a, b);  // a white, b black
+    ++stats_.drift_walks;
+    for (auto g : {m_.find_halfedge(a, b), m_.find_halfedge(b, a)}) {
+        if (!m_.face_handle(g).is_valid()) continue;
+        const auto third = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+        std::vector<TriMesh::VertexHandle> touched;
+        if (drift_side(a, b, third, touched)) {
+            after_change(touched);
+            return true;
+        }
+    }
+    ++stats_.drift_failures;
+    return false;
+}
+
+void Regularizer::run()
+{
+    live_ = ctx_.work.live_vertex_count();
+    const std::size_t start_count = live_;
+    version_.assign(m_.n_vertices(), 0);
+    tabu_.assign(m_.n_edges(), 0);
+    for (auto e : m_.edges()) push(e);
+    const std::size_t budget = 10 * start_count;  // kappa |V| accepted operations
+    const std::size_t max_pops = 100 * m_.n_edges() + 1000;
+    std::size_t spent = 0;
+    while (!queue_.empty()) {
+        if (stats_.pops++ > max_pops || spent >= budget) {
+            stats_.stopped_by_budget = true;
+            break;
+        }
+        if (std::abs(static_cast<double>(live_) - static_cast<double>(start_count)) > 0.02 * start_count) {
+            stats_.stopped_by_vertex_drift = true;
+            break;
+        }
+        if ((stats_.pops & 1023) == 0) ctx_.progress.checkpoint(Stage::Regularization, std::min(1.0, double(spent) / budget));
+        const auto [prio, idx] = queue_.top();
+        queue_.pop();
+        const TriMesh::EdgeHandle e(idx);
+        if (m_.status(e).deleted()) continue;
+        const EdgeKind kind = classify(e);
+        if (kind == EdgeKind::None) continue;
+        if (priority(kind) != prio) {  // changed since it was queued
+            queue_.push({priority(kind), idx});
+            continue;
+        }
+        if (tabu(e)) continue;
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        bool ok = false;
+        switch (kind) {
+        case EdgeKind::Easy:
+            ok = ctx_.ops.flip(e, false) == OpRefusal::None;
+            if (ok) {
+                ++stats_.easy_flips;
+                after_change({a, b});
+            }
+            break;
+        case EdgeKind::Long: {
+            TriMesh::VertexHandle created;
+            ok = ctx_.ops.split(e, &created) == OpRefusal::None;
+            if (ok) {
+                ++stats_.long_splits;
+                ++live_;
+                easy_flips_around(created);
+                after_change({created});
+            }
+            break;
+        }
+        case EdgeKind::Short: {
+            ok = ctx_.ops.collapse_edge(e) == OpRefusal::None;
+            if (ok) {
+                ++stats_.short_collapses;
+                --live_;
+                const auto kept = m_.status(a).deleted() ? b : a;
+                easy_flips_around(kept);
+                after_change({kept});
+            }
+            break;
+        }
+        case EdgeKind::Drifting: ok = drift(e); break;
+        case EdgeKind::None: break;
+        }
+        if (ok) {
+            ++spent;
+        } else {
+            ++stats_.refused;
+            make_tabu(e);
+        }
+    }
+}
+
+}  // namespace
+
+std::int64_t valence_energy(const WorkMesh& work)
+{
+    std::int64_t r = 0;
+    for (auto v : work.mesh.vertices()) {
+        if (work.type(v) == VertexType::Corner) continue;
+        const std::int64_t d = static_cast<std::int64_t>(work.mesh.valence(v)) - (work.mesh.is_boundary(v) ? 4 : 6);
+        r += d * d;
+    }
+    return r;
+}
+
+void regularize_connectivity(StageContext& ctx, std::int64_t target_vertex_count, RegularizationStats& stats)
+{
+    stats.energy_before = valence_energy(ctx.work);
+    Regularizer(ctx, target_vertex_count, stats).run();
+    stats.energy_after = valence_energy(ctx.work);
+}
+
+}  // namespace esr

@@ -1,0 +1,29 @@
+// esr/regularization.h: stage 3, connectivity regularization (paper §5, ALGORITHM.md §14): the
+// valence "puzzle" solved with easy flips, splits of long edges, collapses of short edges and
+// walks of drifting edges, all in one priority queue, with a single angle-smoothing iteration
+// on the touched region after each operation and budgets that make it terminate.
+#pragma once
+
+#include "esr/stage_context.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace esr {
+
+struct RegularizationStats {
+    std::size_t easy_flips = 0, long_splits = 0, short_collapses = 0;
+    std::size_t drift_walks = 0, drift_flips = 0, drift_failures = 0;
+    std::size_t refused = 0;   // operations the geometric or fidelity checks refused
+    std::size_t pops = 0;      // queue entries processed
+    std::int64_t energy_before = 0, energy_after = 0;  // R = sum (d - d_opt)^2 over non-corners
+    bool stopped_by_budget = false, stopped_by_vertex_drift = false;
+};
+
+/// R(M) of Eq. 5 with d_opt = 6 inside and 4 on the boundary; corners are not counted.
+std::int64_t valence_energy(const WorkMesh& work);
+
+/// `target_vertex_count` breaks the tie between long and short edges (short first above it).
+void regularize_connectivity(StageContext& ctx, std::int64_t target_vertex_count, RegularizationStats& stats);
+
+}  // namespace esr

@@ -1,0 +1,229 @@
+#include "esr/remesh.h"
+
+#include "esr/area_remeshing.h"
+#include "esr/density.h"
+#include "esr/errors.h"
+#include "esr/features.h"
+#include "esr/pn_triangles.h"
+#include "esr/stats_report.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace esr {
+
+namespace {
+
+// Bytes of memory one output vertex needs, measured generously (mesh, properties, queues).
+constexpr double kBytesPerVertex = 2048.0;
+
+void check_target_fits(std::int64_t target)
+{
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    const double memory = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8e9;
+    if (static_cast<double>(target) * kBytesPerVertex > memory || target >= (std::int64_t(1) << 30))
+        throw InvalidInputError("target_vertex_count = " + std::to_string(target) +
+                                " is more than this machine can hold (about " +
+                                std::to_string(static_cast<long long>(memory / kBytesPerVertex)) + " vertices)");
+}
+
+// A clean mesh of the live elements of M, positions only.
+TriMesh extract(const TriMesh& work)
+{
+    TriMesh out;
+    std::vector<int> index(work.n_vertices(), -1);
+    for (auto v : work.vertices()) {
+        index[v.idx()] = static_cast<int>(out.n_vertices());
+        out.add_vertex(work.point(v));
+    }
+    for (auto f : work.faces()) {
+        TriMesh::VertexHandle vs[3];
+        int i = 0;
+        for (auto v : work.fv_range(f)) vs[i++] = TriMesh::VertexHandle(index[v.idx()]);
+        ESR_CHECK(out.add_face(vs[0], vs[1], vs[2]).is_valid(), "the result is not manifold at face " << f.idx());
+    }
+    return out;
+}
+
+class StageTimer {
+public:
+    StageTimer(Progress& progress, double* seconds, Stage stage) : seconds_(seconds), stage_(stage)
+    {
+        progress.stage_begin(stage);
+    }
+    ~StageTimer() { seconds_[static_cast<int>(stage_)] += elapsed(); }
+    double elapsed() const
+    {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+
+private:
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+    double* seconds_;
+    Stage stage_;
+};
+
+}  // namespace
+
+RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
+                    const std::vector<std::pair<int, int>>& marked_edges, const std::vector<double>& density_weights,
+                    Progress* progress_in)
+{
+    const auto start = std::chrono::steady_clock::now();
+    validate(options);
+    if (original.n_faces() == 0) throw InvalidInputError("the mesh has no faces");
+    Progress no_progress;
+    Progress& progress = progress_in ? *progress_in : no_progress;
+    RemeshResult result;
+    RemeshStats& stats = result.stats;
+    const std::int64_t target =
+        options.target_vertex_count > 0 ? options.target_vertex_count : static_cast<std::int64_t>(original.n_vertices());
+    check_target_fits(target);
+    stats.target_vertex_count = target;
+
+    // preparation: features, PN surface, density, tracking
+    std::optional<StageTimer> timer;
+    timer.emplace(progress, stats.stage_seconds, Stage::Preparation);
+    stats.quality_before = measure_quality(original);
+    FeatureOptions feature_options;
+    feature_options.feature_angle_rad = options.feature_angle_rad;
+    const Features features = detect_features(original, feature_options, marked_edges);
+    stats.feature_edges = features.feature_edge_count;
+    stats.corners = features.corner_count;
+    stats.curves = features.curves.size();
+    const PnSurface pn(original, features);
+    DensityOptions density_options;
+    density_options.curvature_alpha = options.curvature_alpha;
+    density_options.contrast = options.density_contrast;
+    density_options.smoothing_iterations = options.density_smoothing_iterations;
+    density_options.painted_density_ratio = options.painted_density_ratio;
+    const Density density(original, features, density_options, density_weights);
+    // T = tau x the result's face count (paper §4.4)
+    const auto lifetime = static_cast<std::size_t>(options.patch_lifetime_factor * 2.0 * static_cast<double>(target)) + 1;
+    SurfaceMap map(original, features, pn, lifetime, options.random_seed);
+    WorkMesh work(original, features);
+    const FidelityThresholds fidelity =
+        FidelityThresholds::from_angles(options.smoothness_angle_rad, options.distance_angle_rad);
+    LocalOps ops(work, map, fidelity);
+    MoveOptions move;
+    move.fidelity = fidelity;
+    StageContext ctx{work, map, density, ops, move, options, progress, {}};
+    progress.checkpoint(Stage::Preparation, 1.0);
+    timer.reset();
+
+    // stage 1: refine what violates the fidelity criteria, then reach the vertex count
+    timer.emplace(progress, stats.stage_seconds, Stage::VertexCount);
+    refine_violating_regions(ctx, stats.vertex_count);
+    const SizeField size(original, density, target);
+    adjust_vertex_count(ctx, size, target, stats.vertex_count);
+    work.mesh.garbage_collection();
+    timer.reset();
+
+    // stage 2: area-based remeshing
+    timer.emplace(progress, stats.stage_seconds, Stage::AreaRemeshing);
+    area_based_remeshing(ctx, options.area_steps, options.area_iterations_per_step, Stage::AreaRemeshing);
+    timer.reset();
+
+    // stage 3: connectivity regularization
+    if (options.regularize) {
+        timer.emplace(progress, stats.stage_seconds, Stage::Regularization);
+        regularize_connectivity(ctx, target, stats.regularization);
+        work.mesh.garbage_collection();
+        timer.reset();
+    }
+
+    // stage 4: angle-based smoothing
+    timer.emplace(progress, stats.stage_seconds, Stage::AngleSmoothing);
+    angle_based_smoothing(ctx, options.angle_iterations);
+    timer.reset();
+
+    timer.emplace(progress, stats.stage_seconds, Stage::Output);
+    result.mesh = extract(work.mesh);
+    stats.quality_after = measure_quality(result.mesh);
+    stats.operations = ops.stats();
+    stats.moves = ctx.moves;
+    stats.tracking = map.stats();
+    stats.patches = map.pool_stats();
+    timer.reset();
+    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
+}
+
+Record remesh_stats_record(const RemeshStats& s)
+{
+    auto counts = [](const OpCounts& c) {
+        Record r = Record::object();
+        r.set("applied", c.applied);
+        r.set("refused_topology", c.topology);
+        r.set("refused_feature", c.feature);
+        r.set("refused_geometry", c.geometry);
+        r.set("refused_no_gain", c.no_gain);
+        r.set("refused_patch", c.patch_failed);
+        r.set("refused_fidelity", c.inadmissible);
+        return r;
+    };
+    Record r = Record::object();
+    r.set("quality_before", quality_record(s.quality_before));
+    r.set("quality_after", quality_record(s.quality_after));
+    r.set("target_vertex_count", s.target_vertex_count);
+    r.set("seconds", s.seconds);
+    Record stages = Record::object();
+    for (int i = 0; i < 6; ++i) stages.set(to_string(static_cast<Stage>(i)), s.stage_seconds[i]);
+    r.set("stage_seconds", std::move(stages));
+    Record features = Record::object();
+    features.set("feature_edges", s.feature_edges);
+    features.set("corners", s.corners);
+    features.set("curves", s.curves);
+    r.set("features", std::move(features));
+    Record vc = Record::object();
+    vc.set("rounds", s.vertex_count.rounds);
+    vc.set("splits", s.vertex_count.splits);
+    vc.set("collapses", s.vertex_count.collapses);
+    vc.set("refinement_splits", s.vertex_count.refinement_splits);
+    vc.set("inadmissible_faces_before", s.vertex_count.inadmissible_faces_before);
+    vc.set("inadmissible_faces_after", s.vertex_count.inadmissible_faces_after);
+    vc.set("reached", s.vertex_count.reached);
+    r.set("vertex_count", std::move(vc));
+    Record rg = Record::object();
+    rg.set("easy_flips", s.regularization.easy_flips);
+    rg.set("long_splits", s.regularization.long_splits);
+    rg.set("short_collapses", s.regularization.short_collapses);
+    rg.set("drift_walks", s.regularization.drift_walks);
+    rg.set("drift_flips", s.regularization.drift_flips);
+    rg.set("drift_failures", s.regularization.drift_failures);
+    rg.set("refused", s.regularization.refused);
+    rg.set("energy_before", s.regularization.energy_before);
+    rg.set("energy_after", s.regularization.energy_after);
+    rg.set("stopped_by_budget", s.regularization.stopped_by_budget);
+    rg.set("stopped_by_vertex_drift", s.regularization.stopped_by_vertex_drift);
+    r.set("regularization", std::move(rg));
+    Record ops = Record::object();
+    ops.set("flips", counts(s.operations.flips));
+    ops.set("splits", counts(s.operations.splits));
+    ops.set("collapses", counts(s.operations.collapses));
+    r.set("operations", std::move(ops));
+    Record mv = Record::object();
+    mv.set("moved", s.moves.moved);
+    mv.set("refused_outside_kernel", s.moves.outside_kernel);
+    mv.set("refused_patch", s.moves.patch_failed);
+    mv.set("refused_fold_over", s.moves.fold_over);
+    mv.set("refused_fidelity", s.moves.inadmissible);
+    mv.set("refused_min_angle", s.moves.no_gain);
+    r.set("moves", std::move(mv));
+    Record tr = Record::object();
+    tr.set("lifts", s.tracking.lifts);
+    tr.set("same_face_lifts", s.tracking.same_face_lifts);
+    tr.set("patch_lifts", s.tracking.patch_lifts);
+    tr.set("walk_faces_visited", s.tracking.walk_faces_visited);
+    tr.set("patch_failures", s.tracking.patch_failures);
+    tr.set("patches_built", s.patches.built);
+    tr.set("patch_hits", s.patches.hits);
+    tr.set("patches_peak", s.patches.peak_alive);
+    tr.set("patch_peak_bytes", s.patches.peak_bytes);
+    r.set("tracking", std::move(tr));
+    return r;
+}
+
+}  // namespace esr

@@ -1,0 +1,51 @@
+// esr/remesh.h: the whole method of paper §3: validate, detect features, build the PN surface and
+// the density, then stage 1 (vertex count), stage 2 (area-based remeshing), stage 3
+// (regularization), stage 4 (angle-based smoothing). Owns garbage collection between stages.
+#pragma once
+
+#include "esr/local_ops.h"
+#include "esr/metrics.h"
+#include "esr/options.h"
+#include "esr/progress.h"
+#include "esr/record.h"
+#include "esr/regularization.h"
+#include "esr/relocation.h"
+#include "esr/surface_map.h"
+#include "esr/vertex_count.h"
+
+#include <utility>
+#include <vector>
+
+namespace esr {
+
+struct RemeshStats {
+    MeshQuality quality_before, quality_after;
+    std::int64_t target_vertex_count = 0;
+    std::size_t feature_edges = 0, corners = 0, curves = 0;
+    VertexCountStats vertex_count;
+    RegularizationStats regularization;
+    LocalOpStats operations;
+    MoveStats moves;
+    TrackingStats tracking;
+    PatchPoolStats patches;
+    double seconds = 0.0;
+    double stage_seconds[6] = {0, 0, 0, 0, 0, 0};  // indexed by Stage
+};
+
+struct RemeshResult {
+    TriMesh mesh;
+    RemeshStats stats;
+};
+
+/// Remeshes `original` (a mesh from build_mesh or read_mesh). `marked_edges`: vertex pairs the
+/// caller declares features (Blender's sharp edges). `density_weights`: empty or one weight in
+/// [0, 1] per vertex (the painted vertex group). Throws InvalidInputError for bad options or
+/// arguments, RemeshError when the method fails, Cancelled when `progress` asks to stop.
+RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
+                    const std::vector<std::pair<int, int>>& marked_edges = {},
+                    const std::vector<double>& density_weights = {}, Progress* progress = nullptr);
+
+/// The statistics as a report (quality before and after, per-stage counts and times).
+Record remesh_stats_record(const RemeshStats& stats);
+
+}  // namespace esr

@@ -1,0 +1,152 @@
+#include "esr/vertex_count.h"
+
+#include "esr/area_remeshing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace esr {
+
+SizeField::SizeField(const TriMesh& original, const Density& density, std::int64_t target)
+    : original_(original), density_(density)
+{
+    // sum over faces of area / Psi = number of target triangles x s
+    double weighted_area = 0.0;
+    const Bary centre{1.0 / 3, 1.0 / 3, 1.0 / 3};
+    for (auto f : original.faces()) weighted_area += original.calc_face_area(f) / density.at(original, f, centre);
+    const double faces = 2.0 * static_cast<double>(std::max<std::int64_t>(target, 1));
+    scale_ = weighted_area / faces;
+}
+
+double SizeField::target_length(const WorkMesh& work, TriMesh::EdgeHandle e) const
+{
+    const auto h = work.mesh.halfedge_handle(e, 0);
+    const SurfacePoint& a = work.surface(work.mesh.from_vertex_handle(h));
+    const SurfacePoint& b = work.surface(work.mesh.to_vertex_handle(h));
+    const double psi = 0.5 * (density_.at(original_, a.face, a.bary) + density_.at(original_, b.face, b.bary));
+    // an equilateral triangle of side L has area sqrt(3)/4 L^2
+    return std::sqrt(4.0 / std::sqrt(3.0) * scale_ * psi);
+}
+
+void refine_violating_regions(StageContext& ctx, VertexCountStats& stats)
+{
+    TriMesh& m = ctx.work.mesh;
+    const std::size_t cap = ctx.work.live_vertex_count() / 2;
+    auto count_inadmissible = [&] {
+        std::size_t n = 0;
+        for (auto f : m.faces()) n += ctx.ops.face_error(f) > 1.0;
+        return n;
+    };
+    stats.inadmissible_faces_before = count_inadmissible();
+    for (int round = 0; round < 3 && stats.refinement_splits < cap; ++round) {
+        std::vector<std::pair<TriMesh::FaceHandle, double>> bad;
+        for (auto f : m.faces()) {
+            const double err = ctx.ops.face_error(f);
+            if (err > 1.0) bad.emplace_back(f, err);
+        }
+        if (bad.empty()) break;
+        std::size_t applied = 0;
+        for (const auto& [f, err] : bad) {
+            if (stats.refinement_splits >= cap) break;
+            if (m.status(f).deleted()) continue;
+            // the longest non-feature edge of the face
+            TriMesh::EdgeHandle longest;
+            double best = -1.0;
+            for (auto h : m.fh_range(f)) {
+                const auto e = m.edge_handle(h);
+                if (ctx.work.is_feature(e)) continue;
+                const double len = m.calc_edge_sqr_length(e);
+                if (len > best) {
+                    best = len;
+                    longest = e;
+                }
+            }
+            if (!longest.is_valid()) continue;
+            // every new face must have a lower error than the worse of the faces it replaces
+            double worst = err;
+            for (auto g : {m.face_handle(m.halfedge_handle(longest, 0)), m.face_handle(m.halfedge_handle(longest, 1))})
+                if (g.is_valid()) worst = std::max(worst, ctx.ops.face_error(g));
+            if (ctx.ops.split(longest, nullptr, worst) == OpRefusal::None) {
+                ++applied;
+                ++stats.refinement_splits;
+            }
+        }
+        if (applied == 0) break;
+        delaunay_flip_pass(ctx);
+    }
+    stats.inadmissible_faces_after = count_inadmissible();
+}
+
+void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
+{
+    TriMesh& m = ctx.work.mesh;
+    constexpr int kMaxRounds = 200;
+    std::vector<std::pair<double, TriMesh::EdgeHandle>> candidates;
+    std::vector<std::uint32_t> lock(m.n_vertices(), 0);
+    std::uint32_t stamp = 0;
+    for (int round = 0; round < kMaxRounds; ++round) {
+        const auto live = static_cast<std::int64_t>(ctx.work.live_vertex_count());
+        const std::int64_t delta = target - live;
+        ctx.progress.checkpoint(Stage::VertexCount, 0.0);
+        if (delta == 0) {
+            stats.reached = true;
+            break;
+        }
+        area_based_remeshing(ctx, 1, ctx.options.area_iterations_per_step, Stage::VertexCount);
+        ++stats.rounds;
+
+        // candidates by length relative to the size field: longest first for splits,
+        // shortest first for collapses
+        candidates.clear();
+        for (auto e : m.edges()) {
+            const double ratio = std::sqrt(m.calc_edge_sqr_length(e)) / size.target_length(ctx.work, e);
+            candidates.emplace_back(delta > 0 ? -ratio : ratio, e);
+        }
+        std::sort(candidates.begin(), candidates.end(),
+                  [](const auto& x, const auto& y) { return x.first < y.first || (x.first == y.first && x.second < y.second); });
+        if (lock.size() < m.n_vertices()) lock.resize(m.n_vertices(), 0);
+        ++stamp;
+        auto locked = [&](TriMesh::VertexHandle v) { return lock[v.idx()] == stamp; };
+        const std::size_t wanted = static_cast<std::size_t>(std::llabs(delta));
+        std::size_t applied = 0;
+        for (const auto& [key, e] : candidates) {
+            if (applied >= wanted) break;
+            if (m.status(e).deleted()) continue;
+            const auto h = m.halfedge_handle(e, 0);
+            const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+            if (delta > 0) {
+                // split lock set: the vertices of the two faces of e
+                std::vector<TriMesh::VertexHandle> ring{a, b};
+                for (auto g : {h, m.halfedge_handle(e, 1)})
+                    if (m.face_handle(g).is_valid()) ring.push_back(m.to_vertex_handle(m.next_halfedge_handle(g)));
+                if (std::any_of(ring.begin(), ring.end(), locked)) continue;
+                TriMesh::VertexHandle created;
+                if (ctx.ops.split(e, &created) != OpRefusal::None) continue;
+                for (auto v : ring) lock[v.idx()] = stamp;
+                if (lock.size() < m.n_vertices()) lock.resize(m.n_vertices(), 0);
+                lock[created.idx()] = stamp;
+                ++stats.splits;
+            } else {
+                // collapse lock set: the closed 1-rings of both ends
+                bool busy = locked(a) || locked(b);
+                for (auto v : {a, b})
+                    for (auto w : m.vv_range(v)) busy = busy || locked(w);
+                if (busy) continue;
+                std::vector<TriMesh::VertexHandle> ring;
+                for (auto v : {a, b}) {
+                    ring.push_back(v);
+                    for (auto w : m.vv_range(v)) ring.push_back(w);
+                }
+                if (ctx.ops.collapse_edge(e) != OpRefusal::None) continue;
+                for (auto v : ring) lock[v.idx()] = stamp;
+                ++stats.collapses;
+            }
+            ++applied;
+        }
+        if (applied == 0) break;  // the target is not reachable under the fidelity constraints
+    }
+    stats.reached = static_cast<std::int64_t>(ctx.work.live_vertex_count()) == target;
+}
+
+}  // namespace esr
