@@ -11,7 +11,9 @@ MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOpti
     StarMap star;
     std::vector<double> mu;
     const TriMesh& original = ctx.map.original();
+    std::size_t visited = 0;
     for (auto v : ctx.work.mesh.vertices()) {
+        if ((++visited & 4095) == 0) ctx.progress.poll(ctx.stage);
         if (ctx.work.type(v) == VertexType::Corner) continue;
         if (!build_star_map(ctx.work, v, star)) continue;
         Eigen::Vector2d target;

@@ -30,6 +30,12 @@ public:
     virtual void advance(Stage, double /*fraction*/) {}
     virtual bool cancel_requested() { return false; }
 
+    /// Throws Cancelled when asked to stop, without reporting progress (for inner loops).
+    void poll(Stage s)
+    {
+        if (cancel_requested()) throw Cancelled("cancelled during " + std::string(to_string(s)));
+    }
+
     /// Reports and throws Cancelled when asked to stop.
     void checkpoint(Stage s, double fraction)
     {

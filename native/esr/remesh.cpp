@@ -115,6 +115,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
 
     // stage 1: refine what violates the fidelity criteria, then reach the vertex count
     timer.emplace(progress, stats.stage_seconds, Stage::VertexCount);
+    ctx.stage = Stage::VertexCount;
     refine_violating_regions(ctx, stats.vertex_count);
     const SizeField size(original, density, target);
     adjust_vertex_count(ctx, size, target, stats.vertex_count);
@@ -123,12 +124,14 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
 
     // stage 2: area-based remeshing
     timer.emplace(progress, stats.stage_seconds, Stage::AreaRemeshing);
+    ctx.stage = Stage::AreaRemeshing;
     area_based_remeshing(ctx, options.area_steps, options.area_iterations_per_step, Stage::AreaRemeshing);
     timer.reset();
 
     // stage 3: connectivity regularization
     if (options.regularize) {
         timer.emplace(progress, stats.stage_seconds, Stage::Regularization);
+    ctx.stage = Stage::Regularization;
         regularize_connectivity(ctx, target, stats.regularization);
         work.mesh.garbage_collection();
         timer.reset();
@@ -136,6 +139,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
 
     // stage 4: angle-based smoothing
     timer.emplace(progress, stats.stage_seconds, Stage::AngleSmoothing);
+    ctx.stage = Stage::AngleSmoothing;
     angle_based_smoothing(ctx, options.angle_iterations);
     timer.reset();
 

@@ -21,6 +21,7 @@ struct StageContext {
     const RemeshOptions& options;
     Progress& progress;
     MoveStats moves;  // every relocation of every stage
+    Stage stage = Stage::Preparation;  // the stage running, for cancellation polls
 };
 
 }  // namespace esr

@@ -7,12 +7,15 @@
 #include "esr/errors.h"
 #include "esr/mesh_io.h"
 #include "esr/options.h"
+#include "esr/progress.h"
+#include "esr/remesh.h"
 #include "esr/stats_report.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <optional>
 #include <string>
 
@@ -75,6 +78,63 @@ py::object to_python(const esr::Record& r)
     }
     }
     return py::none();
+}
+
+// Calls a Python callable(stage: str, fraction: float) -> bool from the native thread, taking the
+// GIL; a true answer asks the run to stop. An exception raised by the callable unwinds through
+// the core (which is exception-safe) and reaches the caller unchanged.
+class PythonProgress : public esr::Progress {
+public:
+    explicit PythonProgress(py::object callback) : callback_(std::move(callback)) {}
+    void stage_begin(esr::Stage s) override { call(s, 0.0); }
+    void advance(esr::Stage s, double fraction) override { call(s, fraction); }
+    bool cancel_requested() override
+    {
+        if (cancel_) return true;
+        // poll() comes often from inner loops: ask Python at most every 50 ms
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_call_ < std::chrono::milliseconds(50)) return false;
+        call(stage_, fraction_);
+        return cancel_;
+    }
+
+private:
+    void call(esr::Stage s, double fraction)
+    {
+        stage_ = s;
+        fraction_ = fraction;
+        last_call_ = std::chrono::steady_clock::now();
+        if (callback_.is_none()) return;
+        py::gil_scoped_acquire gil;
+        py::object answer = callback_(esr::to_string(s), fraction);
+        if (!answer.is_none() && answer.cast<bool>()) cancel_ = true;
+    }
+
+    py::object callback_;
+    bool cancel_ = false;
+    esr::Stage stage_ = esr::Stage::Preparation;
+    double fraction_ = 0.0;
+    std::chrono::steady_clock::time_point last_call_{};
+};
+
+py::array_t<double> points_array(const esr::TriMesh& mesh)
+{
+    py::array_t<double> out({static_cast<py::ssize_t>(mesh.n_vertices()), py::ssize_t(3)});
+    auto w = out.mutable_unchecked<2>();
+    for (auto v : mesh.vertices())
+        for (int k = 0; k < 3; ++k) w(v.idx(), k) = mesh.point(v)[k];
+    return out;
+}
+
+py::array_t<std::int64_t> faces_array(const esr::TriMesh& mesh)
+{
+    py::array_t<std::int64_t> out({static_cast<py::ssize_t>(mesh.n_faces()), py::ssize_t(3)});
+    auto w = out.mutable_unchecked<2>();
+    for (auto f : mesh.faces()) {
+        int k = 0;
+        for (auto v : mesh.fv_range(f)) w(f.idx(), k++) = v.idx();
+    }
+    return out;
 }
 
 }  // namespace
@@ -173,4 +233,71 @@ PYBIND11_MODULE(esr_native, m)
         "`esr-remesh --stats`). With other_vertices/other_faces: a dict with 'original', "
         "'other' and 'distance' (two-sided Hausdorff and RMS over the original's bbox "
         "diagonal, from at least `samples` area samples per direction).");
+
+    m.def(
+        "remesh",
+        [](const py::array& vertices, const py::array& faces, std::optional<py::array> feature_edges,
+           std::optional<py::array> density_weights, std::optional<esr::RemeshOptions> options, py::object progress) {
+            esr::TriangleSoup soup = soup_from_arrays(vertices, faces, "vertices", "faces");
+            const esr::RemeshOptions opts = options.value_or(esr::RemeshOptions{});
+            std::vector<std::pair<std::int64_t, std::int64_t>> marked;
+            if (feature_edges) {
+                const py::array& fe = *feature_edges;
+                if (fe.size() > 0) {
+                    if (fe.ndim() != 2 || fe.shape(1) != 2 || (fe.dtype().kind() != 'i' && fe.dtype().kind() != 'u'))
+                        throw esr::InvalidInputError("feature_edges must be an integer array of shape (k, 2), got " +
+                                                     std::string(py::str(fe.attr("shape"))) + " " +
+                                                     std::string(py::str(fe.dtype())));
+                    const auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(fe);
+                    const auto r = a.unchecked<2>();
+                    for (py::ssize_t i = 0; i < r.shape(0); ++i) marked.emplace_back(r(i, 0), r(i, 1));
+                }
+            }
+            std::vector<double> weights;
+            if (density_weights) {
+                const auto w = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(*density_weights);
+                if (!w || w.ndim() != 1 || static_cast<std::size_t>(w.shape(0)) != soup.vertices.size())
+                    throw esr::InvalidInputError("density_weights must have one value per vertex (" +
+                                                 std::to_string(soup.vertices.size()) + "), got shape " +
+                                                 std::string(py::str(density_weights->attr("shape"))));
+                weights.assign(w.data(), w.data() + w.shape(0));
+            }
+            PythonProgress reporter(progress);
+            esr::RemeshResult result;
+            {
+                py::gil_scoped_release release;
+                const esr::InputMesh input = esr::build_mesh(soup);
+                // input indices -> mesh indices (isolated vertices were dropped)
+                std::vector<int> mesh_index(soup.vertices.size(), -1);
+                for (std::size_t i = 0; i < input.input_vertex_of.size(); ++i)
+                    mesh_index[static_cast<std::size_t>(input.input_vertex_of[i])] = static_cast<int>(i);
+                std::vector<std::pair<int, int>> edges;
+                for (const auto& [a, b] : marked) {
+                    const auto n = static_cast<std::int64_t>(soup.vertices.size());
+                    if (a < 0 || b < 0 || a >= n || b >= n || mesh_index[a] < 0 || mesh_index[b] < 0)
+                        throw esr::InvalidInputError("feature edge (" + std::to_string(a) + ", " + std::to_string(b) +
+                                                     ") refers to a vertex out of range or used by no face");
+                    edges.emplace_back(mesh_index[a], mesh_index[b]);
+                }
+                std::vector<double> mesh_weights;
+                if (!weights.empty())
+                    for (auto i : input.input_vertex_of) mesh_weights.push_back(weights[static_cast<std::size_t>(i)]);
+                result = esr::remesh(input.mesh, opts, edges, mesh_weights, &reporter);
+            }
+            py::dict out;
+            out["vertices"] = points_array(result.mesh);
+            out["faces"] = faces_array(result.mesh);
+            out["stats"] = to_python(esr::remesh_stats_record(result.stats));
+            return out;
+        },
+        py::arg("vertices"), py::arg("faces"), py::kw_only(), py::arg("feature_edges") = py::none(),
+        py::arg("density_weights") = py::none(), py::arg("options") = py::none(), py::arg("progress") = py::none(),
+        "Remesh a triangle mesh (paper 3): returns {'vertices': (N,3) float64, 'faces': (M,3) int64, "
+        "'stats': dict}.\n\n"
+        "feature_edges: optional (k,2) integer vertex pairs kept as creases (e.g. Blender's sharp "
+        "edges). density_weights: optional per-vertex weights in [0,1]; weight 1 asks for "
+        "options.painted_density_ratio times the vertex density. progress: optional "
+        "callable(stage: str, fraction: float) -> bool, called with the GIL held; returning True "
+        "cancels (raises esr_native.Cancelled). Raises ValueError on bad input and RemeshError "
+        "when the method fails; the GIL is released while it works.");
 }
