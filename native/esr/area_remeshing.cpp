@@ -5,15 +5,19 @@
 
 namespace esr {
 
-MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOptions& options)
+namespace {
+
+template <class Vertices>
+MoveStats relocate(StageContext& ctx, const Vertices& vertices, RelocationMode mode, const MoveOptions& options)
 {
     MoveStats stats;
     StarMap star;
     std::vector<double> mu;
     const TriMesh& original = ctx.map.original();
     std::size_t visited = 0;
-    for (auto v : ctx.work.mesh.vertices()) {
+    for (auto v : vertices) {
         if ((++visited & 4095) == 0) ctx.progress.poll(ctx.stage);
+        if (ctx.work.mesh.status(v).deleted()) continue;
         if (ctx.work.type(v) == VertexType::Corner) continue;
         if (!build_star_map(ctx.work, v, star)) continue;
         Eigen::Vector2d target;
@@ -39,6 +43,19 @@ MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOpti
     }
     ctx.moves += stats;
     return stats;
+}
+
+}  // namespace
+
+MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOptions& options)
+{
+    return relocate(ctx, ctx.work.mesh.vertices(), mode, options);
+}
+
+void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>& vertices, int area_iterations)
+{
+    for (int i = 0; i < area_iterations; ++i) relocate(ctx, vertices, RelocationMode::Area, ctx.move);
+    delaunay_flip_pass(ctx);
 }
 
 std::size_t delaunay_flip_pass(StageContext& ctx)

@@ -6,6 +6,7 @@
 #include "esr/stage_context.h"
 
 #include <cstddef>
+#include <vector>
 
 namespace esr {
 
@@ -18,6 +19,10 @@ MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOpti
 /// Flips every non-feature edge whose flip raises the smallest of its six angles (§11.3), until
 /// none does; bounded by 20 x the edge count. Returns the number of flips.
 std::size_t delaunay_flip_pass(StageContext& ctx);
+
+/// Area-based relocation of the given vertices only (the neighbourhood of a round of splits or
+/// collapses in stage 1), then a flip pass.
+void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>& vertices, int area_iterations);
 
 /// n_step alternations of n_area area passes and a flip pass.
 void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Stage stage);

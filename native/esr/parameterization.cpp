@@ -2,6 +2,7 @@
 
 #include "esr/errors.h"
 
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
 
 #include <algorithm>
@@ -284,11 +285,31 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
         }
         Eigen::SparseMatrix<double> A(n_interior, n_interior);
         A.setFromTriplets(entries.begin(), entries.end());
-        Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-        lu.compute(A);
-        if (lu.info() != Eigen::Success) return false;
-        const Eigen::MatrixXd x = lu.solve(rhs);
-        if (lu.info() != Eigen::Success || !x.allFinite()) return false;
+        // The rows are convex combinations (an M-matrix with unit diagonal): BiCGSTAB with a
+        // diagonal preconditioner converges in a few dozen iterations on patches of this size,
+        // far cheaper than a sparse LU's ordering. LU is the fallback when it does not.
+        Eigen::MatrixXd x(n_interior, 2);
+        bool solved = false;
+        {
+            Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::DiagonalPreconditioner<double>> it;
+            it.setTolerance(1e-13);
+            it.setMaxIterations(4 * n_interior + 50);
+            it.compute(A);
+            if (it.info() == Eigen::Success) {
+                solved = true;
+                for (int c = 0; c < 2 && solved; ++c) {
+                    x.col(c) = it.solve(rhs.col(c));
+                    solved = it.info() == Eigen::Success && x.col(c).allFinite();
+                }
+            }
+        }
+        if (!solved) {
+            Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+            lu.compute(A);
+            if (lu.info() != Eigen::Success) return false;
+            x = lu.solve(rhs);
+            if (lu.info() != Eigen::Success || !x.allFinite()) return false;
+        }
         for (int i = 0; i < nv; ++i)
             if (!on_boundary[i]) out.uv[i] = x.row(interior_index[i]).transpose();
         return true;

@@ -1,8 +1,17 @@
 #include "esr/pn_triangles.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace esr {
+
+namespace {
+// Edges whose faces' normals differ by more than this stay straight in the PN surface.
+constexpr double kMaxCurvedEdgeAngle = 30.0 * M_PI / 180.0;
+// Largest tilt of a corner normal against an edge that the edge curve follows: sin(15 deg).
+constexpr double kMaxTiltSine = 0.25881904510252074;
+
+}  // namespace
 
 std::array<TriMesh::HalfedgeHandle, 3> face_corners(const TriMesh& mesh, TriMesh::FaceHandle f)
 {
@@ -19,8 +28,17 @@ Bary clamp_bary(const Bary& b)
     return {c[0] / s, c[1] / s, c[2] / s};
 }
 
-PnSurface::PnSurface(const TriMesh& m, const Features& features) : patches_(m.n_faces())
+PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions& options) : patches_(m.n_faces())
 {
+    Vec3 lo(0.0), hi(0.0);
+    bool first = true;
+    for (auto v : m.vertices()) {
+        if (first) lo = hi = m.point(v);
+        lo.minimize(m.point(v));
+        hi.maximize(m.point(v));
+        first = false;
+    }
+    const double diagonal = (hi - lo).norm();
     for (auto f : m.faces()) {
         const auto h = face_corners(m, f);
         Vec3 P[3], N[3];
@@ -31,12 +49,23 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features) : patches_(m.n_
         // The edge from corner i to corner i+1 is the halfedge h[i+1].
         auto straight = [&](int i, int j) {
             const int k = (i + 1) % 3 == j ? j : i;  // the halfedge that ends at the later corner
-            return features.is_feature(m.edge_handle(h[k]));
+            const auto e = m.edge_handle(h[k]);
+            if (features.is_feature(e)) return true;
+            // a sharp edge that is not a crease (below the feature angle, or a pruned fold):
+            // the cubic edge curve would bulge far off the mesh, so keep it straight too
+            const auto o = m.opposite_face_handle(h[k]);
+            if (!o.is_valid()) return true;
+            const Vec3 n0 = face_normal(m, f), n1 = face_normal(m, o);
+            return std::atan2((n0 % n1).norm(), n0 | n1) > kMaxCurvedEdgeAngle;
         };
         // Edge control point near P_i towards P_j.
         auto edge_point = [&](int i, int j) {
             if (straight(i, j)) return (2.0 * P[i] + P[j]) / 3.0;
-            const double w = (P[j] - P[i]) | N[i];
+            // w = |P_j - P_i| sin(tilt of N_i against the edge); clamping the tilt bounds the
+            // bulge of the edge curve on coarse meshes. It depends on the edge alone, so both
+            // faces of the edge still share the same curve (C0).
+            const double limit = std::min(kMaxTiltSine * (P[j] - P[i]).norm(), options.max_bulge_over_diagonal * diagonal);
+            const double w = std::clamp((P[j] - P[i]) | N[i], -limit, limit);
             return (2.0 * P[i] + P[j] - w * N[i]) / 3.0;
         };
         auto edge_normal = [&](int i, int j) {

@@ -20,12 +20,20 @@ std::array<TriMesh::HalfedgeHandle, 3> face_corners(const TriMesh& mesh, TriMesh
 /// Clamps rounding negatives (>= -1e-9) to zero and renormalises to sum 1.
 Bary clamp_bary(const Bary& b);
 
+struct PnOptions {
+    /// Edge curves may bulge off M_O by at most about this fraction of the bounding-box diagonal
+    /// (the tangent offset w_ij is clamped). Where M_O is coarse (the helmet's faces span half
+    /// the model) unclamped PN patches sit 4e-2 diagonals off the mesh that Metro measures
+    /// against; on fine meshes the clamp never acts. Infinity gives Vlachos' PN triangles.
+    double max_bulge_over_diagonal = 0.01;
+};
+
 class PnSurface {
 public:
     /// Builds the patches from the corner (sector) normals of `features`. Feature and boundary
     /// edges get straight control points, so both faces of a crease meet on the original edge
     /// (no PN crack, ALGORITHM.md §19) and a point on a feature edge is the same for either face.
-    PnSurface(const TriMesh& original, const Features& features);
+    PnSurface(const TriMesh& original, const Features& features, const PnOptions& options = {});
 
     Vec3 point(TriMesh::FaceHandle f, const Bary& b) const;
     /// Unit normal of the quadratic normal patch; the flat face normal when it degenerates.

@@ -54,7 +54,14 @@ double angle2d(const Eigen::Vector2d& u, const Eigen::Vector2d& w)
 bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star)
 {
     const TriMesh& m = work.mesh;
-    star = StarMap{};
+    // reuse the vectors' storage: the star is rebuilt for every vertex of every pass
+    star.ring.clear();
+    star.p.clear();
+    star.phi.clear();
+    star.radius.clear();
+    star.closed = true;
+    star.curve_forward = star.curve_backward = -1;
+    star.mean_radius = 0.0;
     star.center = v;
     const VertexType type = work.type(v);
     if (type == VertexType::Corner) return false;
@@ -77,7 +84,8 @@ bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star
     }
     if (!start.is_valid()) return false;
 
-    std::vector<double> theta;  // 3-D angle at v of triangle (v, v_j, v_j+1)
+    thread_local std::vector<double> theta;  // 3-D angle at v of triangle (v, v_j, v_j+1)
+    theta.clear();
     const Vec3& x = m.point(v);
     auto h = start;
     const std::size_t valence = m.valence(v);
@@ -99,7 +107,8 @@ bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star
     if (type == VertexType::Curve && (star.curve_forward < 0 || star.curve_backward < 0)) return false;
 
     // scaled angles: 2 pi all round; pi for each side of a curve; pi for a boundary fan
-    std::vector<double> scaled(theta.size());
+    thread_local std::vector<double> scaled;
+    scaled.assign(theta.size(), 0.0);
     auto scale_range = [&](int from, int to, double total) {  // triangles [from, to)
         double sum = 0.0;
         for (int j = from; j < to; ++j) sum += theta[j];

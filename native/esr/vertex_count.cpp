@@ -3,6 +3,7 @@
 #include "esr/area_remeshing.h"
 
 #include <algorithm>
+#include <queue>
 #include <cmath>
 #include <vector>
 
@@ -78,13 +79,66 @@ void refine_violating_regions(StageContext& ctx, VertexCountStats& stats)
     stats.inadmissible_faces_after = count_inadmissible();
 }
 
+namespace {
+
+// Removes vertices down to `target` by collapsing the shortest edge relative to the size field
+// first, re-queueing the edges around each kept vertex. Half-edge collapses keep every vertex
+// where it is on M_O, so no lift is needed; stage 2 then redistributes the vertices.
+void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
+{
+    TriMesh& m = ctx.work.mesh;
+    using Entry = std::pair<double, int>;  // (length / target length, edge)
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    auto ratio = [&](TriMesh::EdgeHandle e) {
+        return std::sqrt(m.calc_edge_sqr_length(e)) / size.target_length(ctx.work, e);
+    };
+    for (auto e : m.edges()) queue.emplace(ratio(e), e.idx());
+    auto live = static_cast<std::int64_t>(ctx.work.live_vertex_count());
+    const std::size_t max_pops = 20 * m.n_edges() + 1000;
+    std::vector<TriMesh::EdgeHandle> around;
+    for (std::size_t pops = 0; live > target && !queue.empty() && pops < max_pops; ++pops) {
+        if ((pops & 8191) == 0) ctx.progress.poll(ctx.stage);
+        const auto [key, idx] = queue.top();
+        queue.pop();
+        const TriMesh::EdgeHandle e(idx);
+        if (m.status(e).deleted()) continue;
+        const double now = ratio(e);
+        if (now > key * (1.0 + 1e-12)) {  // grew since it was queued
+            queue.emplace(now, idx);
+            continue;
+        }
+        const auto h = m.halfedge_handle(e, 0);
+        const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+        if (ctx.ops.collapse_edge(e) != OpRefusal::None) continue;
+        --live;
+        ++stats.collapses;
+        const auto kept = m.status(a).deleted() ? b : a;
+        around.clear();
+        for (auto g : m.voh_range(kept)) {
+            around.push_back(m.edge_handle(g));
+            if (m.face_handle(g).is_valid()) around.push_back(m.edge_handle(m.next_halfedge_handle(g)));
+        }
+        for (auto x : around) queue.emplace(ratio(x), x.idx());
+    }
+}
+
+}  // namespace
+
 void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
 {
+    if (static_cast<std::int64_t>(ctx.work.live_vertex_count()) > target) {
+        decimate(ctx, size, target, stats);
+        delaunay_flip_pass(ctx);
+    }
     TriMesh& m = ctx.work.mesh;
     constexpr int kMaxRounds = 200;
     std::vector<std::pair<double, TriMesh::EdgeHandle>> candidates;
     std::vector<std::uint32_t> lock(m.n_vertices(), 0);
     std::uint32_t stamp = 0;
+    // The area step before each round relaxes the whole mesh the first time, and afterwards
+    // the neighbourhoods of the last round's operations: elsewhere nothing changed.
+    std::vector<TriMesh::VertexHandle> touched;
+    bool first = true;
     for (int round = 0; round < kMaxRounds; ++round) {
         const auto live = static_cast<std::int64_t>(ctx.work.live_vertex_count());
         const std::int64_t delta = target - live;
@@ -93,7 +147,15 @@ void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t 
             stats.reached = true;
             break;
         }
-        area_based_remeshing(ctx, 1, ctx.options.area_iterations_per_step, Stage::VertexCount);
+        if (first) {
+            area_based_remeshing(ctx, 1, ctx.options.area_iterations_per_step, Stage::VertexCount);
+            first = false;
+        } else {
+            std::sort(touched.begin(), touched.end());
+            touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+            local_area_step(ctx, touched, ctx.options.area_iterations_per_step);
+        }
+        touched.clear();
         ++stats.rounds;
 
         // candidates by length relative to the size field: longest first for splits,
@@ -126,6 +188,8 @@ void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t 
                 for (auto v : ring) lock[v.idx()] = stamp;
                 if (lock.size() < m.n_vertices()) lock.resize(m.n_vertices(), 0);
                 lock[created.idx()] = stamp;
+                touched.insert(touched.end(), ring.begin(), ring.end());
+                touched.push_back(created);
                 ++stats.splits;
             } else {
                 // collapse lock set: the closed 1-rings of both ends
@@ -140,6 +204,7 @@ void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t 
                 }
                 if (ctx.ops.collapse_edge(e) != OpRefusal::None) continue;
                 for (auto v : ring) lock[v.idx()] = stamp;
+                touched.insert(touched.end(), ring.begin(), ring.end());
                 ++stats.collapses;
             }
             ++applied;

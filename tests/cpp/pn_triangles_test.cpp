@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 using namespace esr;
@@ -29,11 +30,11 @@ Vec3 flat_point(const TriMesh& m, TriMesh::FaceHandle f, const Bary& b)
 }
 
 // Largest |‖PN(centroid)‖ - 1| and |‖flat centroid‖ - 1| over the faces of an icosphere.
-std::pair<double, double> sphere_errors(int level)
+std::pair<double, double> sphere_errors(int level, PnOptions options = {})
 {
     const TriMesh s = mesh_of(icosphere(level));
     const Features f = detect_features(s, FeatureOptions{});
-    const PnSurface pn(s, f);
+    const PnSurface pn(s, f, options);
     double pn_err = 0.0, flat_err = 0.0;
     const Bary centre{1.0 / 3, 1.0 / 3, 1.0 / 3};
     for (auto face : s.faces()) {
@@ -76,11 +77,18 @@ TEST(PnTriangles, FlatMeshReproducesItself)
 
 TEST(PnTriangles, CloserToTheSphereThanFlatFacesAndConverging)
 {
-    const auto [pn2, flat2] = sphere_errors(2);
-    const auto [pn3, flat3] = sphere_errors(3);
+    PnOptions unclamped;
+    unclamped.max_bulge_over_diagonal = std::numeric_limits<double>::infinity();
+    const auto [pn2, flat2] = sphere_errors(2, unclamped);
+    const auto [pn3, flat3] = sphere_errors(3, unclamped);
     EXPECT_LT(pn2, 0.1 * flat2);
     EXPECT_LT(pn3, 0.1 * flat3);
     EXPECT_LT(pn3, 0.25 * pn2);  // at least quadratic in the edge length
+    // the default bulge clamp acts on this coarse sphere, but it stays closer than flat faces
+    const auto [clamped2, flat2_again] = sphere_errors(2);
+    EXPECT_LT(clamped2, 0.5 * flat2_again);
+    const auto [clamped4, flat4] = sphere_errors(4);
+    EXPECT_LT(clamped4, 0.1 * flat4);  // and is inactive once the mesh is fine
 }
 
 TEST(PnTriangles, AdjacentFacesAgreeOnTheirSharedEdge)
