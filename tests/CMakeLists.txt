@@ -16,6 +16,9 @@ add_executable(esr_unit_tests
   cpp/fidelity_test.cpp
   cpp/parameterization_test.cpp
   cpp/relocation_test.cpp
+  cpp/local_ops_test.cpp
+  cpp/density_test.cpp
+  cpp/remesh_test.cpp
 )
 target_compile_definitions(esr_unit_tests PRIVATE ESR_MODELS_DIR="${ESR_MODELS_DIR}")
 target_link_libraries(esr_unit_tests PRIVATE esr_test_fixtures GTest::gtest_main)

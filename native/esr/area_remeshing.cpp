@@ -1,5 +1,7 @@
 #include "esr/area_remeshing.h"
 
+#include "esr/regularization.h"
+
 #include <deque>
 #include <vector>
 
@@ -58,7 +60,7 @@ void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>
     delaunay_flip_pass(ctx);
 }
 
-std::size_t delaunay_flip_pass(StageContext& ctx)
+std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity)
 {
     TriMesh& m = ctx.work.mesh;
     std::deque<TriMesh::EdgeHandle> queue;
@@ -75,6 +77,7 @@ std::size_t delaunay_flip_pass(StageContext& ctx)
         queue.pop_front();
         queued[e.idx()] = 0;
         if (m.status(e).deleted()) continue;
+        if (keep_regularity && (!m.is_flip_ok(e) || flip_valence_energy_change(ctx.work, e) > 0)) continue;
         if (ctx.ops.flip(e, true) != OpRefusal::None) continue;
         ++flips;
         // the four edges of the quad may now be flippable
@@ -106,6 +109,7 @@ void angle_based_smoothing(StageContext& ctx, int passes)
     monotone.keep_min_angle = true;
     for (int p = 0; p < passes; ++p) {
         relocation_pass(ctx, RelocationMode::Angle, monotone);
+        delaunay_flip_pass(ctx, true);
         ctx.progress.checkpoint(Stage::AngleSmoothing, static_cast<double>(p + 1) / passes);
     }
 }

@@ -17,8 +17,10 @@ enum class RelocationMode { Area, Angle };
 MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOptions& options);
 
 /// Flips every non-feature edge whose flip raises the smallest of its six angles (§11.3), until
-/// none does; bounded by 20 x the edge count. Returns the number of flips.
-std::size_t delaunay_flip_pass(StageContext& ctx);
+/// none does; bounded by 20 x the edge count. With `keep_regularity`, only flips that do not
+/// raise the valence energy R (§5) are made, so the pass cannot undo the regularization.
+/// Returns the number of flips.
+std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity = false);
 
 /// Area-based relocation of the given vertices only (the neighbourhood of a round of splits or
 /// collapses in stage 1), then a flip pass.
@@ -27,7 +29,8 @@ void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>
 /// n_step alternations of n_area area passes and a flip pass.
 void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Stage stage);
 
-/// m_step angle-based passes that never lower a star's smallest angle.
+/// m_step angle-based passes that never lower a star's smallest angle, each followed by a
+/// Delaunay pass that keeps the regularity.
 void angle_based_smoothing(StageContext& ctx, int passes);
 
 }  // namespace esr

@@ -342,6 +342,21 @@ void Regularizer::run()
 
 }  // namespace
 
+int flip_valence_energy_change(const WorkMesh& work, TriMesh::EdgeHandle e)
+{
+    const TriMesh& m = work.mesh;
+    const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
+    int d = 0;
+    for (const auto& [v, dv] : {std::pair{m.from_vertex_handle(h), -1}, std::pair{m.to_vertex_handle(h), -1},
+                                std::pair{m.to_vertex_handle(m.next_halfedge_handle(h)), +1},
+                                std::pair{m.to_vertex_handle(m.next_halfedge_handle(o)), +1}}) {
+        if (work.type(v) == VertexType::Corner) continue;
+        const int x = static_cast<int>(m.valence(v)) - (m.is_boundary(v) ? 4 : 6);
+        d += (x + dv) * (x + dv) - x * x;
+    }
+    return d;
+}
+
 std::int64_t valence_energy(const WorkMesh& work)
 {
     std::int64_t r = 0;

@@ -23,6 +23,9 @@ struct RegularizationStats {
 /// R(M) of Eq. 5 with d_opt = 6 inside and 4 on the boundary; corners are not counted.
 std::int64_t valence_energy(const WorkMesh& work);
 
+/// Change of R when edge e is flipped (a, b lose one, the opposite vertices gain one).
+int flip_valence_energy_change(const WorkMesh& work, TriMesh::EdgeHandle e);
+
 /// `target_vertex_count` breaks the tie between long and short edges (short first above it).
 void regularize_connectivity(StageContext& ctx, std::int64_t target_vertex_count, RegularizationStats& stats);
 

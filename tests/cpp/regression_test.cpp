@@ -2,6 +2,7 @@
 // topology matches models/SOURCES.md, and where the paper's Table 1 lists the original mesh
 // our metrics reproduce its numbers.
 #include "esr/mesh_io.h"
+#include "esr/features.h"
 #include "esr/metrics.h"
 
 #include <gtest/gtest.h>
@@ -101,4 +102,74 @@ TEST(Models, DistanceOfAModelToItselfIsZeroAndToAShiftedCopyIsTheShift)
     // A translation by t moves no point farther than t from the other surface.
     EXPECT_LE(d.hausdorff, 1e-3 + 1e-12);
     EXPECT_GT(d.hausdorff, 0.2e-3);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The remesher on the paper's models at Table 1's vertex counts, and on the open and
+// multi-component models. Bounds are the quality measured when they were written with a
+// margin (see the closing notes of the pipeline issue); the paper's own numbers are the goal
+// recorded in bench/run_benchmark.py, not asserted here yet.
+
+#include "esr/remesh.h"
+
+namespace {
+
+struct RemeshCase {
+    const char* name;
+    std::int64_t target;
+    double max_irregular_percent, min_mean_min_angle_deg, max_hausdorff;
+};
+
+const RemeshCase kRemeshCases[] = {
+    {"cow", 4551, 20.0, 44.0, 8e-3},          {"helmet", 2728, 16.0, 45.0, 10e-3},
+    {"triceratops", 2758, 26.0, 41.0, 8e-3},  {"fandisk", 5135, 12.0, 46.0, 5e-3},
+    {"horse", 5695, 14.0, 47.0, 5e-3},        {"feline", 10825, 20.0, 45.0, 5e-3},
+    {"mushroom", 2337, 12.0, 46.0, 6e-3},     {"blobby_3cc", 1820, 18.0, 46.0, 7e-3},
+    {"elephant-with-holes", 2798, 48.0, 42.0, 10e-3},
+};
+
+}  // namespace
+
+TEST(RemeshModels, TopologyCountQualityAndErrorOnEveryModel)
+{
+    for (const auto& c : kRemeshCases) {
+        SCOPED_TRACE(c.name);
+        if (!std::filesystem::exists(model_path(c.name))) GTEST_SKIP() << "models not found";
+        const TriMesh original = read_mesh(model_path(c.name)).mesh;
+        RemeshOptions options;
+        options.target_vertex_count = c.target;
+        const RemeshResult r = remesh(original, options);
+        const Topology before = measure_topology(original), after = measure_topology(r.mesh);
+        EXPECT_EQ(after.components, before.components);
+        EXPECT_EQ(after.boundary_loops, before.boundary_loops);
+        EXPECT_EQ(after.genus, before.genus);
+        EXPECT_NEAR(static_cast<double>(r.mesh.n_vertices()), static_cast<double>(c.target), 0.015 * c.target);
+        const MeshQuality q = measure_quality(r.mesh);
+        EXPECT_LE(q.irregular_vertex_percent, c.max_irregular_percent);
+        EXPECT_GE(q.mean_min_angle_deg, c.min_mean_min_angle_deg);
+        DistanceOptions fast;
+        fast.min_area_samples = 50000;
+        EXPECT_LE(surface_distance(original, r.mesh, fast).hausdorff, c.max_hausdorff);
+    }
+}
+
+TEST(RemeshModels, FandiskKeepsEveryCorner)
+{
+    REQUIRE_MODEL("fandisk");
+    const TriMesh original = read_mesh(model_path("fandisk")).mesh;
+    FeatureOptions fo;
+    const Features features = detect_features(original, fo);
+    RemeshOptions options;
+    options.target_vertex_count = 5135;
+    const RemeshResult r = remesh(original, options);
+    std::size_t found = 0;
+    for (auto v : original.vertices()) {
+        if (features.type(v) != VertexType::Corner) continue;
+        bool kept = false;
+        for (auto w : r.mesh.vertices()) kept = kept || r.mesh.point(w) == original.point(v);
+        found += kept;
+        EXPECT_TRUE(kept) << "corner " << v.idx() << " lost";
+    }
+    EXPECT_EQ(found, features.corner_count);
+    EXPECT_GE(found, 20u);
 }

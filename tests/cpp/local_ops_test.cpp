@@ -1,0 +1,143 @@
+#include "esr/local_ops.h"
+#include "esr/metrics.h"
+#include "fixtures.h"
+#include "pipeline_fixture.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace esr;
+using namespace esr::test;
+
+namespace {
+
+// Every vertex on the PN surface of the face it reports; every face of M consistent.
+void check_invariants(const Pipeline& p)
+{
+    const double tol = 1e-9 * p.map->bbox_diagonal();
+    for (auto v : p.work->mesh.vertices())
+        EXPECT_LE((p.work->mesh.point(v) - p.map->position(p.work->surface(v))).norm(), tol) << "vertex " << v.idx();
+    for (auto f : p.work->mesh.faces()) EXPECT_EQ(p.work->mesh.valence(f), 3u);
+}
+
+// A flat quad (a, b, c, d) split along a-b: long and thin when `stretch` > 1.
+TriangleSoup diamond(double stretch)
+{
+    return {{{0, 0, 0}, {2 * stretch, 0, 0}, {stretch, 0.4, 0}, {stretch, -0.4, 0}}, {{0, 1, 2}, {1, 0, 3}}};
+}
+
+TriMesh::EdgeHandle edge_between(const TriMesh& m, int a, int b)
+{
+    return m.edge_handle(m.find_halfedge(TriMesh::VertexHandle(a), TriMesh::VertexHandle(b)));
+}
+
+}  // namespace
+
+TEST(LocalOps, DelaunayFlipImprovesTheMinimumAngleOrIsRefused)
+{
+    {
+        Pipeline p(mesh_of(diamond(2.0)));  // the diagonal a-b is long: flipping to c-d helps
+        // the boundary edges are features, but the diagonal is not
+        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 1), true), OpRefusal::None);
+        EXPECT_TRUE(p.work->mesh.find_halfedge(TriMesh::VertexHandle(2), TriMesh::VertexHandle(3)).is_valid());
+        check_invariants(p);
+    }
+    {
+        Pipeline p(mesh_of(diamond(0.2)));  // a-b is already the short diagonal
+        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 1), true), OpRefusal::NoGain);
+    }
+    {
+        // b is a reflex corner of the quad a, d, b, c: the edge c-d would leave it
+        const TriangleSoup s{{{0, 0, 0}, {1, 0, 0}, {0.5, 0.3, 0}, {2, -0.1, 0}}, {{0, 1, 2}, {1, 0, 3}}};
+        Pipeline p(mesh_of(s));
+        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 1), false), OpRefusal::Geometry);
+    }
+    {
+        TriangleSoup s = grid(1, 1);  // a unit square: both diagonals give the same angles
+        Pipeline p(mesh_of(s));
+        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 3), true), OpRefusal::NoGain);
+        EXPECT_EQ(p.ops->stats().flips.no_gain, 1u);
+    }
+}
+
+TEST(LocalOps, FeatureAndBoundaryEdgesAreNeverFlipped)
+{
+    Pipeline p(mesh_of(cube_grid(2)));
+    for (auto e : p.work->mesh.edges())
+        if (p.work->is_feature(e)) EXPECT_EQ(p.ops->flip(e, false), OpRefusal::Feature);
+}
+
+TEST(LocalOps, SplitOfAnInteriorEdgePutsTheNewVertexOnTheSurface)
+{
+    Pipeline p(mesh_of(icosphere(2)));
+    const std::size_t before = p.work->mesh.n_vertices();
+    TriMesh::VertexHandle v;
+    ASSERT_EQ(p.ops->split(TriMesh::EdgeHandle(10), &v), OpRefusal::None);
+    EXPECT_EQ(p.work->mesh.n_vertices(), before + 1);
+    EXPECT_EQ(p.work->mesh.valence(v), 4u);
+    EXPECT_NEAR(p.work->mesh.point(v).norm(), 1.0, 5e-3);  // on the PN sphere, not the chord
+    check_invariants(p);
+}
+
+TEST(LocalOps, SplittingAFeatureEdgeLeavesExactlyTwoFeatureHalves)
+{
+    Pipeline p(mesh_of(cube_grid(2)));
+    TriMesh::EdgeHandle crease;
+    for (auto e : p.work->mesh.edges())
+        if (p.work->is_feature(e)) crease = e;
+    const std::size_t features_before = [&] {
+        std::size_t n = 0;
+        for (auto e : p.work->mesh.edges()) n += p.work->is_feature(e);
+        return n;
+    }();
+    TriMesh::VertexHandle v;
+    ASSERT_EQ(p.ops->split(crease, &v), OpRefusal::None);
+    EXPECT_EQ(p.work->type(v), VertexType::Curve);
+    std::size_t feature_spokes = 0, features_after = 0;
+    for (auto h : p.work->mesh.voh_range(v)) feature_spokes += p.work->is_feature(p.work->mesh.edge_handle(h));
+    for (auto e : p.work->mesh.edges()) features_after += p.work->is_feature(e);
+    EXPECT_EQ(feature_spokes, 2u);
+    EXPECT_EQ(features_after, features_before + 1);
+    // the new vertex is on the cube's edge: two coordinates are 0 or 1
+    const Vec3& x = p.work->mesh.point(v);
+    int on = 0;
+    for (int i = 0; i < 3; ++i) on += std::abs(x[i]) < 1e-12 || std::abs(x[i] - 1) < 1e-12;
+    EXPECT_GE(on, 2);
+    check_invariants(p);
+}
+
+TEST(LocalOps, CollapseFollowsTheLinkConditionAndValenceFormula)
+{
+    {
+        Pipeline p(mesh_of(tetrahedron()));
+        for (auto h : p.work->mesh.halfedges()) EXPECT_NE(p.ops->check_collapse(h), OpRefusal::None);
+    }
+    Pipeline p(mesh_of(icosphere(2)));
+    // an edge between two valence-6 vertices: the merged vertex has 6 + 6 - 4 = 8
+    TriMesh::HalfedgeHandle h;
+    for (auto g : p.work->mesh.halfedges())
+        if (p.work->mesh.valence(p.work->mesh.from_vertex_handle(g)) == 6 &&
+            p.work->mesh.valence(p.work->mesh.to_vertex_handle(g)) == 6) {
+            h = g;
+            break;
+        }
+    ASSERT_TRUE(h.is_valid());
+    const auto kept = p.work->mesh.to_vertex_handle(h);
+    ASSERT_EQ(p.ops->collapse(h), OpRefusal::None);
+    EXPECT_EQ(p.work->mesh.valence(kept), 8u);
+    EXPECT_EQ(p.work->live_vertex_count(), 161u);
+    check_invariants(p);
+}
+
+TEST(LocalOps, CornersAreNeverRemovedAndCurvesOnlyAlongThemselves)
+{
+    Pipeline p(mesh_of(cube_grid(3)));
+    for (auto h : p.work->mesh.halfedges()) {
+        const auto a = p.work->mesh.from_vertex_handle(h);
+        const auto e = p.work->mesh.edge_handle(h);
+        const OpRefusal r = p.ops->check_collapse(h);
+        if (p.work->type(a) == VertexType::Corner) EXPECT_EQ(r, OpRefusal::Feature);
+        if (p.work->type(a) == VertexType::Curve && !p.work->is_feature(e)) EXPECT_EQ(r, OpRefusal::Feature);
+    }
+}

@@ -1,0 +1,214 @@
+// End to end on meshes built in code (ALGORITHM.md §20): topology kept, counts reached,
+// features kept, good triangles, determinism, cancellation.
+#include "esr/area_remeshing.h"
+#include "esr/metrics.h"
+#include "esr/regularization.h"
+#include "esr/remesh.h"
+#include "fixtures.h"
+#include "pipeline_fixture.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace esr;
+using namespace esr::test;
+
+namespace {
+RemeshOptions with_target(std::int64_t n)
+{
+    RemeshOptions o;
+    o.target_vertex_count = n;
+    return o;
+}
+
+void expect_same_topology(const TriMesh& a, const TriMesh& b)
+{
+    const Topology ta = measure_topology(a), tb = measure_topology(b);
+    EXPECT_EQ(ta.components, tb.components);
+    EXPECT_EQ(ta.boundary_loops, tb.boundary_loops);
+    EXPECT_EQ(ta.genus, tb.genus);
+}
+}  // namespace
+
+TEST(Remesh, SphereReachesTheCountWithGoodTriangles)
+{
+    const TriMesh sphere = mesh_of(icosphere(3));  // 642 vertices
+    for (std::int64_t target : {300, 1500}) {
+        SCOPED_TRACE(target);
+        const RemeshResult r = remesh(sphere, with_target(target));
+        expect_same_topology(sphere, r.mesh);
+        EXPECT_NEAR(static_cast<double>(r.mesh.n_vertices()), static_cast<double>(target), 0.01 * target);
+        const MeshQuality q = measure_quality(r.mesh);
+        // measured 23-35 deg, 49.9-52 deg, 8-13 % (bounds leave a margin)
+        EXPECT_GE(q.min_angle_deg, 20.0);
+        EXPECT_GE(q.mean_min_angle_deg, 48.0);
+        EXPECT_LE(q.irregular_vertex_percent, 16.0);
+        for (auto v : r.mesh.vertices()) EXPECT_NEAR(r.mesh.point(v).norm(), 1.0, 5e-3);
+    }
+}
+
+TEST(Remesh, DiskKeepsItsBoundaryAndCorners)
+{
+    const TriMesh disk = mesh_of(grid(8, 8));
+    const RemeshResult r = remesh(disk, with_target(150));
+    expect_same_topology(disk, r.mesh);
+    // the four corners of the square are kept, every boundary vertex is on the square
+    int corners = 0;
+    for (auto v : r.mesh.vertices()) {
+        const Vec3& x = r.mesh.point(v);
+        EXPECT_NEAR(x[2], 0.0, 1e-12);
+        if (r.mesh.is_boundary(v)) {
+            const double d = std::min({std::abs(x[0]), std::abs(x[0] - 1), std::abs(x[1]), std::abs(x[1] - 1)});
+            EXPECT_LT(d, 1e-12);
+            corners += (std::abs(x[0]) < 1e-12 || std::abs(x[0] - 1) < 1e-12) &&
+                       (std::abs(x[1]) < 1e-12 || std::abs(x[1] - 1) < 1e-12);
+        }
+    }
+    EXPECT_EQ(corners, 4);
+    EXPECT_GE(measure_quality(r.mesh).mean_min_angle_deg, 45.0);
+}
+
+TEST(Remesh, CubeKeepsCreasesAndCorners)
+{
+    const TriMesh cube = mesh_of(cube_grid(4));
+    const RemeshResult r = remesh(cube, with_target(400));
+    expect_same_topology(cube, r.mesh);
+    int corners = 0;
+    for (auto v : r.mesh.vertices()) {
+        const Vec3& x = r.mesh.point(v);
+        int on = 0;
+        for (int i = 0; i < 3; ++i) on += std::abs(x[i]) < 1e-12 || std::abs(x[i] - 1) < 1e-12;
+        EXPECT_GE(on, 1) << "vertex off the cube";
+        corners += on == 3;
+    }
+    EXPECT_EQ(corners, 8);
+    // every edge whose faces meet at 90 degrees lies on a cube edge
+    for (auto e : r.mesh.edges()) {
+        const auto f0 = r.mesh.face_handle(r.mesh.halfedge_handle(e, 0));
+        const auto f1 = r.mesh.face_handle(r.mesh.halfedge_handle(e, 1));
+        const double c = face_normal(r.mesh, f0) | face_normal(r.mesh, f1);
+        if (c > 0.5) continue;
+        for (auto v : {r.mesh.from_vertex_handle(r.mesh.halfedge_handle(e, 0)), r.mesh.to_vertex_handle(r.mesh.halfedge_handle(e, 0))}) {
+            const Vec3& x = r.mesh.point(v);
+            int on = 0;
+            for (int i = 0; i < 3; ++i) on += std::abs(x[i]) < 1e-12 || std::abs(x[i] - 1) < 1e-12;
+            EXPECT_GE(on, 2);
+        }
+    }
+}
+
+TEST(Remesh, TorusKeepsItsGenus)
+{
+    const TriMesh t = mesh_of(torus(30, 12));
+    const RemeshResult r = remesh(t, with_target(500));
+    expect_same_topology(t, r.mesh);
+    EXPECT_EQ(measure_topology(r.mesh).genus, 1);
+    EXPECT_GE(measure_quality(r.mesh).mean_min_angle_deg, 45.0);
+}
+
+TEST(Remesh, LoneTetrahedronAndSeveralComponentsRemeshCleanly)
+{
+    const RemeshResult tet = remesh(mesh_of(tetrahedron()), with_target(60));
+    expect_same_topology(mesh_of(tetrahedron()), tet.mesh);
+    EXPECT_GE(tet.mesh.n_vertices(), 30u);
+
+    TriangleSoup both = icosphere(2);
+    const TriangleSoup small = icosphere(1);
+    const auto offset = static_cast<std::int64_t>(both.vertices.size());
+    for (const auto& p : small.vertices) both.vertices.push_back({1e-3 * p[0] + 5, 1e-3 * p[1], 1e-3 * p[2]});
+    for (const auto& f : small.triangles) both.triangles.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+    const TriMesh two = mesh_of(both);
+    const RemeshResult r = remesh(two, with_target(300));
+    expect_same_topology(two, r.mesh);
+}
+
+TEST(Remesh, EqualSeedsGiveEqualResults)
+{
+    const TriMesh m = mesh_of(icosphere(3));
+    const RemeshResult a = remesh(m, with_target(700));
+    const RemeshResult b = remesh(m, with_target(700));
+    ASSERT_EQ(a.mesh.n_vertices(), b.mesh.n_vertices());
+    for (auto v : a.mesh.vertices()) EXPECT_EQ(a.mesh.point(v), b.mesh.point(v));
+}
+
+TEST(Remesh, CancellationStopsWithCancelled)
+{
+    struct StopAtStage2 : Progress {
+        bool cancel_requested() override { return stage_ == Stage::AreaRemeshing; }
+        void stage_begin(Stage s) override { stage_ = s; }
+        Stage stage_ = Stage::Preparation;
+    } stop;
+    EXPECT_THROW(remesh(mesh_of(icosphere(3)), with_target(700), {}, {}, &stop), Cancelled);
+}
+
+TEST(Remesh, BadOptionsAndTargetsAreInvalidInput)
+{
+    const TriMesh m = mesh_of(icosphere(1));
+    RemeshOptions o = with_target(100);
+    o.area_steps = 0;
+    EXPECT_THROW(remesh(m, o), InvalidInputError);
+    EXPECT_THROW(remesh(m, with_target(std::int64_t(1) << 40)), InvalidInputError);
+}
+
+TEST(Regularization, EasyFlipRestoresARegularTorus)
+{
+    // flip one edge of a fully regular torus: two valence-5 and two valence-7 vertices appear,
+    // and the edge between the 5s is easy again
+    Pipeline p(mesh_of(torus(24, 12)));
+    ASSERT_EQ(valence_energy(*p.work), 0);
+    p.work->mesh.flip(TriMesh::EdgeHandle(100));
+    ASSERT_EQ(valence_energy(*p.work), 4);
+    RegularizationStats stats;
+    regularize_connectivity(*p.ctx, static_cast<std::int64_t>(p.work->live_vertex_count()), stats);
+    EXPECT_EQ(stats.energy_after, 0);
+    EXPECT_GE(stats.easy_flips, 1u);
+}
+
+TEST(Regularization, LowersTheEnergyOfARandomTriangulationWithinTheVertexBudget)
+{
+    Pipeline p(mesh_of(icosphere(3)));
+    // scramble the connectivity with admissible flips that lower the minimum angle
+    std::size_t flipped = 0;
+    for (auto e : p.work->mesh.edges())
+        if (e.idx() % 7 == 0 && p.work->mesh.is_flip_ok(e)) {
+            p.work->mesh.flip(e);
+            ++flipped;
+        }
+    ASSERT_GT(flipped, 50u);
+    const std::int64_t before = valence_energy(*p.work);
+    const std::size_t v0 = p.work->live_vertex_count();
+    RegularizationStats stats;
+    regularize_connectivity(*p.ctx, static_cast<std::int64_t>(v0), stats);
+    EXPECT_LT(stats.energy_after, before / 3);
+    EXPECT_LE(std::abs(static_cast<double>(p.work->live_vertex_count()) - v0), 0.02 * v0);
+}
+
+TEST(AreaRemeshing, EqualizesTriangleAreasOnAFlatSquare)
+{
+    // a grid with jittered interior vertices: area equalization lowers the spread of areas
+    TriangleSoup s = grid(10, 10);
+    for (std::size_t i = 0; i < s.vertices.size(); ++i) {
+        auto& p = s.vertices[i];
+        if (p[0] > 0 && p[0] < 1 && p[1] > 0 && p[1] < 1) {
+            p[0] += 0.03 * std::sin(12.9898 * i);
+            p[1] += 0.03 * std::cos(78.233 * i);
+        }
+    }
+    Pipeline p(mesh_of(s));
+    auto spread = [&] {
+        double sum = 0, sq = 0;
+        std::size_t n = 0;
+        for (auto f : p.work->mesh.faces()) {
+            const double a = p.work->mesh.calc_face_area(f);
+            sum += a;
+            sq += a * a;
+            ++n;
+        }
+        const double mean = sum / n;
+        return std::sqrt(sq / n - mean * mean) / mean;
+    };
+    const double before = spread();
+    area_based_remeshing(*p.ctx, 5, 2, Stage::AreaRemeshing);
+    EXPECT_LT(spread(), 0.7 * before);
+}
