@@ -16,6 +16,8 @@ echo "== Python module and CLI tests ($PYTHON)"
 "$PYTHON" -m pytest -p no:cacheprovider -q tests/python
 
 echo "== Blender headless tests"
+# The add-on zip that tests/blender/test_addon_package.py installs into a fresh profile.
+"$PYTHON" build_addon.py
 blender -b --factory-startup -noaudio -P tests/blender/run.py -- tests/blender -q
 
 echo "test.sh: all suites passed in $(( $(date +%s) - start )) s"

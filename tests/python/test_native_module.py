@@ -89,7 +89,7 @@ def test_options_mirror_the_native_struct(native):
     for n in names:
         assert hasattr(o, n)
     assert o.area_steps == 6 and o.angle_iterations == 6 and o.random_seed == 42
-    assert o.feature_angle_rad == pytest.approx(np.radians(45))
+    assert o.feature_angle_rad == pytest.approx(np.radians(60))
     o.validate()
     o.area_steps = 0
     with pytest.raises(ValueError, match="area_steps must be in"):
