@@ -65,7 +65,7 @@ int main(int argc, char** argv)
             // T = tau x result face count (paper §4.4); here the result is M = M_O itself.
             const std::size_t lifetime = static_cast<std::size_t>(0.2 * static_cast<double>(original.n_faces()));
             esr::SurfaceMap map(original, features, pn, lifetime, 1);
-            esr::WorkMesh work(original, features);
+            esr::WorkMesh work(original, features, pn);
             esr::MoveStats stats;
             const esr::MoveOptions options;
             std::mt19937 rng(1);

@@ -24,9 +24,20 @@ void OpCounts::count(OpRefusal r)
 
 double min_triangle_angle(const Vec3& a, const Vec3& b, const Vec3& c)
 {
-    double angles[3];
-    triangle_angles(a, b, c, angles);
-    return std::min({angles[0], angles[1], angles[2]});
+    // the smallest angle is opposite the shortest side (law of sines): one atan2, not three
+    const double ab = (b - a).sqrnorm(), bc = (c - b).sqrnorm(), ca = (a - c).sqrnorm();
+    const Vec3 *apex = &c, *p = &a, *q = &b;  // apex opposite the shortest side p-q
+    if (bc <= ab && bc <= ca) {
+        apex = &a;
+        p = &b;
+        q = &c;
+    } else if (ca <= ab && ca <= bc) {
+        apex = &b;
+        p = &c;
+        q = &a;
+    }
+    const Vec3 u = *p - *apex, w = *q - *apex;
+    return std::atan2((u % w).norm(), u | w);
 }
 
 namespace {
@@ -184,7 +195,7 @@ OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created,
     // topology: OpenMesh leaves the new elements' properties undefined, so set every one
     const auto v = m.add_vertex(x);
     m.split(e, v);
-    work_.surface(v) = sp;
+    work_.set_surface(v, sp, map_.normal(sp));
     work_.set_type(v, type);
     work_.set_curve_position(v, feature ? curve : -1, arc);
     work_.set_origin(v, -1);

@@ -239,6 +239,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         if (after < before) return refuse(MoveRefusal::NoGain);
     }
     const SurfacePoint old_point = work.surface(v);
+    const Vec3 old_normal = work.surface_normal(v);
     const double old_arc = work.arc(v);
     for (std::size_t j = 0; j < star.triangle_count(); ++j) {
         const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
@@ -247,7 +248,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         if (!((old_n | new_n) > 0.0)) return refuse(MoveRefusal::FoldOver);
     }
     // evaluate the side normals with the vertex at its new place
-    work.surface(v) = new_point;
+    work.set_surface(v, new_point, map.normal(new_point));
     if (on_curve) work.set_curve_position(v, work.curve(v), new_arc);
     m.point(v) = new_x;
     bool admissible = true;
@@ -266,7 +267,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         admissible = is_admissible(f, options.fidelity, map.min_twice_area());
     }
     if (!admissible) {
-        work.surface(v) = old_point;
+        work.set_surface(v, old_point, old_normal);
         if (on_curve) work.set_curve_position(v, work.curve(v), old_arc);
         m.point(v) = old_x;
         return refuse(MoveRefusal::Inadmissible);

@@ -103,7 +103,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     // T = tau x the result's face count (paper §4.4)
     const auto lifetime = static_cast<std::size_t>(options.patch_lifetime_factor * 2.0 * static_cast<double>(target)) + 1;
     SurfaceMap map(original, features, pn, lifetime, options.random_seed);
-    WorkMesh work(original, features);
+    WorkMesh work(original, features, pn);
     const FidelityThresholds fidelity =
         FidelityThresholds::from_angles(options.smoothness_angle_rad, options.distance_angle_rad);
     LocalOps ops(work, map, fidelity);

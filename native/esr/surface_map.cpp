@@ -190,6 +190,7 @@ void SurfaceMap::side_normals(VertexType type, const SurfacePoint& p, int curve_
 
 Vec3 SurfaceMap::normal_facing(const WorkMesh& work, TriMesh::VertexHandle v, const Vec3& face_normal) const
 {
+    if (work.type(v) == VertexType::Smooth) return work.surface_normal(v);
     return normal_facing(work.type(v), work.surface(v), work.curve(v), work.arc(v), work.origin(v), face_normal);
 }
 

@@ -70,6 +70,12 @@ public:
 
     /// Recomputes a vertex's 3-D position from its surface point.
     void place(WorkMesh& work, TriMesh::VertexHandle v) const { work.mesh.point(v) = position(work.surface(v)); }
+    /// Puts v at p on M_O: surface point, cached normal and 3-D position.
+    void set_surface(WorkMesh& work, TriMesh::VertexHandle v, const SurfacePoint& p) const
+    {
+        work.set_surface(v, p, normal(p));
+        work.mesh.point(v) = position(p);
+    }
 
     /// Twice-area below which a face counts as degenerate (relative to M_O's size).
     double min_twice_area() const { return min_twice_area_; }

@@ -4,13 +4,14 @@
 
 namespace esr {
 
-WorkMesh::WorkMesh(const TriMesh& original, const Features& features) : mesh(original)
+WorkMesh::WorkMesh(const TriMesh& original, const Features& features, const PnSurface& pn) : mesh(original)
 {
     mesh.request_vertex_status();
     mesh.request_edge_status();
     mesh.request_halfedge_status();
     mesh.request_face_status();
     mesh.add_property(surface_, kSurfaceProperty);
+    mesh.add_property(normal_, kNormalProperty);
     mesh.add_property(type_, kTypeProperty);
     mesh.add_property(curve_, kCurveProperty);
     mesh.add_property(arc_, kArcProperty);
@@ -29,7 +30,7 @@ WorkMesh::WorkMesh(const TriMesh& original, const Features& features) : mesh(ori
                 break;
             }
         ESR_CHECK(sp.face.is_valid(), "vertex " << v.idx() << " has no face");
-        surface(v) = sp;
+        set_surface(v, sp, pn.normal(sp.face, sp.bary));
         set_type(v, features.type(v));
         set_curve_position(v, -1, 0.0);
         set_origin(v, features.type(v) == VertexType::Corner ? v.idx() : -1);

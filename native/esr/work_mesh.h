@@ -22,19 +22,28 @@ inline constexpr const char* kArcProperty = "esr:v:arc";
 inline constexpr const char* kOriginProperty = "esr:v:origin";
 inline constexpr const char* kFeatureProperty = "esr:e:is_feature";
 inline constexpr const char* kEdgeCurveProperty = "esr:e:curve";
+inline constexpr const char* kNormalProperty = "esr:v:surface_normal";
 
 class WorkMesh {
 public:
     /// M := a copy of M_O; every vertex sits at its own corner of an incident original face,
     /// curve vertices also know their curve and arc length, corners their original vertex.
-    WorkMesh(const TriMesh& original, const Features& features);
+    WorkMesh(const TriMesh& original, const Features& features, const PnSurface& pn);
     WorkMesh(const WorkMesh&) = delete;
     WorkMesh& operator=(const WorkMesh&) = delete;
 
     TriMesh mesh;
 
-    SurfacePoint& surface(TriMesh::VertexHandle v) { return mesh.property(surface_, v); }
     const SurfacePoint& surface(TriMesh::VertexHandle v) const { return mesh.property(surface_, v); }
+    /// Sets v's place on M_O together with the surface normal there (PN normal; cached because
+    /// every fidelity test of every face around v asks for it).
+    void set_surface(TriMesh::VertexHandle v, const SurfacePoint& p, const Vec3& normal)
+    {
+        mesh.property(surface_, v) = p;
+        mesh.property(normal_, v) = normal;
+    }
+    /// The PN normal at surface(v) (for corner and curve vertices one of their side normals).
+    const Vec3& surface_normal(TriMesh::VertexHandle v) const { return mesh.property(normal_, v); }
     VertexType type(TriMesh::VertexHandle v) const { return mesh.property(type_, v); }
     void set_type(TriMesh::VertexHandle v, VertexType t) { mesh.property(type_, v) = t; }
     int curve(TriMesh::VertexHandle v) const { return mesh.property(curve_, v); }
@@ -57,6 +66,7 @@ public:
 
 private:
     OpenMesh::VPropHandleT<SurfacePoint> surface_;
+    OpenMesh::VPropHandleT<Vec3> normal_;
     OpenMesh::VPropHandleT<VertexType> type_;
     OpenMesh::VPropHandleT<int> curve_;
     OpenMesh::VPropHandleT<double> arc_;

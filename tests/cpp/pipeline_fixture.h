@@ -33,7 +33,7 @@ struct Pipeline {
         pn = std::make_unique<PnSurface>(original, features);
         density = std::make_unique<Density>(original, features, DensityOptions{});
         map = std::make_unique<SurfaceMap>(original, features, *pn, 2 * original.n_faces() + 1, 3);
-        work = std::make_unique<WorkMesh>(original, features);
+        work = std::make_unique<WorkMesh>(original, features, *pn);
         const auto fidelity = FidelityThresholds::from_angles(options.smoothness_angle_rad, options.distance_angle_rad);
         ops = std::make_unique<LocalOps>(*work, *map, fidelity);
         MoveOptions move;

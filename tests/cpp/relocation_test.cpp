@@ -32,7 +32,7 @@ struct Reference {
         pn = std::make_unique<PnSurface>(original, features);
         map = std::make_unique<SurfaceMap>(original, features, *pn,
                                            lifetime ? lifetime : original.n_faces() / 5 + 1, 7);
-        work = std::make_unique<WorkMesh>(original, features);
+        work = std::make_unique<WorkMesh>(original, features, *pn);
     }
 };
 
