@@ -15,20 +15,6 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 Eigen::Vector3d to_eigen(const Vec3& p) { return {p[0], p[1], p[2]}; }
 
-double bbox_diagonal(const TriMesh& mesh)
-{
-    bool any = false;
-    Vec3 lo(0.0), hi(0.0);
-    for (auto v : mesh.vertices()) {
-        const Vec3& p = mesh.point(v);
-        if (!any) lo = hi = p;
-        lo.minimize(p);
-        hi.maximize(p);
-        any = true;
-    }
-    return any ? (hi - lo).norm() : 0.0;
-}
-
 // Reproducible uniform numbers in [0, 1) independent of the standard library (splitmix64).
 class UniformRandom {
 public:
@@ -112,6 +98,20 @@ OneSided sample_distances(const TriMesh& from, const TriMesh& to, const Distance
 }
 
 }  // namespace
+
+double bbox_diagonal(const TriMesh& mesh)
+{
+    bool any = false;
+    Vec3 lo(0.0), hi(0.0);
+    for (auto v : mesh.vertices()) {
+        const Vec3& p = mesh.point(v);
+        if (!any) lo = hi = p;
+        lo.minimize(p);
+        hi.maximize(p);
+        any = true;
+    }
+    return any ? (hi - lo).norm() : 0.0;
+}
 
 void triangle_angles(const Vec3& a, const Vec3& b, const Vec3& c, double angles_rad[3])
 {

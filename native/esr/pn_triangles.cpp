@@ -1,5 +1,7 @@
 #include "esr/pn_triangles.h"
 
+#include "esr/metrics.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -30,15 +32,7 @@ Bary clamp_bary(const Bary& b)
 
 PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions& options) : patches_(m.n_faces())
 {
-    Vec3 lo(0.0), hi(0.0);
-    bool first = true;
-    for (auto v : m.vertices()) {
-        if (first) lo = hi = m.point(v);
-        lo.minimize(m.point(v));
-        hi.maximize(m.point(v));
-        first = false;
-    }
-    const double diagonal = (hi - lo).norm();
+    const double diagonal = bbox_diagonal(m);
     for (auto f : m.faces()) {
         const auto h = face_corners(m, f);
         Vec3 P[3], N[3];

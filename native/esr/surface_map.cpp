@@ -1,6 +1,7 @@
 #include "esr/surface_map.h"
 
 #include "esr/errors.h"
+#include "esr/metrics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,15 +13,7 @@ SurfaceMap::SurfaceMap(const TriMesh& original, const Features& features, const 
     : original_(original), features_(features), pn_(pn), pool_(original, patch_lifetime, patch_options),
       random_state_(random_seed)
 {
-    Vec3 lo(0.0), hi(0.0);
-    bool first = true;
-    for (auto v : original.vertices()) {
-        if (first) lo = hi = original.point(v);
-        lo.minimize(original.point(v));
-        hi.maximize(original.point(v));
-        first = false;
-    }
-    bbox_diagonal_ = (hi - lo).norm();
+    bbox_diagonal_ = esr::bbox_diagonal(original);
     min_twice_area_ = 1e-12 * bbox_diagonal_ * bbox_diagonal_;
 }
 
