@@ -8,6 +8,11 @@ bash scripts/setup_deps.sh
 bash scripts/build.sh
 PYTHON=$(scripts/blender_python.sh)
 "$PYTHON" build_addon.py >/dev/null
+ZIP=$(ls -t dist/explicit_remesh-*.zip | head -1)
 SAMPLE=${1:-blend_samples/cow.blend}
 shift || true
-blender -b "$SAMPLE" -noaudio --python scripts/demo_blender.py -- "$@" 2>&1 | grep -v "^Blender quit$"
+# a scratch profile: the add-on is installed there, never into the user's own
+PROFILE=$(mktemp -d)
+trap 'rm -rf "$PROFILE"' EXIT
+BLENDER_USER_SCRIPTS="$PROFILE/scripts" BLENDER_USER_CONFIG="$PROFILE/config" \
+  blender -b "$SAMPLE" -noaudio --python scripts/demo_blender.py -- "$ZIP" "$@" 2>&1 | grep -v "^Blender quit$"

@@ -1,9 +1,10 @@
-"""The main job, inside `blender -b SAMPLE.blend`: loads the built add-on (build-addon/staging,
-made by build_addon.py), remeshes the active object with the scene's settings through
-bpy.ops.object.explicit_remesh, and prints the quality report with the time split into
-conversion, native remesh and writing the result.
+"""The main job, inside `blender -b SAMPLE.blend`: installs and enables the add-on zip made by
+build_addon.py (demo.sh points BLENDER_USER_SCRIPTS/CONFIG at a scratch profile, so the user's
+own profile is not touched), remeshes the active object with the scene's settings, prints the
+quality report with the time split into conversion, native remesh and writing the result, and
+runs bpy.ops.object.explicit_remesh once more as a user would.
 
-    blender -b blend_samples/cow.blend --python scripts/demo_blender.py -- [--target-vertices N]
+    blender -b blend_samples/cow.blend --python scripts/demo_blender.py -- ZIP [--target-vertices N]
 """
 import argparse
 import json
@@ -13,17 +14,15 @@ import time
 
 import bpy
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "build-addon" / "staging"))
-import explicit_remesh  # noqa: E402
-from explicit_remesh import api, conversion  # noqa: E402
-
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 parser = argparse.ArgumentParser(prog="demo_blender.py")
+parser.add_argument("zip", help="dist/explicit_remesh-<version>.zip")
 parser.add_argument("--target-vertices", type=int, default=None)
 args = parser.parse_args(argv)
 
-explicit_remesh.register()
+print("install:", bpy.ops.preferences.addon_install(filepath=str(pathlib.Path(args.zip).resolve()), overwrite=True),
+      "enable:", bpy.ops.preferences.addon_enable(module="explicit_remesh"))
+from explicit_remesh import api  # noqa: E402  (the installed copy)
 obj = bpy.context.view_layer.objects.active
 if obj is None or obj.type != 'MESH':
     obj = next(o for o in bpy.context.scene.objects if o.type == 'MESH')
