@@ -34,12 +34,12 @@ PACKAGE = "explicit_remesh"
 SCENES = (
     ("cow", "cow", (0.45, -1.0, 0.35)),
     ("fandisk", "fandisk", (1.0, -0.8, 0.7)),
-    ("open_mushroom", "mushroom", (0.5, -1.0, -0.45)),
+    ("open_mushroom", "mushroom", (0.5, -1.0, 0.45)),
 )
-RESOLUTION = (720, 540)
+RESOLUTION = (600, 450)
 SAMPLES_PER_PIXEL = 16        # antialiasing only: every shader is an emission
 FRAME_MARGIN = 1.06           # ortho frame over the object's projected extent
-DOT_RADIUS_OVER_EDGE = 0.25   # dot radius over the mean length of the vertex's edges
+DOT_RADIUS_OVER_EDGE = 0.30   # dot radius over the mean length of the vertex's edges
 DOT_RADIUS_MAX_OVER_DIAG = 0.005  # ... and at most this over the bbox diagonal (big triangles)
 WIRE_PIXELS = 1.0
 
@@ -82,7 +82,7 @@ def headlight_material(name, color, key, wire=False):
     geometry = tree.nodes.new("ShaderNodeNewGeometry")
     facing = tree.nodes.new("ShaderNodeVectorMath")
     facing.operation = 'DOT_PRODUCT'
-    _link(tree, geometry, "Normal", facing, 0)
+    _link(tree, geometry, "True Normal", facing, 0)  # flat, whatever the shading flag
     _link(tree, geometry, "Incoming", facing, 1)
     absolute = tree.nodes.new("ShaderNodeMath")
     absolute.operation = 'ABSOLUTE'
@@ -92,7 +92,7 @@ def headlight_material(name, color, key, wire=False):
     _link(tree, absolute, "Value", head, "Value")
     towards_key = tree.nodes.new("ShaderNodeVectorMath")
     towards_key.operation = 'DOT_PRODUCT'
-    _link(tree, geometry, "Normal", towards_key, 0)
+    _link(tree, geometry, "True Normal", towards_key, 0)
     towards_key.inputs[1].default_value = tuple(key)
     lit = tree.nodes.new("ShaderNodeMath")
     lit.operation = 'MAXIMUM'
@@ -143,7 +143,6 @@ def dots_object(name, centres, radii, material, conversion, matrix_world):
     faces = (sphere_f[None] + len(sphere_v) * np.arange(len(centres))[:, None, None])
     mesh = bpy.data.meshes.new(name)
     conversion.write_mesh(mesh, vertices, faces.reshape(-1, 3))
-    mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), dtype=bool))
     mesh.materials.append(material)
     obj = bpy.data.objects.new(name, mesh)
     bpy.context.scene.collection.objects.link(obj)
@@ -262,8 +261,6 @@ def picture_sample(sample, object_name, direction, out_dir, native, conversion):
     for label, mesh_obj in (("before", obj), ("after", new)):
         mesh_obj.data.materials.clear()
         mesh_obj.data.materials.append(materials["surface"])
-        mesh_obj.data.polygons.foreach_set(
-            "use_smooth", np.zeros(len(mesh_obj.data.polygons), dtype=bool))
         dots = valence_dots(mesh_obj, conversion, materials)
         path = out_dir / f"{sample}_{label}.png"
         t0 = time.perf_counter()

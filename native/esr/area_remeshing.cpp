@@ -1,7 +1,10 @@
+
 #include "esr/area_remeshing.h"
 
 #include "esr/regularization.h"
 
+#include <algorithm>
+#include <cmath>
 #include <deque>
 #include <vector>
 
@@ -60,6 +63,23 @@ void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>
     delaunay_flip_pass(ctx);
 }
 
+namespace {
+constexpr double kRepairAngleRad = 15.0 * M_PI / 180.0;
+
+// The smallest angle of the two faces of e.
+double smallest_angle_at(const TriMesh& m, TriMesh::EdgeHandle e)
+{
+    double smallest = M_PI;
+    for (int i = 0; i < 2; ++i) {
+        const auto h = m.halfedge_handle(e, i);
+        if (!m.face_handle(h).is_valid()) continue;
+        smallest = std::min(smallest, min_triangle_angle(m.point(m.from_vertex_handle(h)), m.point(m.to_vertex_handle(h)),
+                                                         m.point(m.to_vertex_handle(m.next_halfedge_handle(h)))));
+    }
+    return smallest;
+}
+}  // namespace
+
 std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity)
 {
     TriMesh& m = ctx.work.mesh;
@@ -77,7 +97,9 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity)
         queue.pop_front();
         queued[e.idx()] = 0;
         if (m.status(e).deleted()) continue;
-        if (keep_regularity && (!m.is_flip_ok(e) || flip_valence_energy_change(ctx.work, e) > 0)) continue;
+        if (keep_regularity && (!m.is_flip_ok(e) || (flip_valence_energy_change(ctx.work, e) > 0 &&
+                                                     smallest_angle_at(m, e) > kRepairAngleRad)))
+            continue;
         if (ctx.ops.flip(e, true) != OpRefusal::None) continue;
         ++flips;
         // the four edges of the quad may now be flippable

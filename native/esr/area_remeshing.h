@@ -17,8 +17,9 @@ enum class RelocationMode { Area, Angle };
 MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOptions& options);
 
 /// Flips every non-feature edge whose flip raises the smallest of its six angles (§11.3), until
-/// none does; bounded by 20 x the edge count. With `keep_regularity`, only flips that do not
-/// raise the valence energy R (§5) are made, so the pass cannot undo the regularization.
+/// none does; bounded by 20 x the edge count. With `keep_regularity`, flips that raise the
+/// valence energy R (§5) are made only to repair a triangle whose smallest angle is below
+/// 15 degrees, so the pass does not undo the regularization.
 /// Returns the number of flips.
 std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity = false);
 

@@ -52,7 +52,7 @@ Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c)
 }  // namespace
 
 bool LocalOps::face_admissible(TriMesh::VertexHandle a, const Vec3& xa, TriMesh::VertexHandle b, const Vec3& xb,
-                               TriMesh::VertexHandle c, const Vec3& xc) const
+                               TriMesh::VertexHandle c, const Vec3& xc, double old_error) const
 {
     FaceSample f;
     f.x[0] = xa;
@@ -62,7 +62,8 @@ bool LocalOps::face_admissible(TriMesh::VertexHandle a, const Vec3& xa, TriMesh:
     f.n[0] = map_.normal_facing(work_, a, nf);
     f.n[1] = map_.normal_facing(work_, b, nf);
     f.n[2] = map_.normal_facing(work_, c, nf);
-    return is_admissible(f, fidelity_, map_.min_twice_area());
+    if (is_admissible(f, fidelity_, map_.min_twice_area())) return true;
+    return old_error > 1.0 && fidelity_error(f, fidelity_) <= old_error;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -103,10 +104,13 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_ga
     const double after = std::min(min_triangle_angle(xc, xa, xd), min_triangle_angle(xd, xb, xc));
     if (require_gain && !(after > before + min_gain_rad)) return refuse(OpRefusal::NoGain);
 
-    // no fold-over against the faces they replace, then fidelity
-    const Vec3 old_n = unit_normal(xa, xb, xc) + unit_normal(xb, xa, xd);
+    // no fold-over against the faces they replace (area-weighted, so that a degenerate cap,
+    // whose own normal means nothing, does not block its repair), then fidelity
+    const Vec3 old_n = ((xb - xa) % (xc - xa)) + ((xa - xb) % (xd - xb));
     if (!((unit_normal(xc, xa, xd) | old_n) > 0.0) || !((unit_normal(xd, xb, xc) | old_n) > 0.0))
         return refuse(OpRefusal::Geometry);
+    // Flips must give admissible faces: letting them be merely "no worse" (as collapses may)
+    // measured a higher Hausdorff error on the cow (6.4e-3 against 5.4e-3).
     if (!face_admissible(c, xc, a, xa, d, xd) || !face_admissible(d, xd, b, xb, c, xc))
         return refuse(OpRefusal::Inadmissible);
 
@@ -252,6 +256,8 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle)
     // geometry and fidelity of every face that had a and keeps existing, now with b
     const Vec3 xb = m.point(b);
     double smallest = M_PI;
+    double old_error = 1.0;
+    for (auto f : m.vf_range(a)) old_error = std::max(old_error, face_error(f));
     for (auto g : m.voh_range(a)) {
         const auto f = m.face_handle(g);
         if (!f.is_valid() || f == m.face_handle(h) || f == m.face_handle(o)) continue;
@@ -265,7 +271,7 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle)
         const bool fq = (eq.is_valid() && work_.is_feature(m.edge_handle(eq))) ||
                         work_.is_feature(m.edge_handle(m.prev_halfedge_handle(g)));
         if (fp && fq && work_.is_feature(m.edge_handle(m.next_halfedge_handle(g)))) return OpRefusal::Feature;
-        if (!face_admissible(b, xb, p, xp, q, xq)) return OpRefusal::Inadmissible;
+        if (!face_admissible(b, xb, p, xp, q, xq, old_error)) return OpRefusal::Inadmissible;
         smallest = std::min(smallest, min_triangle_angle(xb, xp, xq));
     }
     if (min_angle) *min_angle = smallest;

@@ -66,8 +66,11 @@ public:
     FidelityThresholds fidelity() const { return fidelity_; }
 
 private:
+    /// The face (a, b, c) at the given positions passes the fidelity test, or, where the faces it
+    /// replaces already fail it, is no worse than the worst of them (`old_error`, err of §4.1):
+    /// so an operation may repair a bad region without making fidelity worse anywhere.
     bool face_admissible(TriMesh::VertexHandle a, const Vec3& xa, TriMesh::VertexHandle b, const Vec3& xb,
-                         TriMesh::VertexHandle c, const Vec3& xc) const;
+                         TriMesh::VertexHandle c, const Vec3& xc, double old_error = 1.0) const;
 
     WorkMesh& work_;
     SurfaceMap& map_;

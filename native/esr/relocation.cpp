@@ -264,6 +264,8 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         f.n[0] = map.normal_facing(work, v, nf);
         f.n[1] = map.normal_facing(work, a, nf);
         f.n[2] = map.normal_facing(work, b, nf);
+        // a "no worse than before" rule here, as collapses have, measured a worse Hausdorff
+        // error on the helmet (10.5e-3 against 7.4e-3): moves must give admissible faces
         admissible = is_admissible(f, options.fidelity, map.min_twice_area());
     }
     if (!admissible) {
