@@ -4,6 +4,7 @@
 #pragma once
 
 #include "esr/mesh.h"
+#include "esr/options.h"
 
 #include <cmath>
 #include <cstddef>
@@ -11,14 +12,20 @@
 namespace esr {
 
 struct FidelityThresholds {
-    double cos_smoothness = std::cos(0.3490658503988659);  // cos theta_smth (20 deg)
-    double cos_distance = std::cos(0.5235987755982988);    // cos theta_dist (30 deg)
-    double theta_smoothness_rad = 0.3490658503988659;
-    double theta_distance_rad = 0.5235987755982988;
+    // defaults are RemeshOptions' (one source): theta_smth 45 deg, theta_dist 60 deg
+    double theta_smoothness_rad = RemeshOptions{}.smoothness_angle_rad;
+    double theta_distance_rad = RemeshOptions{}.distance_angle_rad;
+    double cos_smoothness = std::cos(theta_smoothness_rad);
+    double cos_distance = std::cos(theta_distance_rad);
 
     static FidelityThresholds from_angles(double smoothness_rad, double distance_rad)
     {
-        return {std::cos(smoothness_rad), std::cos(distance_rad), smoothness_rad, distance_rad};
+        FidelityThresholds t;
+        t.theta_smoothness_rad = smoothness_rad;
+        t.theta_distance_rad = distance_rad;
+        t.cos_smoothness = std::cos(smoothness_rad);
+        t.cos_distance = std::cos(distance_rad);
+        return t;
     }
 };
 
