@@ -134,6 +134,15 @@ double LocalOps::face_error(TriMesh::FaceHandle f) const
     return fidelity_error(s, fidelity_);
 }
 
+bool LocalOps::face_is_admissible(TriMesh::FaceHandle f) const
+{
+    const TriMesh& m = work_.mesh;
+    TriMesh::VertexHandle v[3];
+    int i = 0;
+    for (auto x : m.fv_range(f)) v[i++] = x;
+    return face_admissible(v[0], m.point(v[0]), v[1], m.point(v[1]), v[2], m.point(v[2]));
+}
+
 OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created, double max_error)
 {
     TriMesh& m = work_.mesh;
@@ -256,8 +265,15 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle)
     // geometry and fidelity of every face that had a and keeps existing, now with b
     const Vec3 xb = m.point(b);
     double smallest = M_PI;
-    double old_error = 1.0;
-    for (auto f : m.vf_range(a)) old_error = std::max(old_error, face_error(f));
+    // the worst fidelity error around a, computed only if a new face fails the test
+    double old_error = -1.0;
+    auto worst_old_error = [&] {
+        if (old_error < 0.0) {
+            old_error = 1.0;
+            for (auto f : m.vf_range(a)) old_error = std::max(old_error, face_error(f));
+        }
+        return old_error;
+    };
     for (auto g : m.voh_range(a)) {
         const auto f = m.face_handle(g);
         if (!f.is_valid() || f == m.face_handle(h) || f == m.face_handle(o)) continue;
@@ -271,7 +287,8 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle)
         const bool fq = (eq.is_valid() && work_.is_feature(m.edge_handle(eq))) ||
                         work_.is_feature(m.edge_handle(m.prev_halfedge_handle(g)));
         if (fp && fq && work_.is_feature(m.edge_handle(m.next_halfedge_handle(g)))) return OpRefusal::Feature;
-        if (!face_admissible(b, xb, p, xp, q, xq, old_error)) return OpRefusal::Inadmissible;
+        if (!face_admissible(b, xb, p, xp, q, xq) && !face_admissible(b, xb, p, xp, q, xq, worst_old_error()))
+            return OpRefusal::Inadmissible;
         smallest = std::min(smallest, min_triangle_angle(xb, xp, xq));
     }
     if (min_angle) *min_angle = smallest;

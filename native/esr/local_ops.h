@@ -51,6 +51,8 @@ public:
 
     /// err(f) of ALGORITHM.md §4.1 for a face of M (with the side normals facing it).
     double face_error(TriMesh::FaceHandle f) const;
+    /// The fidelity test for a face of M as it is (cheaper than face_error: no angles).
+    bool face_is_admissible(TriMesh::FaceHandle f) const;
 
     //  collapse(h): a -> b  removes a = from(h); b keeps its place on the surface.
     OpRefusal collapse(TriMesh::HalfedgeHandle h);

@@ -36,16 +36,14 @@ void refine_violating_regions(StageContext& ctx, VertexCountStats& stats)
     const std::size_t cap = ctx.work.live_vertex_count() / 2;
     auto count_inadmissible = [&] {
         std::size_t n = 0;
-        for (auto f : m.faces()) n += ctx.ops.face_error(f) > 1.0;
+        for (auto f : m.faces()) n += !ctx.ops.face_is_admissible(f);
         return n;
     };
     stats.inadmissible_faces_before = count_inadmissible();
     for (int round = 0; round < 3 && stats.refinement_splits < cap; ++round) {
         std::vector<std::pair<TriMesh::FaceHandle, double>> bad;
-        for (auto f : m.faces()) {
-            const double err = ctx.ops.face_error(f);
-            if (err > 1.0) bad.emplace_back(f, err);
-        }
+        for (auto f : m.faces())
+            if (!ctx.ops.face_is_admissible(f)) bad.emplace_back(f, ctx.ops.face_error(f));
         if (bad.empty()) break;
         std::size_t applied = 0;
         for (const auto& [f, err] : bad) {
