@@ -64,7 +64,7 @@ def prepare(obj, settings, *, depsgraph=None):
         depsgraph = bpy.context.evaluated_depsgraph_get()
     mesh_input = conversion.read_input(
         obj, depsgraph, apply_modifiers=settings["apply_modifiers"],
-        use_sharp_edges=settings["use_sharp_edges"], keep_boundaries=settings["keep_boundaries"],
+        use_sharp_edges=settings["use_sharp_edges"],
         density_group=settings["density_group"], density_strength=settings["density_strength"])
     if len(mesh_input.faces) == 0:
         raise ValueError(f"'{obj.name}' has no faces")
@@ -135,7 +135,7 @@ def remesh_object(obj, target_vertices=None, *, progress=None, **settings):
     """Remeshes `obj` (a mesh object in Object Mode) into a new object "<name>_remeshed" and
     returns it; `obj` is not changed. `settings` are ESR_PG_settings names (RemeshOptions
     fields such as feature_angle_rad, and target_mode, target_ratio, use_sharp_edges,
-    keep_boundaries, density_group, density_strength, apply_modifiers); the others keep their
+    density_group, density_strength, apply_modifiers); the others keep their
     defaults. Raises ValueError for bad input, esr_native.RemeshError when remeshing fails and
     esr_native.Cancelled when `progress` returned True."""
     job = prepare(obj, resolve_settings(target_vertices, **settings))

@@ -206,7 +206,7 @@ class MeshInput:
 
 
 def read_input(obj, depsgraph=None, *, apply_modifiers=True, use_sharp_edges=True,
-               keep_boundaries=True, density_group="", density_strength=1.0):
+               boundary_as_features=True, density_group="", density_strength=1.0):
     """Reads `obj` (a mesh object) into a MeshInput. With `apply_modifiers`, the evaluated mesh
     of `depsgraph` is read (modifiers applied), else the object's own mesh data."""
     if obj.type != 'MESH':
@@ -229,7 +229,7 @@ def read_input(obj, depsgraph=None, *, apply_modifiers=True, use_sharp_edges=Tru
             sharp = _keep_triangle_edges(read_sharp_edges(mesh), faces, n)
             pieces.append(sharp)
         boundary = boundary_edges(faces) if len(faces) else np.empty((0, 2), dtype=np.int64)
-        if keep_boundaries:
+        if boundary_as_features:  # the remesher treats them as features anyway
             pieces.append(boundary)
         features = None
         if pieces and sum(len(p) for p in pieces):

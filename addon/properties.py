@@ -26,7 +26,6 @@ UI_DEFAULTS = {
     "target_mode": 'RATIO',      # 'RATIO' of the input's vertex count, or a vertex 'COUNT'
     "target_ratio": 1.0,         # output vertices / input vertices in 'RATIO' mode
     "use_sharp_edges": True,     # Blender sharp edges become feature edges
-    "keep_boundaries": True,     # boundary edges are passed as feature edges too
     "density_group": "",         # vertex group painting extra density ("" = none)
     "density_strength": 1.0,     # scales the group's weights, 0..1
     "apply_modifiers": True,     # remesh the evaluated mesh (modifiers applied)
@@ -81,6 +80,10 @@ class ESR_PG_settings(bpy.types.PropertyGroup):
         name="Feature Angle", subtype='ANGLE', default=_D.feature_angle_rad,
         min=1e-4, max=3.141592653589793,
         description="An edge is a crease (kept sharp) when its two face normals differ by more")
+    keep_boundaries: BoolProperty(
+        name="Keep Boundary Corners", default=_D.keep_boundaries,
+        description="Open boundaries are always kept; with this on their sharp turns stay "
+                    "fixed corners, off the boundary is smoothed as one curve")
     smoothness_angle_rad: FloatProperty(
         name="Smoothness Angle", subtype='ANGLE', default=_D.smoothness_angle_rad,
         min=1e-4, max=3.1414,
@@ -144,10 +147,6 @@ class ESR_PG_settings(bpy.types.PropertyGroup):
         name="Sharp Edges as Features", default=UI_DEFAULTS["use_sharp_edges"],
         description="Keep the edges marked sharp as feature curves, in addition to the creases "
                     "found by the feature angle")
-    keep_boundaries: BoolProperty(
-        name="Keep Boundaries", default=UI_DEFAULTS["keep_boundaries"],
-        description="Pass open boundary edges as feature edges too (the remesher already "
-                    "treats boundary curves as features; this makes it explicit)")
     density_group: StringProperty(
         name="Density Group", default=UI_DEFAULTS["density_group"],
         description="Vertex group whose weights ask for more vertices (weight 1 = Painted "

@@ -160,7 +160,10 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
             for (auto h : m.voh_range(v))
                 if (out.is_feature_edge[m.edge_handle(h).idx()]) ends[k++] = m.point(m.to_vertex_handle(h));
             const Vec3& x = m.point(v);
-            if (angle_between(x - ends[0], ends[1] - x) > options.corner_angle_rad) type = VertexType::Corner;
+            const bool on_boundary = m.is_boundary(v);
+            if ((options.boundary_corners || !on_boundary) &&
+                angle_between(x - ends[0], ends[1] - x) > options.corner_angle_rad)
+                type = VertexType::Corner;
             // a boundary vertex with a single face is the tip of a spike
             if (m.is_boundary(v) && m.valence(v) == 2) type = VertexType::Corner;
         } else if (n_feature != 0) {

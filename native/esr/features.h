@@ -52,6 +52,9 @@ struct FeatureOptions {
     /// Detected creases that end in the open after at most this many edges are dropped: on
     /// scanned and sculpted meshes they are folds of single slivers, not creases.
     int max_noise_chain_edges = 4;
+    /// When false, a boundary vertex is a corner only where the boundary meets a crease or
+    /// has a single face: the turning-angle rule is not applied along boundaries.
+    bool boundary_corners = true;
 };
 
 /// Finds the features of `original`: edges whose face normals differ by more than the feature

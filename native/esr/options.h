@@ -9,6 +9,7 @@ namespace esr {
 struct RemeshOptions {
     std::int64_t target_vertex_count = 0;  // N_target, §3.4; 0 keeps the input's count
     double feature_angle_rad = 1.0471975511965976;    // theta_feat 60 deg: crease if face normals differ more
+    bool keep_boundaries = true;         // sharp turns of open boundaries stay as fixed corners
     double smoothness_angle_rad = 0.7853981633974483; // theta_smth 45 deg, Eq. 1
     double distance_angle_rad = 1.0471975511965976;   // theta_dist 60 deg, Eq. 2
     double curvature_alpha = 0.5;        // alpha in Psi = 1/(alpha|K| + beta H^2), beta = 1 - alpha
@@ -37,6 +38,9 @@ void for_each_option(Visitor&& visit)
           "Number of output vertices (N_target, paper 3.4); 0 keeps the input's count.");
     visit("feature_angle_rad", &O::feature_angle_rad,
           "An edge is a crease when its two face normals differ by more (radians).");
+    visit("keep_boundaries", &O::keep_boundaries,
+          "Boundaries are always kept; with this set, their sharp turns (over 45 deg) are fixed "
+          "corners too, else the boundary is smoothed as one curve.");
     visit("smoothness_angle_rad", &O::smoothness_angle_rad,
           "theta_smth of Eq. 1: largest angle between a new face's normal and the surface normal "
           "at its corners (radians).");

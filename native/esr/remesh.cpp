@@ -89,6 +89,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     stats.quality_before = measure_quality(original);
     FeatureOptions feature_options;
     feature_options.feature_angle_rad = options.feature_angle_rad;
+    feature_options.boundary_corners = options.keep_boundaries;
     const Features features = detect_features(original, feature_options, marked_edges);
     stats.feature_edges = features.feature_edge_count;
     stats.corners = features.corner_count;

@@ -197,7 +197,7 @@ def test_cube_quads_are_read_as_twelve_triangles(conversion):
 def test_ngon_is_triangulated_by_loop_triangles(conversion):
     bpy.ops.mesh.primitive_circle_add(vertices=12, fill_type='NGON')
     obj = bpy.context.active_object
-    data = conversion.read_input(obj, apply_modifiers=False, keep_boundaries=True)
+    data = conversion.read_input(obj, apply_modifiers=False, boundary_as_features=True)
     assert data.faces.shape == (10, 3)
     assert data.feature_edges.shape == (12, 2)  # its 12 boundary edges
     assert data.boundary_edge_count == 12
@@ -271,7 +271,7 @@ def test_boundary_edges_of_an_open_grid(conversion):
     assert len(boundary) == len(vertices_on_boundary)  # one closed loop
     assert {tuple(p) for p in data.feature_edges.tolist()} == {tuple(p) for p in boundary.tolist()}
     assert conversion.read_input(obj, bpy.context.evaluated_depsgraph_get(),
-                                 keep_boundaries=False).feature_edges is None
+                                 boundary_as_features=False).feature_edges is None
 
 
 def test_valence_classes_follow_fig5(conversion):

@@ -86,6 +86,17 @@ TEST(Features, FlatDiskHasCurveBoundaryAndCornersWhereItTurns)
     EXPECT_EQ(f.curves.size(), 4u);
 }
 
+TEST(Features, BoundaryCornersCanBeTurnedOff)
+{
+    const TriMesh disk = mesh_of(grid(4, 3));
+    FeatureOptions smooth_boundary;
+    smooth_boundary.boundary_corners = false;
+    const Features f = detect_features(disk, smooth_boundary);
+    // the two corners on the diagonal have two faces; the other two have one face (a spike)
+    EXPECT_EQ(count_type(f, VertexType::Corner), 2u);
+    EXPECT_EQ(f.curves.size(), 2u);
+}
+
 TEST(Features, ClosedBoundaryWithoutCornersIsOneClosedCurve)
 {
     // An open fan is a disk whose boundary is a regular polygon: turns of 360/12 = 30 degrees.
