@@ -65,7 +65,9 @@ TEST(LocalOps, FeatureAndBoundaryEdgesAreNeverFlipped)
 {
     Pipeline p(mesh_of(cube_grid(2)));
     for (auto e : p.work->mesh.edges())
-        if (p.work->is_feature(e)) EXPECT_EQ(p.ops->flip(e, false), OpRefusal::Feature);
+        if (p.work->is_feature(e)) {
+            EXPECT_EQ(p.ops->flip(e, false), OpRefusal::Feature);
+        }
 }
 
 TEST(LocalOps, SplitOfAnInteriorEdgePutsTheNewVertexOnTheSurface)
@@ -137,7 +139,11 @@ TEST(LocalOps, CornersAreNeverRemovedAndCurvesOnlyAlongThemselves)
         const auto a = p.work->mesh.from_vertex_handle(h);
         const auto e = p.work->mesh.edge_handle(h);
         const OpRefusal r = p.ops->check_collapse(h);
-        if (p.work->type(a) == VertexType::Corner) EXPECT_EQ(r, OpRefusal::Feature);
-        if (p.work->type(a) == VertexType::Curve && !p.work->is_feature(e)) EXPECT_EQ(r, OpRefusal::Feature);
+        if (p.work->type(a) == VertexType::Corner) {
+            EXPECT_EQ(r, OpRefusal::Feature);
+        }
+        if (p.work->type(a) == VertexType::Curve && !p.work->is_feature(e)) {
+            EXPECT_EQ(r, OpRefusal::Feature);
+        }
     }
 }
