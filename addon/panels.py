@@ -111,6 +111,7 @@ class VIEW3D_PT_esr_advanced(bpy.types.Panel):
         col.prop(settings, "area_steps")
         col.prop(settings, "area_iterations_per_step")
         col.prop(settings, "regularize")
+        col.prop(settings, "regularization_rounds")
         col.prop(settings, "angle_iterations")
         col = layout.column(align=True)
         col.prop(settings, "patch_lifetime_factor")

@@ -124,6 +124,11 @@ class ESR_PG_settings(bpy.types.PropertyGroup):
     angle_iterations: IntProperty(
         name="Angle Iterations", default=_D.angle_iterations, min=0, max=1000, soft_max=20,
         description="m_step, final angle-based smoothing passes (paper 5-10)")
+    regularization_rounds: IntProperty(
+        name="Regularization Rounds", default=_D.regularization_rounds, min=1, max=20,
+        soft_max=6,
+        description="Rounds of connectivity regularization, each followed by angle smoothing "
+                    "(the paper does one)")
     patch_lifetime_factor: FloatProperty(
         name="Patch Lifetime", default=_D.patch_lifetime_factor, min=1e-3, max=10.0,
         soft_max=1.0,

@@ -50,6 +50,8 @@ void validate(const RemeshOptions& o)
             "area_iterations_per_step", "in [1, 1000]", o.area_iterations_per_step);
     require(o.angle_iterations >= 0 && o.angle_iterations <= 1000, "angle_iterations",
             "in [0, 1000]", o.angle_iterations);
+    require(o.regularization_rounds >= 1 && o.regularization_rounds <= 20, "regularization_rounds",
+            "in [1, 20]", o.regularization_rounds);
     require(std::isfinite(o.patch_lifetime_factor) && o.patch_lifetime_factor > 0.0 &&
                 o.patch_lifetime_factor <= 10.0,
             "patch_lifetime_factor", "in (0, 10]", o.patch_lifetime_factor);

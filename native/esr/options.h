@@ -20,6 +20,7 @@ struct RemeshOptions {
     int area_iterations_per_step = 2;    // n_area, paper 1-3
     bool regularize = true;              // §5 connectivity regularization
     int angle_iterations = 6;            // m_step, paper 5-10
+    int regularization_rounds = 2;       // stage 3 + stage 4 alternations (paper: one)
     double patch_lifetime_factor = 1.0;  // tau, §4.4: x result face count (paper 0.1-0.3; 1 measured 2x faster)
     std::uint64_t random_seed = 42;      // walks and visiting orders are reproducible
 };
@@ -62,6 +63,9 @@ void for_each_option(Visitor&& visit)
     visit("regularize", &O::regularize, "Run the connectivity regularization of paper 5.");
     visit("angle_iterations", &O::angle_iterations,
           "m_step, final angle-based smoothing passes (paper 5-10).");
+    visit("regularization_rounds", &O::regularization_rounds,
+          "Rounds of regularization followed by angle smoothing; the paper does one, a second "
+          "one finds easy and drifting edges that the smoothing uncovered.");
     visit("patch_lifetime_factor", &O::patch_lifetime_factor,
           "tau of paper 4.4: a patch unused for tau x (result face count) look-ups is freed.");
     visit("random_seed", &O::random_seed, "Seed of every random choice; equal seeds, equal results.");

@@ -21,7 +21,7 @@ TEST(Options, EveryFieldIsVisitedOnceWithADoc)
         ++count;
     });
     EXPECT_EQ(static_cast<std::size_t>(count), names.size());
-    EXPECT_EQ(count, 15);  // a new RemeshOptions field must be added to for_each_option too
+    EXPECT_EQ(count, 16);  // a new RemeshOptions field must be added to for_each_option too
 }
 
 TEST(Options, ValidateNamesTheBadField)

@@ -84,7 +84,7 @@ def test_isolated_vertices_are_dropped_with_a_warning(native):
 
 def test_options_mirror_the_native_struct(native):
     names = native.RemeshOptions.field_names()
-    assert len(names) == len(set(names)) == 15
+    assert len(names) == len(set(names)) == 16
     o = native.RemeshOptions()
     for n in names:
         assert hasattr(o, n)
