@@ -97,10 +97,13 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity)
         queue.pop_front();
         queued[e.idx()] = 0;
         if (m.status(e).deleted()) continue;
-        if (keep_regularity && (!m.is_flip_ok(e) || (flip_valence_energy_change(ctx.work, e) > 0 &&
-                                                     smallest_angle_at(m, e) > kRepairAngleRad)))
-            continue;
-        if (ctx.ops.flip(e, true) != OpRefusal::None) continue;
+        bool repair = false;
+        if (keep_regularity) {
+            if (!m.is_flip_ok(e)) continue;
+            repair = smallest_angle_at(m, e) < kRepairAngleRad;
+            if (!repair && flip_valence_energy_change(ctx.work, e) > 0) continue;
+        }
+        if (ctx.ops.flip(e, true, 1e-3, repair) != OpRefusal::None) continue;
         ++flips;
         // the four edges of the quad may now be flippable
         const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
@@ -123,6 +126,31 @@ void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Sta
         delaunay_flip_pass(ctx);
         ctx.progress.checkpoint(stage, static_cast<double>(s + 1) / steps);
     }
+}
+
+std::size_t remove_slivers(StageContext& ctx, double max_angle_rad)
+{
+    TriMesh& m = ctx.work.mesh;
+    std::vector<TriMesh::FaceHandle> slivers;
+    for (auto f : m.faces()) {
+        auto h = m.halfedge_handle(f);
+        const Vec3& a = m.point(m.from_vertex_handle(h));
+        const Vec3& b = m.point(m.to_vertex_handle(h));
+        const Vec3& c = m.point(m.to_vertex_handle(m.next_halfedge_handle(h)));
+        if (min_triangle_angle(a, b, c) < max_angle_rad) slivers.push_back(f);
+    }
+    std::size_t done = 0;
+    for (auto f : slivers) {
+        if (m.status(f).deleted()) continue;
+        // the face's edges, longest first
+        std::vector<std::pair<double, TriMesh::EdgeHandle>> edges;
+        for (auto h : m.fh_range(f)) edges.emplace_back(m.calc_edge_sqr_length(m.edge_handle(h)), m.edge_handle(h));
+        std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+        if (ctx.ops.flip(edges.front().second, true, 1e-3, true) == OpRefusal::None ||
+            ctx.ops.collapse_edge(edges.back().second) == OpRefusal::None)
+            ++done;
+    }
+    return done;
 }
 
 void angle_based_smoothing(StageContext& ctx, int passes)

@@ -30,6 +30,11 @@ void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>
 /// n_step alternations of n_area area passes and a flip pass.
 void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Stage stage);
 
+/// Removes slivers: every triangle whose smallest angle is below `max_angle_rad` gets its
+/// longest edge flipped or, failing that, its shortest edge collapsed (both in repair mode:
+/// no face may get a worse fidelity error). Returns the number of operations.
+std::size_t remove_slivers(StageContext& ctx, double max_angle_rad);
+
 /// m_step angle-based passes that never lower a star's smallest angle, each followed by a
 /// Delaunay pass that keeps the regularity.
 void angle_based_smoothing(StageContext& ctx, int passes);

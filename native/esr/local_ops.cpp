@@ -69,7 +69,7 @@ bool LocalOps::face_admissible(TriMesh::VertexHandle a, const Vec3& xa, TriMesh:
 // ---------------------------------------------------------------------------------------------
 // flip
 
-OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad)
+OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad, bool repair)
 {
     TriMesh& m = work_.mesh;
     auto refuse = [&](OpRefusal r) {
@@ -109,9 +109,11 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_ga
     const Vec3 old_n = ((xb - xa) % (xc - xa)) + ((xa - xb) % (xd - xb));
     if (!((unit_normal(xc, xa, xd) | old_n) > 0.0) || !((unit_normal(xd, xb, xc) | old_n) > 0.0))
         return refuse(OpRefusal::Geometry);
-    // Flips must give admissible faces: letting them be merely "no worse" (as collapses may)
-    // measured a higher Hausdorff error on the cow (6.4e-3 against 5.4e-3).
-    if (!face_admissible(c, xc, a, xa, d, xd) || !face_admissible(d, xd, b, xb, c, xc))
+    // Flips must give admissible faces: letting every flip be merely "no worse" (as collapses
+    // may) measured a higher Hausdorff error on the cow (6.4e-3 against 5.4e-3); only the
+    // repair of caps may.
+    const double old_error = repair ? std::max(face_error(m.face_handle(h)), face_error(m.face_handle(o))) : 1.0;
+    if (!face_admissible(c, xc, a, xa, d, xd, old_error) || !face_admissible(d, xd, b, xb, c, xc, old_error))
         return refuse(OpRefusal::Inadmissible);
 
     m.flip(e);

@@ -39,7 +39,9 @@ public:
     //             d          d
     /// `require_gain`: the Delaunay pass's rule, the smallest of the six angles must grow by
     /// min_gain_rad (ALGORITHM.md §11.1); connectivity flips (§5) pass false.
-    OpRefusal flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad = 1e-3);
+    /// `repair`: the new faces need only be no worse (in fidelity error) than the two they
+    /// replace, for removing caps that are already inadmissible.
+    OpRefusal flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad = 1e-3, bool repair = false);
 
     //  split(e):  c          c       the new vertex m lies on the surface at the midpoint:
     //           a---b  =>  a-m-b     lifted through the hinge (a, b, c), or at the arc-length

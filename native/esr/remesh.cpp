@@ -16,6 +16,9 @@ namespace esr {
 
 namespace {
 
+// Triangles with a smallest angle below this are repaired at the end.
+constexpr double kSliverAngleRad = 10.0 * M_PI / 180.0;
+
 // Bytes of memory one output vertex needs, measured generously (mesh, properties, queues).
 constexpr double kBytesPerVertex = 2048.0;
 
@@ -166,6 +169,13 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
         timer.reset();
         if (!options.regularize) break;  // more smoothing rounds would change nothing new
     }
+    // last, the slivers that smoothing and flips left (a little: cow min angle 1.5 -> 1.9 deg)
+    timer.emplace(progress, stats.stage_seconds, Stage::AngleSmoothing);
+    if (remove_slivers(ctx, kSliverAngleRad) > 0) {
+        work.mesh.garbage_collection();
+        angle_based_smoothing(ctx, 2);
+    }
+    timer.reset();
 
     timer.emplace(progress, stats.stage_seconds, Stage::Output);
     result.mesh = extract(work.mesh);
