@@ -6,6 +6,7 @@
 #pragma once
 
 #include "esr/fidelity.h"
+#include "esr/metrics.h"
 #include "esr/surface_map.h"
 #include "esr/work_mesh.h"
 
@@ -82,7 +83,5 @@ private:
     LocalOpStats stats_;
 };
 
-/// The smallest interior angle of triangle (a, b, c), radians.
-double min_triangle_angle(const Vec3& a, const Vec3& b, const Vec3& c);
 
 }  // namespace esr

@@ -1,6 +1,7 @@
 #include "esr/relocation.h"
 
 #include "esr/errors.h"
+#include "esr/metrics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -39,10 +40,6 @@ double angle_between(const Vec3& a, const Vec3& b) { return std::atan2((a % b).n
 
 Eigen::Vector2d polar(double r, double phi) { return {r * std::cos(phi), r * std::sin(phi)}; }
 
-double min_angle_of(const Vec3& a, const Vec3& b, const Vec3& c)
-{
-    return std::min({angle_between(b - a, c - a), angle_between(c - b, a - b), angle_between(a - c, b - c)});
-}
 
 double angle2d(const Eigen::Vector2d& u, const Eigen::Vector2d& w)
 {
@@ -233,8 +230,8 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         for (std::size_t j = 0; j < star.triangle_count(); ++j) {
             const Vec3& xa = m.point(star.ring[j]);
             const Vec3& xb = m.point(star.ring[star.next(static_cast<int>(j))]);
-            before = std::min(before, min_angle_of(old_x, xa, xb));
-            after = std::min(after, min_angle_of(new_x, xa, xb));
+            before = std::min(before, min_triangle_angle(old_x, xa, xb));
+            after = std::min(after, min_triangle_angle(new_x, xa, xb));
         }
         if (after < before) return refuse(MoveRefusal::NoGain);
     }
