@@ -23,3 +23,17 @@ def native():
     sys.path.insert(0, str(BUILD / "python"))
     import esr_native
     return esr_native
+
+
+# Both need an `addon` fixture, which each test module defines for itself (staging the add-on
+# package its own way); these resolve to the requesting module's.
+@pytest.fixture
+def conversion(addon):
+    from explicit_remesh import conversion
+    return conversion
+
+
+@pytest.fixture
+def api(addon):
+    from explicit_remesh import api
+    return api

@@ -62,18 +62,6 @@ def addon(native, tmp_path_factory):
     _forget(PACKAGE)
 
 
-@pytest.fixture
-def conversion(addon):
-    from explicit_remesh import conversion
-    return conversion
-
-
-@pytest.fixture
-def api(addon):
-    from explicit_remesh import api
-    return api
-
-
 def fake_result(vertices, faces, native):
     """What remesh() returns, for the input itself (keys and dtypes as specified)."""
     v = np.asarray(vertices, dtype=np.float64)

@@ -58,18 +58,6 @@ def addon(native, tmp_path_factory):
     base._forget(base.PACKAGE)
 
 
-@pytest.fixture
-def conversion(addon):
-    from explicit_remesh import conversion
-    return conversion
-
-
-@pytest.fixture
-def api(addon):
-    from explicit_remesh import api
-    return api
-
-
 # -- helpers --------------------------------------------------------------------------------
 
 def _open_active(sample):
