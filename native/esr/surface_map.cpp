@@ -92,25 +92,22 @@ double SurfaceMap::arc_offset(const WorkMesh& work, TriMesh::VertexHandle v, Tri
 {
     const int c = work.curve(v);
     const FeatureCurve& curve = features_.curves[c];
-    const double L = curve.length();
+    const bool on_curve = work.type(u) == VertexType::Curve && work.curve(u) == c;
+    const bool at_end = work.origin(u) == original_.from_vertex_handle(curve.halfedges.front()).idx() ||
+                        work.origin(u) == original_.to_vertex_handle(curve.halfedges.back()).idx();
+    if (!on_curve && !at_end) return 0.0;  // not a neighbour along this curve: no motion
     const double sv = work.arc(v);
-    if (work.type(u) == VertexType::Curve && work.curve(u) == c) {
-        double d = work.arc(u) - sv;
-        if (curve.closed) {
-            if (d > 0.5 * L) d -= L;
-            if (d < -0.5 * L) d += L;
-        }
-        return d;
-    }
-    // u is a corner at one end (or both ends) of the curve
-    const int start = original_.from_vertex_handle(curve.halfedges.front()).idx();
-    const int end = original_.to_vertex_handle(curve.halfedges.back()).idx();
-    const double to_start = -sv, to_end = L - sv;
-    const bool at_start = work.origin(u) == start, at_end = work.origin(u) == end;
-    if (at_start && at_end) return std::abs(to_start) < std::abs(to_end) ? to_start : to_end;
-    if (at_start) return to_start;
-    if (at_end) return to_end;
-    return 0.0;  // not a neighbour along this curve: no motion
+    return shorter_way(c, arc_on_curve(work, u, c, sv) - sv);
+}
+
+double SurfaceMap::shorter_way(int curve_id, double d) const
+{
+    const FeatureCurve& curve = features_.curves[curve_id];
+    if (!curve.closed) return d;
+    const double L = curve.length();
+    if (d > 0.5 * L) d -= L;
+    if (d < -0.5 * L) d += L;
+    return d;
 }
 
 double SurfaceMap::arc_on_curve(const WorkMesh& work, TriMesh::VertexHandle v, int curve_id, double near_arc) const
@@ -133,12 +130,7 @@ double SurfaceMap::arc_midpoint(const WorkMesh& work, TriMesh::VertexHandle a, T
     if (!(work.type(a) == VertexType::Curve && work.curve(a) == curve_id)) std::swap(a, b);
     const double sa = arc_on_curve(work, a, curve_id, 0.5 * L);
     const double sb = arc_on_curve(work, b, curve_id, sa);
-    double d = sb - sa;
-    if (curve.closed) {
-        if (d > 0.5 * L) d -= L;
-        if (d < -0.5 * L) d += L;
-    }
-    return sa + 0.5 * d;
+    return sa + 0.5 * shorter_way(curve_id, sb - sa);
 }
 
 void SurfaceMap::side_normals(VertexType type, const SurfacePoint& p, int curve_id, double arc, int origin,

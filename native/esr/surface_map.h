@@ -86,6 +86,8 @@ public:
     const PatchPool& pool() const { return pool_; }
 
 private:
+    /// An arc-length difference taken the shorter way round a closed curve.
+    double shorter_way(int curve, double d) const;
     void side_normals(VertexType type, const SurfacePoint& p, int curve, double arc, int origin,
                       std::vector<Vec3>& out) const;
     Bary bary_on_edge(TriMesh::FaceHandle f, TriMesh::VertexHandle a, double wa, TriMesh::VertexHandle b,
