@@ -48,6 +48,16 @@ bool LocalOps::face_admissible(TriMesh::VertexHandle a, const Vec3& xa, TriMesh:
     return old_error > 1.0 && fidelity_error(f, fidelity_) <= old_error;
 }
 
+bool LocalOps::bridge_ok(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::VertexHandle q, const Vec3& xq,
+                         TriMesh::VertexHandle third) const
+{
+    if (work_.type(p) == VertexType::Smooth || work_.type(q) == VertexType::Smooth) return true;
+    const auto mid = map_.lift(work_, {p, q, third}, {0.5, 0.5, 0.0}, 0);
+    if (!mid) return false;
+    const double gap = (map_.position(*mid) - 0.5 * (xp + xq)).norm();
+    return gap <= 0.5 * (xq - xp).norm() * std::tan(0.25 * fidelity_.theta_distance_rad);
+}
+
 // ---------------------------------------------------------------------------------------------
 // flip
 
@@ -95,7 +105,8 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_ga
     // may) measured a higher Hausdorff error on the cow (6.4e-3 against 5.4e-3); only the
     // repair of caps may.
     const double old_error = repair ? std::max(face_error(m.face_handle(h)), face_error(m.face_handle(o))) : 1.0;
-    if (!face_admissible(c, xc, a, xa, d, xd, old_error) || !face_admissible(d, xd, b, xb, c, xc, old_error))
+    if (!face_admissible(c, xc, a, xa, d, xd, old_error) || !face_admissible(d, xd, b, xb, c, xc, old_error) ||
+        !bridge_ok(c, xc, d, xd, a))
         return refuse(OpRefusal::Inadmissible);
 
     m.flip(e);
@@ -272,6 +283,9 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle)
                         work_.is_feature(m.edge_handle(m.prev_halfedge_handle(g)));
         if (fp && fq && work_.is_feature(m.edge_handle(m.next_halfedge_handle(g)))) return OpRefusal::Feature;
         if (!face_admissible(b, xb, p, xp, q, xq) && !face_admissible(b, xb, p, xp, q, xq, worst_old_error()))
+            return OpRefusal::Inadmissible;
+        // a's edge to p becomes b's: it may now bridge between two feature vertices
+        if (!m.find_halfedge(b, p).is_valid() && !work_.is_feature(m.edge_handle(g)) && !bridge_ok(b, xb, p, xp, q))
             return OpRefusal::Inadmissible;
         smallest = std::min(smallest, min_triangle_angle(xb, xp, xq));
     }

@@ -74,6 +74,13 @@ private:
     /// The face (a, b, c) at the given positions passes the fidelity test, or, where the faces it
     /// replaces already fail it, is no worse than the worst of them (`old_error`, err of §4.1):
     /// so an operation may repair a bad region without making fidelity worse anywhere.
+    /// A new edge p-q that is not a feature edge but joins two feature vertices bridges over the
+    /// surface where the corner-normal test cannot see it (each end offers the side normal facing
+    /// the face). Its midpoint, lifted through the triangle (p, q, third), must lie within
+    /// |pq|/2 * tan(theta_dist / 4) of M_O: the gap of a circular arc whose end normals differ by
+    /// theta_dist. Always true when p or q is a smooth vertex.
+    bool bridge_ok(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::VertexHandle q, const Vec3& xq,
+                   TriMesh::VertexHandle third) const;
     bool face_admissible(TriMesh::VertexHandle a, const Vec3& xa, TriMesh::VertexHandle b, const Vec3& xb,
                          TriMesh::VertexHandle c, const Vec3& xc, double old_error = 1.0) const;
 

@@ -100,7 +100,11 @@ private:
     // After an operation around `seeds`: bump versions in the 2-ring (lifting tabus), smooth the
     // 1-ring once by angles, and re-classify the edges of the 2-ring.
     void after_change(const std::vector<TriMesh::VertexHandle>& seeds);
-    void easy_flips_around(TriMesh::VertexHandle v);
+    void easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh::EdgeHandle>* flipped_edges);
+    int collapse_energy_change(TriMesh::EdgeHandle e) const;
+    double local_energy(const std::vector<TriMesh::VertexHandle>& vs) const;
+    bool finish_walk(const std::vector<TriMesh::VertexHandle>& near, int energy,
+                     std::vector<TriMesh::VertexHandle>& touched);
     bool drift(TriMesh::EdgeHandle e);
     bool drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle black, TriMesh::VertexHandle third,
                     std::vector<TriMesh::VertexHandle>& touched);
@@ -147,7 +151,7 @@ void Regularizer::after_change(const std::vector<TriMesh::VertexHandle>& seeds)
     }
 }
 
-void Regularizer::easy_flips_around(TriMesh::VertexHandle v)
+void Regularizer::easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh::EdgeHandle>* flipped_edges)
 {
     // flip easy edges among the spokes and the link of v until none is left (each lowers R)
     for (int round = 0; round < 16; ++round) {
@@ -162,16 +166,128 @@ void Regularizer::easy_flips_around(TriMesh::VertexHandle v)
             if (ctx_.ops.flip(e, false) == OpRefusal::None) {
                 ++stats_.easy_flips;
                 flipped = true;
+                if (flipped_edges) flipped_edges->push_back(e);
             }
         }
         if (!flipped) break;
     }
 }
 
+// The R change of collapsing the interior edge e (either direction: the merged valence is the
+// same), ALGORITHM.md §14.2, with corners not counted; the merged vertex is a corner if one was.
+int Regularizer::collapse_energy_change(TriMesh::EdgeHandle e) const
+{
+    const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
+    const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+    const int da = delta(a), db = delta(b);
+    int d = -da * da - db * db;
+    if (counted(a) && counted(b)) d += (da + db + 2) * (da + db + 2);
+    for (auto g : {h, o}) {
+        const auto x = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+        if (!counted(x)) continue;
+        const int dx = delta(x);
+        d += (dx - 1) * (dx - 1) - dx * dx;
+    }
+    return d;
+}
+
+double Regularizer::local_energy(const std::vector<TriMesh::VertexHandle>& vs) const
+{
+    double r = 0.0;
+    for (auto v : vs)
+        if (!m_.status(v).deleted()) r += delta(v) * delta(v);
+    return r;
+}
+
+// A walk that brought its pair next to other irregular vertices without lowering R yet: the
+// puzzle (paper §5.1) goes on with the easy, short or long edge that appeared there. The walk is
+// kept when that one operation makes the total change of R negative; a tentative split is undone
+// exactly (its easy flips back, then the new vertex collapsed into its first end), a collapse is
+// only applied when its exact R change (§14.2) already decides.
+bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, int energy,
+                              std::vector<TriMesh::VertexHandle>& touched)
+{
+    std::vector<TriMesh::EdgeHandle> candidates;
+    for (auto v : near)
+        for (auto h : m_.voh_range(v)) candidates.push_back(m_.edge_handle(h));
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    for (auto e : candidates) {
+        if (m_.status(e).deleted() || tabu(e)) continue;
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        switch (classify(e)) {
+        case EdgeKind::Easy:
+            if (energy + flip_energy_change(e) < 0 && ctx_.ops.flip(e, false) == OpRefusal::None) {
+                ++stats_.easy_flips;
+                touched.insert(touched.end(), {a, b});
+                return true;
+            }
+            break;
+        case EdgeKind::Short: {
+            if (m_.is_boundary(e) || energy + collapse_energy_change(e) >= 0) break;
+            if (ctx_.ops.collapse_edge(e) != OpRefusal::None) break;
+            ++stats_.short_collapses;
+            --live_;
+            const auto kept = m_.status(a).deleted() ? b : a;
+            easy_flips_around(kept, nullptr);
+            touched.push_back(kept);
+            return true;
+        }
+        case EdgeKind::Long: {
+            if (m_.is_boundary(e) || ctx_.work.is_feature(e)) break;
+            // R over the 2-ring of the edge covers every valence the split and its flips change
+            std::vector<TriMesh::VertexHandle> region;
+            for (auto v : {a, b})
+                for (auto w : m_.vv_range(v)) {
+                    region.push_back(w);
+                    for (auto u : m_.vv_range(w)) region.push_back(u);
+                }
+            std::sort(region.begin(), region.end());
+            region.erase(std::unique(region.begin(), region.end()), region.end());
+            const double before = local_energy(region);
+            std::vector<std::pair<TriMesh::HalfedgeHandle, bool>> features;  // a's and b's edges to c, d
+            for (auto v : {a, b})
+                for (auto g : m_.voh_range(v)) features.emplace_back(g, ctx_.work.is_feature(m_.edge_handle(g)));
+            TriMesh::VertexHandle created;
+            if (ctx_.ops.split(e, &created) != OpRefusal::None) break;
+            ++live_;
+            std::vector<TriMesh::EdgeHandle> flips;
+            easy_flips_around(created, &flips);
+            region.push_back(created);
+            if (energy + local_energy(region) - before < 0) {
+                ++stats_.long_splits;
+                touched.push_back(created);
+                return true;
+            }
+            // undo: the flips in reverse, then created -> a restores the faces (a, b, c), (b, a, d)
+            for (auto it = flips.rbegin(); it != flips.rend(); ++it)
+                if (m_.is_flip_ok(*it)) m_.flip(*it);
+            const auto back = m_.find_halfedge(created, a);
+            if (back.is_valid() && m_.is_collapse_ok(back)) {
+                m_.collapse(back);
+                --live_;
+                for (const auto& [g, f] : features) {
+                    const auto again = m_.find_halfedge(m_.from_vertex_handle(g), m_.to_vertex_handle(g));
+                    if (again.is_valid()) ctx_.work.set_feature(m_.edge_handle(again), f);
+                }
+                break;
+            }
+            // cannot happen for a fresh split; keep the (valid) split rather than leave it half undone
+            touched.push_back(created);
+            return true;
+        }
+        default: break;
+        }
+    }
+    return false;
+}
+
 // One side of a drifting-edge walk (ALGORITHM.md §14.4). The pair (white, black) moves across
 // the face (white, black, third) by flipping (white, third), and on in the same direction. The
-// walk is kept only if it lowers R, counting the easy flips it makes possible at its end;
-// otherwise every flip is undone, so a pair never wanders without progress.
+// walk is kept only if it lowers R, counting the easy flips it makes possible at its end and the
+// one operation that finishes it (finish_walk); otherwise every flip is undone, so a pair never
+// wanders without progress.
 bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle black, TriMesh::VertexHandle third,
                              std::vector<TriMesh::VertexHandle>& touched)
 {
@@ -192,13 +308,17 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
                 }
             }
     };
+    std::vector<TriMesh::VertexHandle> near;  // where the pair met other irregular vertices
     for (std::size_t step = 0; step < max_steps; ++step) {
         const auto he = m_.find_halfedge(white, third);
         if (!he.is_valid()) break;
         const auto e = m_.edge_handle(he);
         if (!flip_possible(e)) break;
         const int dr = flip_energy_change(e);
-        if (dr > 0) break;
+        if (dr > 0) {  // irregular vertices ahead
+            near = {white, black, third};
+            break;
+        }
         // the far vertex x of the flipped edge's other face (the one without black)
         TriMesh::VertexHandle x;
         for (auto g : {he, m_.opposite_halfedge_handle(he)}) {
@@ -216,6 +336,7 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
         // the pair met irregular vertices: stop here and see whether easy flips now lower R
         if (!(delta(x) > 0 && delta(third) < 0)) {
             try_easy_flips({third, x});
+            near = {white, black, third, x};
             break;
         }
         // continue in the same direction: the face of (third, x) away from the old black
@@ -238,6 +359,7 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
         third = next_third;
     }
     if (energy < 0) return true;
+    if (!done.empty() && !near.empty() && finish_walk(near, energy, touched)) return true;
     // undo in reverse order: vertices did not move, so every flip back is valid again
     for (auto it = done.rbegin(); it != done.rend(); ++it)
         if (m_.is_flip_ok(*it)) m_.flip(*it);
@@ -312,7 +434,7 @@ void Regularizer::run()
             if (ok) {
                 ++stats_.long_splits;
                 ++live_;
-                easy_flips_around(created);
+                easy_flips_around(created, nullptr);
                 after_change({created});
             }
             break;
@@ -323,7 +445,7 @@ void Regularizer::run()
                 ++stats_.short_collapses;
                 --live_;
                 const auto kept = m_.status(a).deleted() ? b : a;
-                easy_flips_around(kept);
+                easy_flips_around(kept, nullptr);
                 after_change({kept});
             }
             break;
