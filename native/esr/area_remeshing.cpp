@@ -153,12 +153,12 @@ std::size_t remove_slivers(StageContext& ctx, double max_angle_rad)
     return done;
 }
 
-void angle_based_smoothing(StageContext& ctx, int passes)
+void angle_based_smoothing(StageContext& ctx, int passes, bool monotone)
 {
-    MoveOptions monotone = ctx.move;
-    monotone.keep_min_angle = true;
+    MoveOptions move = ctx.move;
+    move.keep_min_angle = monotone;
     for (int p = 0; p < passes; ++p) {
-        relocation_pass(ctx, RelocationMode::Angle, monotone);
+        relocation_pass(ctx, RelocationMode::Angle, move);
         delaunay_flip_pass(ctx, true);
         ctx.progress.checkpoint(Stage::AngleSmoothing, static_cast<double>(p + 1) / passes);
     }

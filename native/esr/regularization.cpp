@@ -107,13 +107,18 @@ private:
                      std::vector<TriMesh::VertexHandle>& touched);
     bool drift(TriMesh::EdgeHandle e);
     bool drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle black, TriMesh::VertexHandle third,
-                    std::vector<TriMesh::VertexHandle>& touched);
+                    std::vector<TriMesh::VertexHandle>& touched, int energy0 = 0, std::size_t step_limit = 0);
+    bool isolated(TriMesh::VertexHandle v) const;
+    bool move_isolated(TriMesh::VertexHandle v);
+    std::size_t move_isolated_vertices();
+    void drain_queue(std::size_t start_count);
 
     StageContext& ctx_;
     TriMesh& m_;
     std::int64_t target_;
     RegularizationStats& stats_;
     std::size_t live_ = 0;
+    std::size_t spent_ = 0;  // accepted operations, against the budget
     std::vector<std::uint64_t> version_;
     std::vector<std::uint64_t> tabu_;
     std::priority_queue<std::pair<int, int>, std::vector<std::pair<int, int>>, std::greater<>> queue_;
@@ -289,12 +294,12 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
 // one operation that finishes it (finish_walk); otherwise every flip is undone, so a pair never
 // wanders without progress.
 bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle black, TriMesh::VertexHandle third,
-                             std::vector<TriMesh::VertexHandle>& touched)
+                             std::vector<TriMesh::VertexHandle>& touched, int energy0, std::size_t step_limit)
 {
-    const std::size_t max_steps =
-        std::min<std::size_t>(200, 2 * static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(live_)))));
+    const std::size_t max_steps = step_limit > 0 ? step_limit
+        : std::min<std::size_t>(200, 2 * static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(live_)))));
     std::vector<TriMesh::EdgeHandle> done;  // flips of this walk, to undo on failure
-    int energy = 0;                         // R change so far
+    int energy = energy0;                   // R change so far, counting what made the pair
     auto try_easy_flips = [&](std::initializer_list<TriMesh::VertexHandle> around) {
         for (auto v : around)
             for (auto h : m_.voh_range(v)) {
@@ -386,18 +391,92 @@ bool Regularizer::drift(TriMesh::EdgeHandle e)
     return false;
 }
 
-void Regularizer::run()
+bool Regularizer::isolated(TriMesh::VertexHandle v) const
 {
-    live_ = ctx_.work.live_vertex_count();
-    const std::size_t start_count = live_;
-    version_.assign(m_.n_vertices(), 0);
-    tabu_.assign(m_.n_edges(), 0);
-    for (auto e : m_.edges()) push(e);
+    for (auto w : m_.vv_range(v))
+        if (delta(w) != 0) return false;
+    return true;
+}
+
+// Paper §5.3: an isolated irregular vertex v becomes regular by one flip, which leaves a new
+// drifting pair beside it (R rises by 2): for a white v the flip of a spoke (v, y), giving the
+// pairs (p, y), (q, y) with (p, q) the new edge; for a black v the flip of a link edge (p, q),
+// giving the pairs (z, p), (z, q) with (v, z) the new edge. One of the pairs then walks away from
+// v (short walks: the partner must be near); the move is kept only if R ends lower than before,
+// else the walk and the flip are undone.
+bool Regularizer::move_isolated(TriMesh::VertexHandle v)
+{
+    constexpr std::size_t kWalkSteps = 12;
+    std::vector<TriMesh::EdgeHandle> candidates;
+    for (auto h : m_.voh_range(v)) {
+        if (delta(v) > 0) candidates.push_back(m_.edge_handle(h));
+        else if (m_.face_handle(h).is_valid()) candidates.push_back(m_.edge_handle(m_.next_halfedge_handle(h)));
+    }
+    for (auto e : candidates) {
+        if (!flip_possible(e)) continue;
+        const int energy0 = flip_energy_change(e);
+        if (ctx_.ops.flip(e, false) != OpRefusal::None) continue;
+        // the new edge (s, t): for a white v one end is v, for a black v one end is v
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto s = m_.from_vertex_handle(h), t = m_.to_vertex_handle(h);
+        // the pairs and, for each, the vertex a walk must not flip back towards
+        struct Pair {
+            TriMesh::VertexHandle white, black, back;
+        };
+        std::vector<Pair> pairs;
+        if (s == v || t == v) {  // black v: (v, z) is new, p and q are the other corners
+            const auto z = s == v ? t : s;
+            for (auto g : {h, m_.opposite_halfedge_handle(h)})
+                pairs.push_back({z, m_.to_vertex_handle(m_.next_halfedge_handle(g)), v});
+        } else {  // white v: (p, q) is new, y the corner across from v
+            TriMesh::VertexHandle y;
+            for (auto g : {h, m_.opposite_halfedge_handle(h)}) {
+                const auto opposite = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+                if (opposite != v) y = opposite;
+            }
+            pairs.push_back({s, y, t});
+            pairs.push_back({t, y, s});
+        }
+        for (const Pair& pair : pairs) {
+            if (!(delta(pair.white) > 0 && delta(pair.black) < 0)) continue;
+            const auto wb = m_.find_halfedge(pair.white, pair.black);
+            if (!wb.is_valid()) continue;
+            for (auto g : {wb, m_.opposite_halfedge_handle(wb)}) {
+                if (!m_.face_handle(g).is_valid()) continue;
+                const auto third = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+                if (third == pair.back) continue;
+                std::vector<TriMesh::VertexHandle> touched;
+                if (drift_side(pair.white, pair.black, third, touched, energy0, kWalkSteps)) {
+                    ++stats_.isolated_moves;
+                    touched.insert(touched.end(), {v, s, t});
+                    after_change(touched);
+                    return true;
+                }
+            }
+        }
+        if (m_.is_flip_ok(e)) m_.flip(e);  // undo
+    }
+    return false;
+}
+
+std::size_t Regularizer::move_isolated_vertices()
+{
+    std::size_t moved = 0;
+    const std::size_t n = m_.n_vertices();
+    for (std::size_t i = 0; i < n; ++i) {
+        const TriMesh::VertexHandle v(static_cast<int>(i));
+        if (m_.status(v).deleted() || std::abs(delta(v)) != 1 || !isolated(v)) continue;
+        if (move_isolated(v)) ++moved;
+    }
+    return moved;
+}
+
+void Regularizer::drain_queue(std::size_t start_count)
+{
     const std::size_t budget = 10 * start_count;  // kappa |V| accepted operations
     const std::size_t max_pops = 100 * m_.n_edges() + 1000;
-    std::size_t spent = 0;
     while (!queue_.empty()) {
-        if (stats_.pops++ > max_pops || spent >= budget) {
+        if (stats_.pops++ > max_pops || spent_ >= budget) {
             stats_.stopped_by_budget = true;
             break;
         }
@@ -405,7 +484,7 @@ void Regularizer::run()
             stats_.stopped_by_vertex_drift = true;
             break;
         }
-        if ((stats_.pops & 1023) == 0) ctx_.progress.checkpoint(Stage::Regularization, std::min(1.0, double(spent) / budget));
+        if ((stats_.pops & 1023) == 0) ctx_.progress.checkpoint(Stage::Regularization, std::min(1.0, double(spent_) / budget));
         const auto [prio, idx] = queue_.top();
         queue_.pop();
         const TriMesh::EdgeHandle e(idx);
@@ -454,12 +533,28 @@ void Regularizer::run()
         case EdgeKind::None: break;
         }
         if (ok) {
-            ++spent;
+            ++spent_;
         } else {
             ++stats_.refused;
             make_tabu(e);
         }
     }
+}
+
+void Regularizer::run()
+{
+    live_ = ctx_.work.live_vertex_count();
+    const std::size_t start_count = live_;
+    version_.assign(m_.n_vertices(), 0);
+    tabu_.assign(m_.n_edges(), 0);
+    for (auto e : m_.edges()) push(e);
+    drain_queue(start_count);
+    // When the queue is empty only isolated irregular vertices are left (paper §5.1); moving
+    // them (§5.3) makes new easy, short, long and drifting edges. Each kept move lowers R. One
+    // round: on the cow a second and more found nothing more (11.2 % irregular after one, 11.4
+    // after two, 11.2 after four).
+    if (stats_.stopped_by_budget || stats_.stopped_by_vertex_drift) return;
+    if (move_isolated_vertices() > 0) drain_queue(start_count);
 }
 
 }  // namespace

@@ -64,6 +64,7 @@ struct MoveOptions {
     int max_halvings = 4;          // §6.5 back-off: try p + tau (p_new - p), tau = 1/2, 1/4, ...
     double kernel_epsilon = 1e-6;  // orient(p_new, p_j, p_j+1) > eps * mean_radius^2
     bool keep_min_angle = false;   // refuse moves that lower the star's smallest 3-D angle (§15)
+    int refused_step_halvings = 2; // a move refused for fidelity or angle is retried this often at half length
 };
 
 /// Moves the star's centre towards `target` in the map (the x-axis for curve vertices, whose

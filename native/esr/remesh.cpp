@@ -60,6 +60,7 @@ void accumulate(RegularizationStats& total, const RegularizationStats& pass, boo
     total.drift_walks += pass.drift_walks;
     total.drift_flips += pass.drift_flips;
     total.drift_failures += pass.drift_failures;
+    total.isolated_moves += pass.isolated_moves;
     total.refused += pass.refused;
     total.pops += pass.pops;
     if (first) total.energy_before = pass.energy_before;
@@ -165,7 +166,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
         }
         timer.emplace(progress, stats.stage_seconds, Stage::AngleSmoothing);
         ctx.stage = Stage::AngleSmoothing;
-        angle_based_smoothing(ctx, options.angle_iterations);
+        angle_based_smoothing(ctx, options.angle_iterations, false);
         timer.reset();
         if (!options.regularize) break;  // more smoothing rounds would change nothing new
     }
@@ -173,7 +174,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     timer.emplace(progress, stats.stage_seconds, Stage::AngleSmoothing);
     if (remove_slivers(ctx, kSliverAngleRad) > 0) {
         work.mesh.garbage_collection();
-        angle_based_smoothing(ctx, 2);
+        angle_based_smoothing(ctx, 2, true);
     }
     timer.reset();
 
@@ -231,6 +232,7 @@ Record remesh_stats_record(const RemeshStats& s)
     rg.set("drift_walks", s.regularization.drift_walks);
     rg.set("drift_flips", s.regularization.drift_flips);
     rg.set("drift_failures", s.regularization.drift_failures);
+    rg.set("isolated_moves", s.regularization.isolated_moves);
     rg.set("refused", s.regularization.refused);
     rg.set("energy_before", s.regularization.energy_before);
     rg.set("energy_after", s.regularization.energy_after);
