@@ -31,7 +31,7 @@ const char* kUsage =
     "\n"
     "  INPUT OUTPUT              remesh INPUT into OUTPUT (format from the extension)\n"
     "  --target-vertices N       number of output vertices (> 0)\n"
-    "  --feature-angle DEG       crease angle between face normals (45)\n"
+    "  --feature-angle DEG       crease angle between face normals (60)\n"
     "  --contrast G              curvature adaptivity gamma, 0 = uniform (0)\n"
     "  --density-weights FILE    one weight in [0, 1] per input vertex, one per line:\n"
     "                            weight 1 is painted_density_ratio (4) times denser\n"

@@ -553,6 +553,7 @@ void Regularizer::run()
     // them (§5.3) makes new easy, short, long and drifting edges. Each kept move lowers R. One
     // round: on the cow a second and more found nothing more (11.2 % irregular after one, 11.4
     // after two, 11.2 after four).
+    stats_.energy_at_queue_end = valence_energy(ctx_.work);
     if (stats_.stopped_by_budget || stats_.stopped_by_vertex_drift) return;
     if (move_isolated_vertices() > 0) drain_queue(start_count);
 }

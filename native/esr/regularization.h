@@ -18,6 +18,7 @@ struct RegularizationStats {
     std::size_t refused = 0;   // operations the geometric or fidelity checks refused
     std::size_t pops = 0;      // queue entries processed
     std::int64_t energy_before = 0, energy_after = 0;  // R = sum (d - d_opt)^2 over non-corners
+    std::int64_t energy_at_queue_end = 0;  // R when the queue first ran empty (before §5.3 moves)
     bool stopped_by_budget = false, stopped_by_vertex_drift = false;
 };
 

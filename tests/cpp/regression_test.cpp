@@ -1,13 +1,18 @@
 // Regression tests on the models of ../shared/models: every model is read and validated, its
 // topology matches models/SOURCES.md, and where the paper's Table 1 lists the original mesh
 // our metrics reproduce its numbers.
+#include "esr/density.h"
 #include "esr/mesh_io.h"
 #include "esr/features.h"
 #include "esr/metrics.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 using namespace esr;
@@ -121,11 +126,15 @@ struct RemeshCase {
 };
 
 const RemeshCase kRemeshCases[] = {
-    {"cow", 4551, 20.0, 44.0, 8e-3},          {"helmet", 2728, 16.0, 45.0, 10e-3},
-    {"triceratops", 2758, 26.0, 41.0, 8e-3},  {"fandisk", 5135, 12.0, 46.0, 5e-3},
-    {"horse", 5695, 14.0, 47.0, 5e-3},        {"feline", 10825, 20.0, 45.0, 5e-3},
-    {"mushroom", 2337, 12.0, 46.0, 6e-3},     {"blobby_3cc", 1820, 18.0, 46.0, 7e-3},
-    {"elephant-with-holes", 2798, 48.0, 42.0, 10e-3},
+    // measured with the default seed (session 2): cow 11.4 % / 47.3 deg / 5.4e-3, helmet 8.4 /
+    // 49.5 / 6.0, triceratops 15.7 / 44.9 / 5.4, fandisk 5.4 / 49.4 / 3.0, horse 7.4 / 50.8 /
+    // 3.2, feline 10.0 / 48.5 / 2.8, mushroom 5.0 / 48.4 / 4.6, blobby_3cc 10.2 / 49.7 / 4.8,
+    // elephant-with-holes 36.1 / 44.3 / 7.6; the bounds leave about 3 points, 1.5 deg, 1.5e-3
+    {"cow", 4551, 15.0, 45.5, 7e-3},          {"helmet", 2728, 12.0, 48.0, 8e-3},
+    {"triceratops", 2758, 19.0, 43.0, 7e-3},  {"fandisk", 5135, 8.5, 47.5, 4.5e-3},
+    {"horse", 5695, 10.5, 49.0, 4.5e-3},      {"feline", 10825, 13.0, 47.0, 4.5e-3},
+    {"mushroom", 2337, 8.0, 46.5, 6e-3},      {"blobby_3cc", 1820, 13.5, 48.0, 6.5e-3},
+    {"elephant-with-holes", 2798, 40.0, 42.5, 9.5e-3},
 };
 
 }  // namespace
@@ -172,4 +181,61 @@ TEST(RemeshModels, FandiskKeepsEveryCorner)
     }
     EXPECT_EQ(found, features.corner_count);
     EXPECT_GE(found, 20u);
+}
+
+// The contrast bar (paper §3.3.3 and its Venus rows): with gamma = 1 the cow is sampled
+// densely where it is curved. Curvature of an output edge is |K| (angle deficit) at the original
+// vertex nearest its midpoint; the mean length of the most curved tenth of the edges must be at
+// most 0.6 of the flattest half's, and the Hausdorff error lower than the uniform run's.
+namespace {
+
+double curved_over_flat_edge_length(const TriMesh& original, const TriMesh& result)
+{
+    const Curvature curvature = discrete_curvature(original);
+    std::vector<std::pair<double, double>> edges;  // (|K| near the midpoint, length)
+    for (auto e : result.edges()) {
+        const auto h = result.halfedge_handle(e, 0);
+        const Vec3 mid = 0.5 * (result.point(result.from_vertex_handle(h)) + result.point(result.to_vertex_handle(h)));
+        double best = std::numeric_limits<double>::infinity();
+        int nearest = 0;
+        for (auto v : original.vertices()) {
+            const double d = (original.point(v) - mid).sqrnorm();
+            if (d < best) {
+                best = d;
+                nearest = v.idx();
+            }
+        }
+        edges.emplace_back(std::abs(curvature.gaussian[nearest]), result.calc_edge_length(e));
+    }
+    std::sort(edges.begin(), edges.end());
+    auto mean_length = [&](std::size_t from, std::size_t to) {
+        double sum = 0.0;
+        for (std::size_t i = from; i < to; ++i) sum += edges[i].second;
+        return sum / static_cast<double>(to - from);
+    };
+    const std::size_t n = edges.size();
+    return mean_length(n - n / 10, n) / mean_length(0, n / 2);
+}
+
+}  // namespace
+
+TEST(RemeshModels, ContrastOneAdaptsTheCowToCurvature)
+{
+    REQUIRE_MODEL("cow");
+    const TriMesh original = read_mesh(model_path("cow")).mesh;
+    RemeshOptions uniform;
+    uniform.target_vertex_count = 4551;
+    RemeshOptions adaptive = uniform;
+    adaptive.density_contrast = 1.0;
+    const RemeshResult u = remesh(original, uniform), a = remesh(original, adaptive);
+    const double ratio_uniform = curved_over_flat_edge_length(original, u.mesh);
+    const double ratio_adaptive = curved_over_flat_edge_length(original, a.mesh);
+    EXPECT_LE(ratio_adaptive, 0.6);
+    EXPECT_LT(ratio_adaptive, ratio_uniform);
+    EXPECT_NEAR(static_cast<double>(a.mesh.n_vertices()), 4551.0, 0.015 * 4551.0);
+    const double h_uniform = surface_distance(original, u.mesh).hausdorff;
+    const double h_adaptive = surface_distance(original, a.mesh).hausdorff;
+    EXPECT_LT(h_adaptive, h_uniform);
+    std::printf("cow contrast 1: curved/flat edge length %.3f (uniform %.3f), Hausdorff %.3g (uniform %.3g)\n",
+                ratio_adaptive, ratio_uniform, h_adaptive, h_uniform);
 }

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 
 using namespace esr;
@@ -182,6 +184,25 @@ TEST(Regularization, LowersTheEnergyOfARandomTriangulationWithinTheVertexBudget)
     regularize_connectivity(*p.ctx, static_cast<std::int64_t>(v0), stats);
     EXPECT_LT(stats.energy_after, before / 3);
     EXPECT_LE(std::abs(static_cast<double>(p.work->live_vertex_count()) - v0), 0.02 * v0);
+}
+
+TEST(Regularization, MovingIsolatedVerticesLowersTheEnergyBelowThePuzzlesEnd)
+{
+    // scramble a regular torus: after the queue (paper §5.1) only isolated irregular vertices
+    // and refused edges are left; the §5.3 moves must then lower R further, each move by >= 1
+    Pipeline p(mesh_of(torus(40, 20)));
+    for (auto e : p.work->mesh.edges())
+        if (e.idx() % 11 == 0 && p.work->mesh.is_flip_ok(e)) p.work->mesh.flip(e);
+    const std::int64_t before = valence_energy(*p.work);
+    ASSERT_GT(before, 100);
+    RegularizationStats stats;
+    regularize_connectivity(*p.ctx, static_cast<std::int64_t>(p.work->live_vertex_count()), stats);
+    std::printf("torus: R %lld -> %lld at the queue's end -> %lld after %zu isolated moves\n",
+                static_cast<long long>(before), static_cast<long long>(stats.energy_at_queue_end),
+                static_cast<long long>(stats.energy_after), stats.isolated_moves);
+    EXPECT_GE(stats.isolated_moves, 1u);
+    EXPECT_LE(stats.energy_after, stats.energy_at_queue_end - static_cast<std::int64_t>(stats.isolated_moves));
+    EXPECT_EQ(stats.energy_after, valence_energy(*p.work));
 }
 
 TEST(AreaRemeshing, EqualizesTriangleAreasOnAFlatSquare)
