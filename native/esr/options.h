@@ -10,8 +10,11 @@ struct RemeshOptions {
     std::int64_t target_vertex_count = 0;  // N_target, §3.4; 0 keeps the input's count
     double feature_angle_rad = 1.0471975511965976;    // theta_feat 60 deg: crease if face normals differ more
     bool keep_boundaries = true;         // sharp turns of open boundaries stay as fixed corners
-    double smoothness_angle_rad = 0.7853981633974483; // theta_smth 45 deg, Eq. 1
-    double distance_angle_rad = 1.0471975511965976;   // theta_dist 60 deg, Eq. 2
+    // theta_smth 54 deg (Eq. 1) and theta_dist 72 deg (Eq. 2): measured against 45 / 60 deg
+    // (README "Fidelity thresholds"): fewer irregular vertices and larger angles on every paper
+    // model, the cow's Hausdorff error still below the paper's on six seeds
+    double smoothness_angle_rad = 0.9424777960769379;
+    double distance_angle_rad = 1.2566370614359172;
     double curvature_alpha = 0.5;        // alpha in Psi = 1/(alpha|K| + beta H^2), beta = 1 - alpha
     double density_contrast = 0.0;       // gamma in Psi^gamma; 0 = uniform sampling
     double painted_density_ratio = 4.0;  // vertex density at painted weight 1 over weight 0

@@ -51,7 +51,8 @@ TEST(Fidelity, DegenerateAndFlippedFacesAreInadmissible)
     line.x[2] = Vec3(2, 0, 0);
     EXPECT_FALSE(is_admissible(line, t, 1e-12));
     EXPECT_TRUE(std::isinf(fidelity_error(line, t)));
-    std::vector<FaceSample> set{tilted(0, 0, 0), tilted(50 * kDeg, 0, 0)};  // 50 > the default 45
+    const double beyond = t.theta_smoothness_rad + 5 * kDeg;  // past the default theta_smth
+    std::vector<FaceSample> set{tilted(0, 0, 0), tilted(beyond, 0, 0)};
     EXPECT_FALSE(all_admissible(set, t, 0.0));
     set.pop_back();
     EXPECT_TRUE(all_admissible(set, t, 0.0));
