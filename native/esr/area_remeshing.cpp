@@ -147,7 +147,7 @@ std::size_t remove_slivers(StageContext& ctx, double max_angle_rad)
         for (auto h : m.fh_range(f)) edges.emplace_back(m.calc_edge_sqr_length(m.edge_handle(h)), m.edge_handle(h));
         std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
         if (ctx.ops.flip(edges.front().second, true, 1e-3, true) == OpRefusal::None ||
-            ctx.ops.collapse_edge(edges.back().second) == OpRefusal::None)
+            ctx.ops.collapse_edge(edges.back().second, true) == OpRefusal::None)
             ++done;
     }
     return done;

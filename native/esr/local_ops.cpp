@@ -52,10 +52,25 @@ bool LocalOps::bridge_ok(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::Verte
                          TriMesh::VertexHandle third) const
 {
     if (work_.type(p) == VertexType::Smooth || work_.type(q) == VertexType::Smooth) return true;
+    return edge_near_surface(p, xp, q, xq, third);
+}
+
+bool LocalOps::edge_near_surface(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::VertexHandle q, const Vec3& xq,
+                                 TriMesh::VertexHandle third) const
+{
     const auto mid = map_.lift(work_, {p, q, third}, {0.5, 0.5, 0.0}, 0);
     if (!mid) return false;
     const double gap = (map_.position(*mid) - 0.5 * (xp + xq)).norm();
     return gap <= 0.5 * (xq - xp).norm() * std::tan(0.25 * fidelity_.theta_distance_rad);
+}
+
+bool LocalOps::faces_surface(TriMesh::VertexHandle a, const Vec3& xa, TriMesh::VertexHandle b, const Vec3& xb,
+                             TriMesh::VertexHandle c, const Vec3& xc) const
+{
+    const Vec3 nf = unit_normal(xa, xb, xc);
+    for (auto v : {a, b, c})
+        if (!((map_.normal_facing(work_, v, nf) | nf) > 0.0)) return false;
+    return true;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -105,9 +120,15 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_ga
     // may) measured a higher Hausdorff error on the cow (6.4e-3 against 5.4e-3); only the
     // repair of caps may.
     const double old_error = repair ? std::max(face_error(m.face_handle(h)), face_error(m.face_handle(o))) : 1.0;
-    if (!face_admissible(c, xc, a, xa, d, xd, old_error) || !face_admissible(d, xd, b, xb, c, xc, old_error) ||
-        !bridge_ok(c, xc, d, xd, a))
-        return refuse(OpRefusal::Inadmissible);
+    bool faithful = face_admissible(c, xc, a, xa, d, xd, old_error) && face_admissible(d, xd, b, xb, c, xc, old_error);
+    if (!faithful && repair) {
+        // A cap or needle: its corner normals say little (at a cone tip they differ a lot over
+        // tiny faces), so judge the replacement by what they stand for, the distance of the new
+        // edge from the surface, and by both new faces facing the surface at their corners.
+        faithful = faces_surface(c, xc, a, xa, d, xd) && faces_surface(d, xd, b, xb, c, xc) &&
+                   edge_near_surface(c, xc, d, xd, a);
+    }
+    if (!faithful || !bridge_ok(c, xc, d, xd, a)) return refuse(OpRefusal::Inadmissible);
 
     m.flip(e);
     return refuse(OpRefusal::None);
@@ -220,7 +241,7 @@ OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created,
 // ---------------------------------------------------------------------------------------------
 // collapse
 
-OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle) const
+OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle, bool repair) const
 {
     const TriMesh& m = work_.mesh;
     const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
@@ -282,7 +303,9 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle)
         const bool fq = (eq.is_valid() && work_.is_feature(m.edge_handle(eq))) ||
                         work_.is_feature(m.edge_handle(m.prev_halfedge_handle(g)));
         if (fp && fq && work_.is_feature(m.edge_handle(m.next_halfedge_handle(g)))) return OpRefusal::Feature;
-        if (!face_admissible(b, xb, p, xp, q, xq) && !face_admissible(b, xb, p, xp, q, xq, worst_old_error()))
+        if (!face_admissible(b, xb, p, xp, q, xq) && !face_admissible(b, xb, p, xp, q, xq, worst_old_error()) &&
+            !(repair && faces_surface(b, xb, p, xp, q, xq) && edge_near_surface(b, xb, p, xp, q) &&
+              edge_near_surface(b, xb, q, xq, p)))
             return OpRefusal::Inadmissible;
         // a's edge to p becomes b's: it may now bridge between two feature vertices
         if (!m.find_halfedge(b, p).is_valid() && !work_.is_feature(m.edge_handle(g)) && !bridge_ok(b, xb, p, xp, q))
@@ -293,10 +316,10 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle)
     return OpRefusal::None;
 }
 
-OpRefusal LocalOps::collapse(TriMesh::HalfedgeHandle h)
+OpRefusal LocalOps::collapse(TriMesh::HalfedgeHandle h, bool repair)
 {
     TriMesh& m = work_.mesh;
-    const OpRefusal r = check_collapse(h);
+    const OpRefusal r = check_collapse(h, nullptr, repair);
     if (r != OpRefusal::None) {
         stats_.collapses.count(r);
         return r;
@@ -329,19 +352,19 @@ OpRefusal LocalOps::collapse(TriMesh::HalfedgeHandle h)
     return OpRefusal::None;
 }
 
-OpRefusal LocalOps::collapse_edge(TriMesh::EdgeHandle e)
+OpRefusal LocalOps::collapse_edge(TriMesh::EdgeHandle e, bool repair)
 {
     TriMesh& m = work_.mesh;
     const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
     double angle0 = -1.0, angle1 = -1.0;
-    const OpRefusal r0 = check_collapse(h0, &angle0);
-    const OpRefusal r1 = check_collapse(h1, &angle1);
+    const OpRefusal r0 = check_collapse(h0, &angle0, repair);
+    const OpRefusal r1 = check_collapse(h1, &angle1, repair);
     if (r0 != OpRefusal::None && r1 != OpRefusal::None) {
         stats_.collapses.count(r0);
         return r0;
     }
     const auto h = r1 != OpRefusal::None || (r0 == OpRefusal::None && angle0 >= angle1) ? h0 : h1;
-    return collapse(h);
+    return collapse(h, repair);
 }
 
 }  // namespace esr

@@ -40,8 +40,9 @@ public:
     //             d          d
     /// `require_gain`: the Delaunay pass's rule, the smallest of the six angles must grow by
     /// min_gain_rad (ALGORITHM.md §11.1); connectivity flips (§5) pass false.
-    /// `repair`: the new faces need only be no worse (in fidelity error) than the two they
-    /// replace, for removing caps that are already inadmissible.
+    /// `repair`: for removing caps and needles. The new faces need only be no worse (in
+    /// fidelity error) than the two they replace, or else face the surface with the new edge
+    /// near it (edge_near_surface).
     OpRefusal flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad = 1e-3, bool repair = false);
 
     //  split(e):  c          c       the new vertex m lies on the surface at the midpoint:
@@ -58,14 +59,16 @@ public:
     bool face_is_admissible(TriMesh::FaceHandle f) const;
 
     //  collapse(h): a -> b  removes a = from(h); b keeps its place on the surface.
-    OpRefusal collapse(TriMesh::HalfedgeHandle h);
+    /// `repair` (for removing needles): a face that fails the fidelity test is accepted if it
+    /// faces the surface and its edges from b are near it, as for flips.
+    OpRefusal collapse(TriMesh::HalfedgeHandle h, bool repair = false);
     /// Tries both directions of e and applies the valid one whose star keeps the larger smallest
     /// angle.
-    OpRefusal collapse_edge(TriMesh::EdgeHandle e);
+    OpRefusal collapse_edge(TriMesh::EdgeHandle e, bool repair = false);
 
     /// Checks of collapse(h) without applying it; `min_angle` receives the resulting star's
     /// smallest angle.
-    OpRefusal check_collapse(TriMesh::HalfedgeHandle h, double* min_angle = nullptr) const;
+    OpRefusal check_collapse(TriMesh::HalfedgeHandle h, double* min_angle = nullptr, bool repair = false) const;
 
     const LocalOpStats& stats() const { return stats_; }
     FidelityThresholds fidelity() const { return fidelity_; }
@@ -81,6 +84,13 @@ private:
     /// theta_dist. Always true when p or q is a smooth vertex.
     bool bridge_ok(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::VertexHandle q, const Vec3& xq,
                    TriMesh::VertexHandle third) const;
+    /// The gap test of bridge_ok for any edge.
+    bool edge_near_surface(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::VertexHandle q, const Vec3& xq,
+                           TriMesh::VertexHandle third) const;
+    /// The face (a, b, c) at these positions has a positive dot product with the surface normal
+    /// (the side facing it) at each corner.
+    bool faces_surface(TriMesh::VertexHandle a, const Vec3& xa, TriMesh::VertexHandle b, const Vec3& xb,
+                       TriMesh::VertexHandle c, const Vec3& xc) const;
     bool face_admissible(TriMesh::VertexHandle a, const Vec3& xa, TriMesh::VertexHandle b, const Vec3& xb,
                          TriMesh::VertexHandle c, const Vec3& xc, double old_error = 1.0) const;
 
