@@ -64,7 +64,11 @@ void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>
 }
 
 namespace {
-constexpr double kRepairAngleRad = 15.0 * M_PI / 180.0;
+// Faces with a smaller angle may be flipped in stage 4 even where the flip raises R. At 15 deg
+// these flips undid much of the regularization (triceratops: R 330 -> 458 over the last
+// smoothing); at 10 deg, 3 seeds each: triceratops 14.4 -> 13.2 % irregular, helmet 7.7 -> 7.5,
+// cow and horse within 0.1, the same min angles, mean min angle 0.1-0.2 deg lower.
+constexpr double kRepairAngleRad = 10.0 * M_PI / 180.0;
 
 // The smallest angle of the two faces of e.
 double smallest_angle_at(const TriMesh& m, TriMesh::EdgeHandle e)
