@@ -130,9 +130,10 @@ const RemeshCase kRemeshCases[] = {
     // 5.7e-3, helmet 7.7 / 49.5 / 6.1, triceratops 14.6 / 45.3 / 6.6, fandisk 5.2 / 49.2 / 2.7,
     // horse 6.2 / 51.3 / 3.4, feline 8.0 / 50.0 / 4.0, mushroom 5.2 / 49.8 / 4.6, blobby_3cc
     // 11.1 / 48.8 / 4.9, elephant-with-holes 34.9 / 44.7 / 5.1; the bounds leave about 3 points,
-    // 1.5 deg and 1.5e-3
+    // 1.5 deg and 1.5e-3 (fandisk 0.9e-3: without the bridge test of local_ops its error was
+    // 4.0e-3)
     {"cow", 4551, 12.0, 47.0, 7e-3},          {"helmet", 2728, 11.0, 48.0, 8e-3},
-    {"triceratops", 2758, 17.5, 44.0, 8e-3},  {"fandisk", 5135, 8.0, 47.5, 4.5e-3},
+    {"triceratops", 2758, 17.5, 44.0, 8e-3},  {"fandisk", 5135, 8.0, 47.5, 3.6e-3},
     {"horse", 5695, 9.0, 50.0, 5e-3},         {"feline", 10825, 11.0, 48.5, 5.5e-3},
     {"mushroom", 2337, 8.0, 48.0, 6e-3},      {"blobby_3cc", 1820, 14.0, 47.0, 6.5e-3},
     {"elephant-with-holes", 2798, 38.0, 43.0, 7e-3},
