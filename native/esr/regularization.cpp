@@ -150,10 +150,15 @@ void Regularizer::after_change(const std::vector<TriMesh::VertexHandle>& seeds)
     }
     std::sort(ring2.begin(), ring2.end());
     ring2.erase(std::unique(ring2.begin(), ring2.end()), ring2.end());
+    // each edge once, though both its ends may be in the ring (classify counts valences)
+    std::vector<TriMesh::EdgeHandle> edges;
     for (auto v : ring2) {
         ++version_[v.idx()];
-        for (auto h : m_.voh_range(v)) push(m_.edge_handle(h));
+        for (auto h : m_.voh_range(v)) edges.push_back(m_.edge_handle(h));
     }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    for (auto e : edges) push(e);
 }
 
 void Regularizer::easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh::EdgeHandle>* flipped_edges)
