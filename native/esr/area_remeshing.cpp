@@ -64,12 +64,6 @@ void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>
 }
 
 namespace {
-// Faces with a smaller angle may be flipped in stage 4 even where the flip raises R. At 15 deg
-// these flips undid much of the regularization (triceratops: R 330 -> 458 over the last
-// smoothing); at 10 deg, 3 seeds each: triceratops 14.4 -> 13.2 % irregular, helmet 7.7 -> 7.5,
-// cow and horse within 0.1, the same min angles, mean min angle 0.1-0.2 deg lower.
-constexpr double kRepairAngleRad = 10.0 * M_PI / 180.0;
-
 // The smallest angle of the two faces of e.
 double smallest_angle_at(const TriMesh& m, TriMesh::EdgeHandle e)
 {
@@ -84,7 +78,7 @@ double smallest_angle_at(const TriMesh& m, TriMesh::EdgeHandle e)
 }
 }  // namespace
 
-std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity)
+std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double repair_angle_rad)
 {
     TriMesh& m = ctx.work.mesh;
     std::deque<TriMesh::EdgeHandle> queue;
@@ -104,7 +98,7 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity)
         bool repair = false;
         if (keep_regularity) {
             if (!m.is_flip_ok(e)) continue;
-            repair = smallest_angle_at(m, e) < kRepairAngleRad;
+            repair = smallest_angle_at(m, e) < repair_angle_rad;
             if (!repair && flip_valence_energy_change(ctx.work, e) > 0) continue;
         }
         if (ctx.ops.flip(e, true, 1e-3, repair) != OpRefusal::None) continue;
@@ -157,13 +151,13 @@ std::size_t remove_slivers(StageContext& ctx, double max_angle_rad)
     return done;
 }
 
-void angle_based_smoothing(StageContext& ctx, int passes, bool monotone)
+void angle_based_smoothing(StageContext& ctx, int passes, bool monotone, double repair_angle_rad)
 {
     MoveOptions move = ctx.move;
     move.keep_min_angle = monotone;
     for (int p = 0; p < passes; ++p) {
         relocation_pass(ctx, RelocationMode::Angle, move);
-        delaunay_flip_pass(ctx, true);
+        delaunay_flip_pass(ctx, true, repair_angle_rad);
         ctx.progress.checkpoint(Stage::AngleSmoothing, static_cast<double>(p + 1) / passes);
     }
 }

@@ -19,9 +19,9 @@ MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOpti
 /// Flips every non-feature edge whose flip raises the smallest of its six angles (§11.3), until
 /// none does; bounded by 20 x the edge count. With `keep_regularity`, flips that raise the
 /// valence energy R (§5) are made only to repair a triangle whose smallest angle is below
-/// 15 degrees, so the pass does not undo the regularization.
+/// `repair_angle_rad`, so the pass does not undo the regularization.
 /// Returns the number of flips.
-std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity = false);
+std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity = false, double repair_angle_rad = 0.0);
 
 /// Area-based relocation of the given vertices only (the neighbourhood of a round of splits or
 /// collapses in stage 1), then a flip pass.
@@ -40,6 +40,6 @@ std::size_t remove_slivers(StageContext& ctx, double max_angle_rad);
 /// without it: on cow, helmet, triceratops and horse (3 seeds each) the mean min angle rose by
 /// 0.5-0.7 deg and the min angle did not fall; only the passes after the sliver repair use it,
 /// so that they cannot undo a repair.
-void angle_based_smoothing(StageContext& ctx, int passes, bool monotone);
+void angle_based_smoothing(StageContext& ctx, int passes, bool monotone, double repair_angle_rad);
 
 }  // namespace esr

@@ -18,6 +18,15 @@ namespace {
 
 // Triangles with a smallest angle below this are repaired at the end.
 constexpr double kSliverAngleRad = 10.0 * M_PI / 180.0;
+// Stage-4 Delaunay passes flip an edge that raises R only to repair a face with a smaller angle.
+// In the smoothing rounds 10 deg: at 15 they undid much of the regularization (triceratops R
+// 330 -> 458 over the last round; 3 seeds each: triceratops 14.4 -> 13.2 % irregular, helmet
+// 7.7 -> 7.5, cow and horse within 0.1). In the last passes 13.5 deg: fandisk's min angle is
+// 13.2 deg with 10 or 12 there and 18.0 with 13.5 or more, while triceratops (3 seeds) has 13.2 %
+// irregular with 10, 13.6 with 12, 13.9 with 13.5, 14.2 with 14 and 14.4 with 15. Without
+// slivers to remove, one Delaunay pass does it (flips, no moves).
+constexpr double kRoundRepairAngleRad = 10.0 * M_PI / 180.0;
+constexpr double kFinalRepairAngleRad = 13.5 * M_PI / 180.0;
 
 // Bytes of memory one output vertex needs, measured generously (mesh, properties, queues).
 constexpr double kBytesPerVertex = 2048.0;
@@ -166,7 +175,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
         }
         timer.emplace(progress, stats.stage_seconds, Stage::AngleSmoothing);
         ctx.stage = Stage::AngleSmoothing;
-        angle_based_smoothing(ctx, options.angle_iterations, false);
+        angle_based_smoothing(ctx, options.angle_iterations, false, kRoundRepairAngleRad);
         timer.reset();
         if (!options.regularize) break;  // more smoothing rounds would change nothing new
     }
@@ -174,7 +183,9 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     timer.emplace(progress, stats.stage_seconds, Stage::AngleSmoothing);
     if (remove_slivers(ctx, kSliverAngleRad) > 0) {
         work.mesh.garbage_collection();
-        angle_based_smoothing(ctx, 2, true);
+        angle_based_smoothing(ctx, 2, true, kFinalRepairAngleRad);
+    } else {
+        delaunay_flip_pass(ctx, true, kFinalRepairAngleRad);
     }
     timer.reset();
 
