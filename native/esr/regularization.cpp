@@ -256,9 +256,17 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
             std::sort(region.begin(), region.end());
             region.erase(std::unique(region.begin(), region.end()), region.end());
             const double before = local_energy(region);
-            std::vector<std::pair<TriMesh::HalfedgeHandle, bool>> features;  // a's and b's edges to c, d
+            struct EdgeState {
+                TriMesh::VertexHandle from, to;
+                bool feature;
+                int curve;
+            };
+            std::vector<EdgeState> edge_states;  // a's and b's edges, whose handles a collapse may swap
             for (auto v : {a, b})
-                for (auto g : m_.voh_range(v)) features.emplace_back(g, ctx_.work.is_feature(m_.edge_handle(g)));
+                for (auto g : m_.voh_range(v)) {
+                    const auto ge = m_.edge_handle(g);
+                    edge_states.push_back({v, m_.to_vertex_handle(g), ctx_.work.is_feature(ge), ctx_.work.edge_curve(ge)});
+                }
             TriMesh::VertexHandle created;
             if (ctx_.ops.split(e, &created) != OpRefusal::None) break;
             ++live_;
@@ -277,9 +285,11 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
             if (back.is_valid() && m_.is_collapse_ok(back)) {
                 m_.collapse(back);
                 --live_;
-                for (const auto& [g, f] : features) {
-                    const auto again = m_.find_halfedge(m_.from_vertex_handle(g), m_.to_vertex_handle(g));
-                    if (again.is_valid()) ctx_.work.set_feature(m_.edge_handle(again), f);
+                for (const EdgeState& st : edge_states) {
+                    const auto again = m_.find_halfedge(st.from, st.to);
+                    if (!again.is_valid()) continue;
+                    ctx_.work.set_feature(m_.edge_handle(again), st.feature);
+                    ctx_.work.set_edge_curve(m_.edge_handle(again), st.curve);
                 }
                 break;
             }

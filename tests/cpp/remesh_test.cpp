@@ -205,6 +205,27 @@ TEST(Regularization, MovingIsolatedVerticesLowersTheEnergyBelowThePuzzlesEnd)
     EXPECT_EQ(stats.energy_after, valence_energy(*p.work));
 }
 
+TEST(Regularization, FeatureEdgesKeepTheirCurvesOnACube)
+{
+    // scrambled flats on a cube: the puzzle's splits, collapses and undone tentative splits
+    // must leave every feature edge on a curve and every curve vertex on feature edges
+    Pipeline p(mesh_of(cube_grid(8)));
+    for (auto e : p.work->mesh.edges())
+        if (e.idx() % 5 == 0 && !p.work->is_feature(e) && p.work->mesh.is_flip_ok(e)) p.work->mesh.flip(e);
+    RegularizationStats stats;
+    regularize_connectivity(*p.ctx, static_cast<std::int64_t>(p.work->live_vertex_count()), stats);
+    EXPECT_LT(stats.energy_after, stats.energy_before);
+    const TriMesh& m = p.work->mesh;
+    for (auto e : m.edges())
+        if (p.work->is_feature(e)) EXPECT_GE(p.work->edge_curve(e), 0) << "feature edge " << e.idx();
+    for (auto v : m.vertices()) {
+        if (p.work->type(v) != VertexType::Curve) continue;
+        int feature_edges = 0;
+        for (auto h : m.voh_range(v)) feature_edges += p.work->is_feature(m.edge_handle(h));
+        EXPECT_EQ(feature_edges, 2) << "curve vertex " << v.idx();
+    }
+}
+
 TEST(AreaRemeshing, EqualizesTriangleAreasOnAFlatSquare)
 {
     // a grid with jittered interior vertices: area equalization lowers the spread of areas
