@@ -40,12 +40,6 @@ double angle_between(const Vec3& a, const Vec3& b) { return std::atan2((a % b).n
 
 Eigen::Vector2d polar(double r, double phi) { return {r * std::cos(phi), r * std::sin(phi)}; }
 
-
-double angle2d(const Eigen::Vector2d& u, const Eigen::Vector2d& w)
-{
-    return std::atan2(u.x() * w.y() - u.y() * w.x(), u.dot(w));
-}
-
 }  // namespace
 
 bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star)
@@ -264,7 +258,6 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
 MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& target,
                         const MoveOptions& options, MoveStats& stats)
 {
-    TriMesh& m = work.mesh;
     const auto v = star.center;
     const bool on_curve = work.type(v) == VertexType::Curve;
     Eigen::Vector2d goal = on_curve ? Eigen::Vector2d(target.x(), 0.0) : target;
@@ -348,17 +341,20 @@ bool angle_target(const StarMap& star, Eigen::Vector2d& target)
         const Eigen::Vector2d& next = star.p[(j + 1) % k];
         const Eigen::Vector2d& prev = star.p[(j + k - 1) % k];
         const Eigen::Vector2d to_next = next - pj, to_p = p - pj, to_prev = prev - pj;
-        // sweeping counter-clockwise at p_j from p_j+1 passes p, then reaches p_j-1
-        double plus = angle2d(to_next, to_p), minus = angle2d(to_p, to_prev);
-        if (plus < 0.0) plus += 2.0 * M_PI;
-        if (minus < 0.0) minus += 2.0 * M_PI;
-        const double alpha = plus + minus;
-        const double len_next = to_next.norm();
-        if (!(alpha > 1e-9) || !(len_next > 0.0)) return false;
-        const double half = 0.5 * alpha;
-        const Eigen::Vector2d dir = to_next / len_next;
-        const Eigen::Vector2d rotated(std::cos(half) * dir.x() - std::sin(half) * dir.y(),
-                                      std::sin(half) * dir.x() + std::cos(half) * dir.y());
+        // alpha: sweeping counter-clockwise at p_j from p_j+1 passes p, then reaches p_j-1. The
+        // two parts are angles of the star triangles at p_j, each in (0, pi) for a valid star, so
+        // alpha in (0, 2 pi) is the counter-clockwise angle from p_j+1 to p_j-1: one atan2, and
+        // the half-angle rotation from cos alpha without sin/cos calls.
+        const double len_next = to_next.norm(), len_prev = to_prev.norm();
+        if (!(len_next > 0.0) || !(len_prev > 0.0)) return false;
+        const Eigen::Vector2d dir = to_next / len_next, back = to_prev / len_prev;
+        const double cos_a = std::clamp(dir.dot(back), -1.0, 1.0), sin_a = dir.x() * back.y() - dir.y() * back.x();
+        double alpha = std::atan2(sin_a, cos_a);
+        if (alpha < 0.0) alpha += 2.0 * M_PI;
+        if (!(alpha > 1e-9)) return false;
+        const double cos_half = std::copysign(std::sqrt(0.5 * (1.0 + cos_a)), sin_a);
+        const double sin_half = std::sqrt(0.5 * (1.0 - cos_a));
+        const Eigen::Vector2d rotated(cos_half * dir.x() - sin_half * dir.y(), sin_half * dir.x() + cos_half * dir.y());
         const double w = 1.0 / (alpha * alpha);
         sum += w * (pj + to_p.norm() * rotated);
         weights += w;
