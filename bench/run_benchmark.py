@@ -379,6 +379,41 @@ def print_row(row):
     print("\n".join(lines), flush=True)
 
 
+def bar_checks(row):
+    """The issue's comparisons for one row: (name, holds) pairs; None where a side is missing."""
+    ours, paper, cgal = row["ours"], row["paper"], row["cgal"]
+    have = lambda r: bool(r) and r.get("available", True) and "irregular_percent" in r
+    checks = []
+    if have(ours) and have(paper):
+        checks += [("irr<=paper", ours["irregular_percent"] <= paper["irregular_percent"]),
+                   ("min>=paper", ours["min_angle_deg"] >= paper["min_angle_deg"]),
+                   ("mean>=paper", ours["mean_min_angle_deg"] >= paper["mean_min_angle_deg"]),
+                   ("H<=paper", ours["hausdorff_1e3"] <= paper["hausdorff_1e3"])]
+    if have(ours) and have(cgal):
+        checks += [("irr<=CGAL/2", ours["irregular_percent"] <= 0.5 * cgal["irregular_percent"]),
+                   ("mean>=CGAL", ours["mean_min_angle_deg"] >= cgal["mean_min_angle_deg"]),
+                   ("H<=1.1CGAL", ours["hausdorff_1e3"] <= 1.1 * cgal["hausdorff_1e3"]),
+                   ("time<=CGAL", row["time_ratio_ours_over_cgal"] is not None
+                    and row["time_ratio_ours_over_cgal"] <= 1.0)]
+    if have(ours):
+        checks.append(("topology", not ours["topology_changes"]))
+    return checks
+
+
+def print_bar_summary(rows):
+    """One line per model: the comparisons of the issue's bar that fail (paper columns only for
+    the paper's models; fandisk's paper H is of another file)."""
+    print("\nbar (issue #4): failing comparisons per model")
+    for row in rows:
+        checks = bar_checks(row)
+        if row["model"] == "fandisk":
+            checks = [(n, ok) for n, ok in checks if n != "H<=paper"]
+        failing = [n for n, ok in checks if not ok]
+        held = len(checks) - len(failing)
+        print(f"  {row['model']:<20} {held}/{len(checks)} hold"
+              f"{'' if not failing else '; failing: ' + ', '.join(failing)}")
+
+
 # ---------------------------------------------------------------------------------------------
 
 
@@ -446,6 +481,8 @@ def main(argv=None):
             row = bench_model(args, name, target, out_dir)
             rows.append(row)
             print_row(row)
+
+    print_bar_summary(rows)
 
     if args.json:
         args.json.write_text(json.dumps(
