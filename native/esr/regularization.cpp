@@ -102,7 +102,7 @@ private:
     void after_change(const std::vector<TriMesh::VertexHandle>& seeds);
     void easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh::EdgeHandle>* flipped_edges);
     int collapse_energy_change(TriMesh::EdgeHandle e) const;
-    double local_energy(const std::vector<TriMesh::VertexHandle>& vs) const;
+    int local_energy(const std::vector<TriMesh::VertexHandle>& vs) const;
     bool finish_walk(const std::vector<TriMesh::VertexHandle>& near, int energy,
                      std::vector<TriMesh::VertexHandle>& touched);
     bool drift(TriMesh::EdgeHandle e);
@@ -201,9 +201,9 @@ int Regularizer::collapse_energy_change(TriMesh::EdgeHandle e) const
     return d;
 }
 
-double Regularizer::local_energy(const std::vector<TriMesh::VertexHandle>& vs) const
+int Regularizer::local_energy(const std::vector<TriMesh::VertexHandle>& vs) const
 {
-    double r = 0.0;
+    int r = 0;
     for (auto v : vs)
         if (!m_.status(v).deleted()) r += delta(v) * delta(v);
     return r;
@@ -255,7 +255,7 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
                 }
             std::sort(region.begin(), region.end());
             region.erase(std::unique(region.begin(), region.end()), region.end());
-            const double before = local_energy(region);
+            const int before = local_energy(region);
             struct EdgeState {
                 TriMesh::VertexHandle from, to;
                 bool feature;
@@ -431,7 +431,7 @@ bool Regularizer::move_isolated(TriMesh::VertexHandle v)
         if (!flip_possible(e)) continue;
         const int energy0 = flip_energy_change(e);
         if (ctx_.ops.flip(e, false) != OpRefusal::None) continue;
-        // the new edge (s, t): for a white v one end is v, for a black v one end is v
+        // the new edge (s, t): for a black v one end is v, for a white v neither is
         const auto h = m_.halfedge_handle(e, 0);
         const auto s = m_.from_vertex_handle(h), t = m_.to_vertex_handle(h);
         // the pairs and, for each, the vertex a walk must not flip back towards

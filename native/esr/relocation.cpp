@@ -252,7 +252,6 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     return MoveRefusal::None;
 }
 
-
 }  // namespace
 
 MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& target,
