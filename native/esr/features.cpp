@@ -63,8 +63,8 @@ void sector_normals(const TriMesh& m, const std::vector<char>& feature, const st
         sum = Vec3(0.0);
     };
     auto h = start;
-    const std::size_t valence = m.valence(v);
-    for (std::size_t step = 0; step <= valence; ++step) {
+    const std::size_t n_out = valence(m, v);
+    for (std::size_t step = 0; step <= n_out; ++step) {
         if (m.face_handle(h).is_valid()) {
             // The face on the left of outgoing h; its corner at v is prev(h).
             const auto corner = m.prev_halfedge_handle(h);
@@ -165,7 +165,7 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
                 angle_between(x - ends[0], ends[1] - x) > options.corner_angle_rad)
                 type = VertexType::Corner;
             // a boundary vertex with a single face is the tip of a spike
-            if (m.is_boundary(v) && m.valence(v) == 2) type = VertexType::Corner;
+            if (m.is_boundary(v) && valence(m, v) == 2) type = VertexType::Corner;
         } else if (n_feature != 0) {
             type = VertexType::Corner;
         }

@@ -84,7 +84,7 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_ga
         return r;
     };
     // topology: not boundary, c != d, edge c-d not present (this excludes valence-3 ends)
-    if (!m.is_flip_ok(e)) return refuse(OpRefusal::Topology);
+    if (!flip_ok(m, e)) return refuse(OpRefusal::Topology);
     if (work_.is_feature(e)) return refuse(OpRefusal::Feature);
     const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
     const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
@@ -255,11 +255,11 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
     const TriMesh::VertexHandle d =
         m.face_handle(o).is_valid() ? m.to_vertex_handle(m.next_halfedge_handle(o)) : TriMesh::VertexHandle();
     // resulting valences: interior >= 3, boundary >= 2
-    auto min_valence = [&](TriMesh::VertexHandle v) { return m.is_boundary(v) ? 2u : 3u; };
-    const unsigned merged = m.valence(a) + m.valence(b) - (boundary_edge ? 3u : 4u);
+    auto min_valence = [&](TriMesh::VertexHandle v) { return m.is_boundary(v) ? 2 : 3; };
+    const int merged = valence(m, a) + valence(m, b) - (boundary_edge ? 3 : 4);
     if (merged < min_valence(b)) return OpRefusal::Topology;
     for (auto x : {c, d})
-        if (x.is_valid() && m.valence(x) - 1 < min_valence(x)) return OpRefusal::Topology;
+        if (x.is_valid() && valence(m, x) - 1 < min_valence(x)) return OpRefusal::Topology;
 
     // feature rules (ALGORITHM.md §13.4 rule 3)
     const VertexType ta = work_.type(a), tb = work_.type(b);

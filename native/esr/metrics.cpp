@@ -194,13 +194,13 @@ MeshQuality measure_quality(const TriMesh& mesh)
 {
     MeshQuality q;
     for (auto v : mesh.vertices()) {
-        const std::size_t valence = mesh.valence(v);
+        const std::size_t n = valence(mesh, v);
         const bool boundary = mesh.is_boundary(v);
         ++q.vertex_count;
         if (boundary) ++q.boundary_vertex_count;
-        if (valence != (boundary ? 4u : 6u)) ++q.irregular_vertex_count;
-        if (q.valence_histogram.size() <= valence) q.valence_histogram.resize(valence + 1, 0);
-        ++q.valence_histogram[valence];
+        if (n != (boundary ? 4u : 6u)) ++q.irregular_vertex_count;
+        if (q.valence_histogram.size() <= n) q.valence_histogram.resize(n + 1, 0);
+        ++q.valence_histogram[n];
     }
     for (auto e : mesh.edges()) {
         (void)e;

@@ -28,7 +28,7 @@ private:
     int delta(TriMesh::VertexHandle v) const
     {
         if (!counted(v)) return 0;
-        return static_cast<int>(m_.valence(v)) - (m_.is_boundary(v) ? 4 : 6);
+        return valence(m_, v) - (m_.is_boundary(v) ? 4 : 6);
     }
     // R change when the valences of `vs` change by `dv`
     int energy_change(std::initializer_list<std::pair<TriMesh::VertexHandle, int>> changes) const
@@ -49,7 +49,7 @@ private:
                               {m_.to_vertex_handle(m_.next_halfedge_handle(h)), +1},
                               {m_.to_vertex_handle(m_.next_halfedge_handle(o)), +1}});
     }
-    bool flip_possible(TriMesh::EdgeHandle e) const { return !ctx_.work.is_feature(e) && m_.is_flip_ok(e); }
+    bool flip_possible(TriMesh::EdgeHandle e) const { return !ctx_.work.is_feature(e) && flip_ok(m_, e); }
 
     EdgeKind classify(TriMesh::EdgeHandle e) const
     {
@@ -280,7 +280,7 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
             }
             // undo: the flips in reverse, then created -> a restores the faces (a, b, c), (b, a, d)
             for (auto it = flips.rbegin(); it != flips.rend(); ++it)
-                if (m_.is_flip_ok(*it)) m_.flip(*it);
+                if (flip_ok(m_, *it)) m_.flip(*it);
             const auto back = m_.find_halfedge(created, a);
             if (back.is_valid() && m_.is_collapse_ok(back)) {
                 m_.collapse(back);
@@ -382,7 +382,7 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
     if (!done.empty() && !near.empty() && finish_walk(near, energy, touched)) return true;
     // undo in reverse order: vertices did not move, so every flip back is valid again
     for (auto it = done.rbegin(); it != done.rend(); ++it)
-        if (m_.is_flip_ok(*it)) m_.flip(*it);
+        if (flip_ok(m_, *it)) m_.flip(*it);
     touched.clear();
     return false;
 }
@@ -469,7 +469,7 @@ bool Regularizer::move_isolated(TriMesh::VertexHandle v)
                 }
             }
         }
-        if (m_.is_flip_ok(e)) m_.flip(e);  // undo
+        if (flip_ok(m_, e)) m_.flip(e);  // undo
     }
     return false;
 }
@@ -584,7 +584,7 @@ int flip_valence_energy_change(const WorkMesh& work, TriMesh::EdgeHandle e)
                                 std::pair{m.to_vertex_handle(m.next_halfedge_handle(h)), +1},
                                 std::pair{m.to_vertex_handle(m.next_halfedge_handle(o)), +1}}) {
         if (work.type(v) == VertexType::Corner) continue;
-        const int x = static_cast<int>(m.valence(v)) - (m.is_boundary(v) ? 4 : 6);
+        const int x = valence(m, v) - (m.is_boundary(v) ? 4 : 6);
         d += (x + dv) * (x + dv) - x * x;
     }
     return d;
@@ -595,7 +595,7 @@ std::int64_t valence_energy(const WorkMesh& work)
     std::int64_t r = 0;
     for (auto v : work.mesh.vertices()) {
         if (work.type(v) == VertexType::Corner) continue;
-        const std::int64_t d = static_cast<std::int64_t>(work.mesh.valence(v)) - (work.mesh.is_boundary(v) ? 4 : 6);
+        const std::int64_t d = static_cast<std::int64_t>(valence(work.mesh, v) - (work.mesh.is_boundary(v) ? 4 : 6));
         r += d * d;
     }
     return r;

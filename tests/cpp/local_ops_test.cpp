@@ -34,6 +34,18 @@ TriMesh::EdgeHandle edge_between(const TriMesh& m, int a, int b)
 
 }  // namespace
 
+TEST(Topology, ValenceAndFlipOkAgreeWithOpenMesh)
+{
+    // on a grid (boundary, corners of valence 2 and 3) with some edges flipped, and a fan
+    for (TriMesh m : {mesh_of(grid(6, 5)), mesh_of(fan(7)), mesh_of(icosphere(1))}) {
+        int flipped = 0;
+        for (auto e : m.edges())
+            if (e.idx() % 3 == 0 && m.is_flip_ok(e) && flipped++ < 10) m.flip(e);
+        for (auto v : m.vertices()) EXPECT_EQ(valence(m, v), static_cast<int>(m.valence(v)));
+        for (auto e : m.edges()) EXPECT_EQ(flip_ok(m, e), m.is_flip_ok(e)) << "edge " << e.idx();
+    }
+}
+
 TEST(LocalOps, DelaunayFlipImprovesTheMinimumAngleOrIsRefused)
 {
     {
