@@ -9,7 +9,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
+#include <iterator>
+#include <string_view>
 #include <fstream>
 #include <numeric>
 #include <sstream>
@@ -316,58 +320,86 @@ bool is_supported(const std::string& ext)
 }
 
 // OpenMesh's OFF reader parses coordinates as float, which costs input precision, and turns
-// a "nan" into an unreadable line. OFF is simple enough to read exactly here.
+// a "nan" into an unreadable line. OFF is simple enough to read exactly here: the whole file
+// in one buffer, tokens cut by hand and converted by std::from_chars (stream extraction and
+// std::stod took about 0.3 s for the feline's 100k faces, a tenth of its remesh).
+class OffTokens {
+public:
+    explicit OffTokens(std::string text) : text_(std::move(text)) {}
+
+    /// The next token, skipping white space and '#' comments to the end of their line.
+    bool next(std::string_view& tok)
+    {
+        const std::size_t n = text_.size();
+        while (pos_ < n) {
+            const char c = text_[pos_];
+            if (c == '#') {
+                while (pos_ < n && text_[pos_] != '\n') ++pos_;
+            } else if (std::isspace(static_cast<unsigned char>(c))) {
+                ++pos_;
+            } else {
+                break;
+            }
+        }
+        if (pos_ >= n) return false;
+        const std::size_t begin = pos_;
+        while (pos_ < n && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+        tok = std::string_view(text_).substr(begin, pos_ - begin);
+        return true;
+    }
+    /// Skips what is left of the current line (per-vertex colours, normals, face colours).
+    void skip_line()
+    {
+        while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+    }
+
+private:
+    std::string text_;
+    std::size_t pos_ = 0;
+};
+
+bool off_double(std::string_view s, double& out)
+{
+    if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+    if (s.empty()) return false;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    if (ec == std::errc::result_out_of_range) {
+        // overflow becomes +-inf (reported as non-finite later), underflow 0: what strtod says
+        out = std::strtod(std::string(s).c_str(), nullptr);
+        return true;
+    }
+    return ec == std::errc() && end == s.data() + s.size();
+}
+
+bool off_int(std::string_view s, std::int64_t& out)
+{
+    if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+    if (s.empty()) return false;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && end == s.data() + s.size();
+}
+
 bool read_off_exact(std::istream& in, TriangleSoup& soup, std::vector<std::int64_t>& source_face_of,
                     std::size_t& polygons_triangulated, std::string& error)
 {
-    auto next_token = [&](std::string& tok) -> bool {
-        while (in >> tok) {
-            if (tok[0] == '#') {  // comment to end of line
-                std::string rest;
-                std::getline(in, rest);
-                continue;
-            }
-            return true;
-        }
-        return false;
-    };
-    auto to_double = [](const std::string& s, double& out) {
-        try {
-            std::size_t used = 0;
-            out = std::stod(s, &used);
-            return used == s.size();
-        } catch (const std::out_of_range&) {
-            out = s[0] == '-' ? -HUGE_VAL : HUGE_VAL;  // overflows are reported as non-finite
-            return true;
-        } catch (const std::exception&) {
-            return false;
-        }
-    };
-    auto to_int = [](const std::string& s, std::int64_t& out) {
-        try {
-            std::size_t used = 0;
-            out = std::stoll(s, &used);
-            return used == s.size();
-        } catch (const std::exception&) {
-            return false;
-        }
-    };
-
-    std::string tok;
-    if (!next_token(tok)) return error = "the file is empty", false;
+    std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (in.bad()) return error = "reading failed", false;
+    OffTokens tokens(std::move(text));
+    std::string_view tok;
+    if (!tokens.next(tok)) return error = "the file is empty", false;
     std::int64_t nv = 0, nf = 0, ne = 0;
-    std::string counts[3];
+    std::string_view counts[3];
     if (tok == "OFF") {
-        if (!next_token(counts[0])) return error = "no vertex count after OFF", false;
-    } else if (tok.size() > 3 && tok.compare(0, 3, "OFF") == 0 && std::isdigit(static_cast<unsigned char>(tok[3]))) {
+        if (!tokens.next(counts[0])) return error = "no vertex count after OFF", false;
+    } else if (tok.size() > 3 && tok.substr(0, 3) == "OFF" && std::isdigit(static_cast<unsigned char>(tok[3]))) {
         counts[0] = tok.substr(3);  // "OFF8 12 0" written without a space
-    } else if (tok.find("OFF") != std::string::npos) {
-        return error = "OFF variant '" + tok + "' is not supported (only plain ASCII OFF)", false;
+    } else if (tok.find("OFF") != std::string_view::npos) {
+        return error = "OFF variant '" + std::string(tok) + "' is not supported (only plain ASCII OFF)", false;
     } else {
         counts[0] = tok;  // header line omitted, as some writers do
     }
-    if (!next_token(counts[1]) || !next_token(counts[2]) || !to_int(counts[0], nv) ||
-        !to_int(counts[1], nf) || !to_int(counts[2], ne) || nv < 0 || nf < 0)
+    if (!tokens.next(counts[1]) || !tokens.next(counts[2]) || !off_int(counts[0], nv) || !off_int(counts[1], nf) ||
+        !off_int(counts[2], ne) || nv < 0 || nf < 0)
         return error = "the OFF header must give vertex, face and edge counts", false;
     constexpr std::int64_t kMaxElements = std::int64_t(1) << 31;
     if (nv >= kMaxElements || nf >= kMaxElements)
@@ -376,30 +408,30 @@ bool read_off_exact(std::istream& in, TriangleSoup& soup, std::vector<std::int64
     soup.vertices.resize(static_cast<std::size_t>(nv));
     for (std::int64_t i = 0; i < nv; ++i) {
         for (int k = 0; k < 3; ++k) {
-            std::string s;
-            if (!next_token(s)) return error = "the file ends inside vertex " + std::to_string(i), false;
-            if (!to_double(s, soup.vertices[i][k]))
-                return error = "vertex " + std::to_string(i) + " has an unreadable coordinate '" + s + "'", false;
+            if (!tokens.next(tok)) return error = "the file ends inside vertex " + std::to_string(i), false;
+            if (!off_double(tok, soup.vertices[i][k]))
+                return error = "vertex " + std::to_string(i) + " has an unreadable coordinate '" + std::string(tok) +
+                               "'",
+                       false;
         }
-        // Skip optional per-vertex colors or normals up to the end of the line.
-        std::string rest;
-        std::getline(in, rest);
+        tokens.skip_line();
     }
+    soup.triangles.reserve(static_cast<std::size_t>(nf));
+    source_face_of.reserve(static_cast<std::size_t>(nf));
     std::vector<std::int64_t> polygon;
     for (std::int64_t f = 0; f < nf; ++f) {
-        std::string s;
         std::int64_t corners = 0;
-        if (!next_token(s)) return error = "the file ends before face " + std::to_string(f), false;
-        if (!to_int(s, corners) || corners < 3 || corners > 100000)
-            return error = "face " + std::to_string(f) + " has a bad corner count '" + s + "'", false;
+        if (!tokens.next(tok)) return error = "the file ends before face " + std::to_string(f), false;
+        if (!off_int(tok, corners) || corners < 3 || corners > 100000)
+            return error = "face " + std::to_string(f) + " has a bad corner count '" + std::string(tok) + "'", false;
         polygon.resize(static_cast<std::size_t>(corners));
         for (auto& idx : polygon) {
-            if (!next_token(s)) return error = "the file ends inside face " + std::to_string(f), false;
-            if (!to_int(s, idx))
-                return error = "face " + std::to_string(f) + " has an unreadable index '" + s + "'", false;
+            if (!tokens.next(tok)) return error = "the file ends inside face " + std::to_string(f), false;
+            if (!off_int(tok, idx))
+                return error = "face " + std::to_string(f) + " has an unreadable index '" + std::string(tok) + "'",
+                       false;
         }
-        std::string rest;
-        std::getline(in, rest);  // optional face color
+        tokens.skip_line();  // optional face colour
         if (corners > 3) ++polygons_triangulated;
         for (std::int64_t k = 1; k + 1 < corners; ++k) {
             soup.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});

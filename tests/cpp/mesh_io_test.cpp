@@ -179,6 +179,20 @@ TEST(MeshIO, OffIsReadInFullDoublePrecision)
     EXPECT_EQ(m.mesh.point(TriMesh::VertexHandle(0))[0], std::stod("0.1234567890123456789"));
 }
 
+TEST(MeshIO, OffSignsCommentsExtrasAndUnderflow)
+{
+    // a '+' sign, comments after values, per-vertex colours and a face colour, an underflowing
+    // coordinate (0, as strtod reads it) and an overflowing one (not finite: named)
+    const std::string dir = scratch_dir("off_tokens");
+    const InputMesh m = read_mesh(write_text(
+        dir + "/t.off", "OFF 3 1 0 # counts\n+1.5 1e-400 0 255 0 0\n1 0 0 # x\n0 1 0\n3 0 1 2 7 7 7\n"));
+    EXPECT_EQ(m.mesh.point(TriMesh::VertexHandle(0))[0], 1.5);
+    EXPECT_EQ(m.mesh.point(TriMesh::VertexHandle(0))[1], 0.0);
+    EXPECT_EQ(m.mesh.n_faces(), 1u);
+    const std::string e = error_of([&] { read_mesh(write_text(dir + "/o.off", "OFF\n3 1 0\n0 0 0\n1e999 0 0\n0 1 0\n3 0 1 2\n")); });
+    EXPECT_NE(e.find("vertex 1"), std::string::npos) << e;
+}
+
 TEST(MeshIO, OffWithNanNamesTheVertex)
 {
     const std::string dir = scratch_dir("off_nan");
