@@ -22,7 +22,8 @@ add_library(esr_core STATIC
   esr/remesh.cpp
 )
 target_include_directories(esr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(esr_core PUBLIC OpenMeshCore Eigen3::Eigen)
+find_package(Threads REQUIRED)
+target_link_libraries(esr_core PUBLIC OpenMeshCore Eigen3::Eigen Threads::Threads)
 # OpenMesh asserts would abort Blender: the core is always built with NDEBUG
 # (our own checks are ESR_CHECK, which throws and stays on in release).
 target_compile_definitions(esr_core PUBLIC NDEBUG _USE_MATH_DEFINES)

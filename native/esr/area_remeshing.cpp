@@ -4,47 +4,67 @@
 #include "esr/regularization.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <deque>
+#include <exception>
+#include <thread>
 #include <vector>
 
 namespace esr {
 
 namespace {
 
-template <class Vertices>
-MoveStats relocate(StageContext& ctx, const Vertices& vertices, RelocationMode mode, const MoveOptions& options)
+// A number in [0, 1) from (seed, salt), reproducible everywhere (splitmix64).
+double unit_hash(std::uint64_t seed, std::uint64_t salt)
+{
+    std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + salt + 0x632BE59BD9B4E019ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+// One relocation of v towards its area- or angle-based target, lifted through `map`. `star`
+// and `mu` are the caller's scratch space.
+void relocate_vertex(StageContext& ctx, SurfaceMap& map, TriMesh::VertexHandle v, RelocationMode mode,
+                     const MoveOptions& options, MoveStats& stats, StarMap& star, std::vector<double>& mu)
+{
+    if (ctx.work.mesh.status(v).deleted()) return;
+    if (ctx.work.type(v) == VertexType::Corner) return;
+    if (!build_star_map(ctx.work, v, star)) return;
+    Eigen::Vector2d target;
+    bool ok;
+    if (mode == RelocationMode::Area) {
+        // mu'_i = (Psi(v_i) + Psi(v_i+1)) / 2 over the star triangle (v, v_i, v_i+1)
+        const TriMesh& original = map.original();
+        const std::size_t n = star.triangle_count();
+        mu.resize(n);
+        double sum = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto& p = ctx.work.surface(star.ring[i]);
+            const auto& q = ctx.work.surface(star.ring[star.next(static_cast<int>(i))]);
+            mu[i] = 0.5 * (ctx.density.at(original, p.face, p.bary) + ctx.density.at(original, q.face, q.bary));
+            sum += mu[i];
+        }
+        for (double& x : mu) x /= sum;
+        ok = area_target(star, mu, target);
+    } else {
+        ok = angle_target(star, target);
+    }
+    if (ok) move_vertex(ctx.work, map, star, target, options, stats);
+}
+
+MoveStats relocate_list(StageContext& ctx, const std::vector<TriMesh::VertexHandle>& vertices, RelocationMode mode,
+                        const MoveOptions& options)
 {
     MoveStats stats;
     StarMap star;
     std::vector<double> mu;
-    const TriMesh& original = ctx.map.original();
     std::size_t visited = 0;
     for (auto v : vertices) {
         if ((++visited & 4095) == 0) ctx.progress.poll(ctx.stage);
-        if (ctx.work.mesh.status(v).deleted()) continue;
-        if (ctx.work.type(v) == VertexType::Corner) continue;
-        if (!build_star_map(ctx.work, v, star)) continue;
-        Eigen::Vector2d target;
-        bool ok;
-        if (mode == RelocationMode::Area) {
-            // mu'_i = (Psi(v_i) + Psi(v_i+1)) / 2 over the star triangle (v, v_i, v_i+1)
-            const std::size_t n = star.triangle_count();
-            mu.resize(n);
-            double sum = 0.0;
-            for (std::size_t i = 0; i < n; ++i) {
-                const auto& p = ctx.work.surface(star.ring[i]);
-                const auto& q = ctx.work.surface(star.ring[star.next(static_cast<int>(i))]);
-                mu[i] = 0.5 * (ctx.density.at(original, p.face, p.bary) + ctx.density.at(original, q.face, q.bary));
-                sum += mu[i];
-            }
-            for (double& x : mu) x /= sum;
-            ok = area_target(star, mu, target);
-        } else {
-            ok = angle_target(star, target);
-        }
-        if (!ok) continue;
-        move_vertex(ctx.work, ctx.map, star, target, options, stats);
+        relocate_vertex(ctx, ctx.map, v, mode, options, stats, star, mu);
     }
     ctx.moves += stats;
     return stats;
@@ -54,12 +74,63 @@ MoveStats relocate(StageContext& ctx, const Vertices& vertices, RelocationMode m
 
 MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOptions& options)
 {
-    return relocate(ctx, ctx.work.mesh.vertices(), mode, options);
+    // Lane i moves the inner vertices of slab i with its own surface map (patch pool and walk
+    // state), lane 0 then the border: the result depends on the number of lanes, never on the
+    // number of threads or their timing; with one core the lanes run one after the other.
+    std::vector<SurfaceMap*> maps{&ctx.map};
+    maps.insert(maps.end(), ctx.lane_maps.begin(), ctx.lane_maps.end());
+    const std::size_t n_lanes = maps.size();
+    RelocationSplit split = split_for_relocation(ctx.work, n_lanes);
+    // Each lane starts its sweep at a place the seed picks. The outcome of a run depends on the
+    // visiting order far more than on the walks' random starts (the horse's irregular share
+    // spans 6.4-7.0 % over five starting points), so only this makes seeds sample it.
+    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
+        auto& list = split.lanes[lane];
+        const auto start = static_cast<std::size_t>(unit_hash(ctx.options.random_seed, lane) * list.size());
+        std::rotate(list.begin(), list.begin() + std::min(start, list.size()), list.end());
+    }
+    ctx.progress.poll(ctx.stage);
+    std::vector<MoveStats> stats(n_lanes);
+    std::vector<std::exception_ptr> failures(n_lanes);
+    std::atomic<bool> stop{false};
+    // `calling_thread`: this lane runs on the caller's thread, which alone may poll the progress
+    // callback (a cancel request is an exception there; it stops the other lanes too)
+    auto run_lane = [&](std::size_t lane, bool calling_thread) {
+        try {  // an exception must not leave a worker thread: std::terminate would end Blender
+            StarMap star;
+            std::vector<double> mu;
+            std::size_t visited = 0;
+            for (auto v : split.lanes[lane]) {
+                if (stop.load(std::memory_order_relaxed)) break;
+                if (calling_thread && (++visited & 1023) == 0) ctx.progress.poll(ctx.stage);
+                relocate_vertex(ctx, *maps[lane], v, mode, options, stats[lane], star, mu);
+            }
+        } catch (...) {
+            failures[lane] = std::current_exception();
+            stop = true;
+        }
+    };
+    if (ctx.use_threads && std::thread::hardware_concurrency() > 1 && n_lanes > 1) {
+        std::vector<std::thread> workers;
+        for (std::size_t lane = 1; lane < n_lanes; ++lane) workers.emplace_back(run_lane, lane, false);
+        run_lane(0, true);
+        for (auto& w : workers) w.join();
+    } else {
+        for (std::size_t lane = 0; lane < n_lanes; ++lane) run_lane(lane, true);
+    }
+    for (const auto& f : failures)
+        if (f) std::rethrow_exception(f);
+    ctx.progress.poll(ctx.stage);
+    MoveStats total;
+    for (const auto& s : stats) total += s;
+    ctx.moves += total;
+    total += relocate_list(ctx, split.border, mode, options);
+    return total;
 }
 
 void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>& vertices, int area_iterations)
 {
-    for (int i = 0; i < area_iterations; ++i) relocate(ctx, vertices, RelocationMode::Area, ctx.move);
+    for (int i = 0; i < area_iterations; ++i) relocate_list(ctx, vertices, RelocationMode::Area, ctx.move);
     delaunay_flip_pass(ctx);
 }
 
@@ -97,7 +168,7 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
         if (m.status(e).deleted()) continue;
         bool repair = false;
         if (keep_regularity) {
-            if (!m.is_flip_ok(e)) continue;
+            if (!flip_ok(m, e)) continue;
             repair = smallest_angle_at(m, e) < repair_angle_rad;
             if (!repair && flip_valence_energy_change(ctx.work, e) > 0) continue;
         }

@@ -12,8 +12,12 @@ namespace esr {
 
 enum class RelocationMode { Area, Angle };
 
-/// Moves every smooth and curve vertex once (Gauss-Seidel, in vertex order) to its area- or
-/// angle-based target. Area targets use mu_i from Psi at the star's vertices (§10.5).
+/// Moves every smooth and curve vertex once (Gauss-Seidel) to its area- or angle-based target.
+/// Area targets use mu_i from Psi at the star's vertices (§10.5). The vertices are split into
+/// slabs (split_for_relocation) whose inner vertices move in parallel, one lane per surface map
+/// (ctx.map and ctx.lane_maps), each lane in vertex order from a seed-chosen start; the border
+/// between the slabs moves last. The result depends on the seed and the number of lanes, not
+/// on the number of cores.
 MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOptions& options);
 
 /// Flips every non-feature edge whose flip raises the smallest of its six angles (§11.3), until

@@ -25,6 +25,8 @@ struct PatchPoolStats {
     std::size_t evicted = 0;
     std::size_t alive = 0, peak_alive = 0;
     std::size_t bytes = 0, peak_bytes = 0;  // memory of live patches and their L(f) entries
+    /// Sums the counts of two pools; the peaks add up to a bound on the two pools' joint peak.
+    PatchPoolStats& operator+=(const PatchPoolStats& o);
 };
 
 class PatchPool {

@@ -79,8 +79,8 @@ bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star
     theta.clear();
     const Vec3& x = m.point(v);
     auto h = start;
-    const std::size_t valence = m.valence(v);
-    for (std::size_t step = 0; step < valence; ++step) {
+    const std::size_t n_out = valence(m, v);
+    for (std::size_t step = 0; step < n_out; ++step) {
         star.ring.push_back(m.to_vertex_handle(h));
         star.radius.push_back((m.point(m.to_vertex_handle(h)) - x).norm());
         if (work.is_feature(m.edge_handle(h)) && type == VertexType::Curve) {
@@ -289,6 +289,41 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
     if (halvings > 0) ++stats.backed_off;
     stats.count(MoveRefusal::None);
     return MoveRefusal::None;
+}
+
+RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes)
+{
+    const TriMesh& m = work.mesh;
+    RelocationSplit split;
+    n_lanes = std::max<std::size_t>(n_lanes, 1);
+    split.lanes.resize(n_lanes);
+    std::vector<TriMesh::VertexHandle> movable;
+    Vec3 lo(HUGE_VAL, HUGE_VAL, HUGE_VAL), hi(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
+    for (auto v : m.vertices()) {
+        if (work.type(v) == VertexType::Corner) continue;
+        movable.push_back(v);
+        lo.minimize(m.point(v));
+        hi.maximize(m.point(v));
+    }
+    if (movable.empty()) return split;
+    const Vec3 extent = hi - lo;
+    const int axis = extent[0] >= extent[1] && extent[0] >= extent[2] ? 0 : (extent[1] >= extent[2] ? 1 : 2);
+    // slab of every vertex by rank along the axis (ties by index: the same split on any machine)
+    std::vector<TriMesh::VertexHandle> ranked = movable;
+    std::sort(ranked.begin(), ranked.end(), [&](auto a, auto b) {
+        const double xa = m.point(a)[axis], xb = m.point(b)[axis];
+        return xa < xb || (xa == xb && a.idx() < b.idx());
+    });
+    std::vector<int> slab(m.n_vertices(), -1);  // corners stay -1: they never move
+    for (std::size_t r = 0; r < ranked.size(); ++r)
+        slab[ranked[r].idx()] = static_cast<int>(r * n_lanes / ranked.size());
+    for (auto v : movable) {
+        bool inner = true;
+        for (auto w : m.vv_range(v))
+            if (slab[w.idx()] >= 0 && slab[w.idx()] != slab[v.idx()]) inner = false;
+        (inner ? split.lanes[slab[v.idx()]] : split.border).push_back(v);
+    }
+    return split;
 }
 
 bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vector2d& target)

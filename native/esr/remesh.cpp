@@ -141,7 +141,12 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     LocalOps ops(work, map, fidelity);
     MoveOptions move;
     move.fidelity = fidelity;
-    StageContext ctx{work, map, density, ops, move, options, progress, {}};
+    StageContext ctx{work, map, density, ops, move, options, progress, {}, Stage::Preparation, {}, true};
+    // A second relocation lane with its own patch pool and walk state (relocation_pass). Two
+    // lanes because we measure on two cores; a fixed number keeps results machine-independent.
+    // Feline: area remeshing 0.75 -> 0.49 s, angle smoothing 0.59 -> 0.37 s.
+    SurfaceMap lane_map(original, features, pn, lifetime, options.random_seed ^ 0x9e3779b97f4a7c15ull);
+    ctx.lane_maps.push_back(&lane_map);
     progress.checkpoint(Stage::Preparation, 1.0);
     timer.reset();
 
@@ -195,7 +200,9 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     stats.operations = ops.stats();
     stats.moves = ctx.moves;
     stats.tracking = map.stats();
+    stats.tracking += lane_map.stats();
     stats.patches = map.pool_stats();
+    stats.patches += lane_map.pool_stats();
     timer.reset();
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;

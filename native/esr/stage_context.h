@@ -10,6 +10,8 @@
 #include "esr/surface_map.h"
 #include "esr/work_mesh.h"
 
+#include <vector>
+
 namespace esr {
 
 struct StageContext {
@@ -22,6 +24,10 @@ struct StageContext {
     Progress& progress;
     MoveStats moves;  // every relocation of every stage
     Stage stage = Stage::Preparation;  // the stage running, for cancellation polls
+    // Surface maps of relocation lanes 1, 2, ... (lane 0 uses `map`): whole-mesh relocation
+    // passes split every independent group between the lanes and run them in parallel.
+    std::vector<SurfaceMap*> lane_maps;
+    bool use_threads = true;  // false: the lanes run one after the other (same result)
 };
 
 }  // namespace esr

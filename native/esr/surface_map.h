@@ -23,6 +23,7 @@ struct TrackingStats {
     std::size_t walk_faces_visited = 0; // over all walks
     std::size_t walks_outside = 0;      // the point fell outside its patch by rounding (projected)
     std::size_t patch_failures = 0;     // no patch could be built: the lift failed
+    TrackingStats& operator+=(const TrackingStats& o);
 };
 
 class SurfaceMap {

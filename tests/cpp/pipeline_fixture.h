@@ -38,7 +38,7 @@ struct Pipeline {
         ops = std::make_unique<LocalOps>(*work, *map, fidelity);
         MoveOptions move;
         move.fidelity = fidelity;
-        ctx = std::make_unique<StageContext>(StageContext{*work, *map, *density, *ops, move, options, progress, {}});
+        ctx = std::make_unique<StageContext>(StageContext{*work, *map, *density, *ops, move, options, progress, {}, Stage::Preparation, {}, true});
     }
 };
 
