@@ -226,6 +226,7 @@ def measure(args, model_path, output_path):
 
 
 TOPOLOGY_KEYS = ("genus", "components", "boundary_loops")
+SEED_AVERAGED = ("irregular_percent", "min_angle_deg", "mean_min_angle_deg", "hausdorff_1e3")
 
 
 def summarize(stats):
@@ -262,23 +263,35 @@ def bench_model(args, name, target, out_dir):
                 "hausdorff_1e3", "seconds")
         row["paper"] = dict(zip(keys, PAPER_TABLE1[name]))
 
-    # ours: one whole-process run (the fastest of --repeats)
+    # ours: one whole-process run per seed (timed: the fastest of --repeats of the first seed);
+    # the quality columns are the means over the seeds, the spread is kept beside them
     ours_path = out_dir / f"{name}.ours.off"
-    ours_path.unlink(missing_ok=True)  # a kept file from an earlier run must not be measured
-    cmd = [str(args.esr), str(model_path), str(ours_path),
-           "--target-vertices", str(target), "--seed", "1"]
-    run = run_best_of(cmd, args.timeout, args.repeats)
-    if run.returncode == 0 and ours_path.exists():
+    per_seed = []
+    for i, seed in enumerate(args.seeds):
+        ours_path.unlink(missing_ok=True)  # a kept file from an earlier run must not be measured
+        cmd = [str(args.esr), str(model_path), str(ours_path),
+               "--target-vertices", str(target), "--seed", str(seed)]
+        run = run_best_of(cmd, args.timeout, args.repeats if i == 0 else 1)
+        if run.returncode != 0 or not ours_path.exists():
+            reason = (first_line(run.stderr, f"exit status {run.returncode}")
+                      if run.returncode != 0 else "no output written")
+            row["ours"] = {"available": False, "error": f"seed {seed}: {reason}"}
+            break
         try:
-            row["ours"] = {"available": True, "seconds": run.seconds,
-                           "cpu_seconds": run.cpu_seconds,
-                           **summarize(measure(args, model_path, ours_path))}
+            per_seed.append({"seed": seed, "seconds": run.seconds, "cpu_seconds": run.cpu_seconds,
+                             **summarize(measure(args, model_path, ours_path))})
         except (RuntimeError, ValueError, KeyError) as exc:
-            row["ours"] = {"available": False, "error": f"output not measurable: {exc}"}
+            row["ours"] = {"available": False, "error": f"seed {seed}: output not measurable: {exc}"}
+            break
     else:
-        reason = (first_line(run.stderr, f"exit status {run.returncode}")
-                  if run.returncode != 0 else "no output written")
-        row["ours"] = {"available": False, "error": reason}
+        first = per_seed[0]
+        ours = {"available": True, "seconds": first["seconds"], "cpu_seconds": first["cpu_seconds"],
+                "topology": first["topology"], "per_seed": per_seed,
+                "vertices": round(sum(r["vertices"] for r in per_seed) / len(per_seed)),
+                "topology_changes": {k: v for r in per_seed for k, v in r["topology_changes"].items()}}
+        for key in SEED_AVERAGED:
+            ours[key] = sum(r[key] for r in per_seed) / len(per_seed)
+        row["ours"] = ours
 
     # CGAL: calibration (not timed), then one timed run with the chosen L
     try:
@@ -370,6 +383,14 @@ def print_row(row):
             ratio = f"{row['time_ratio_ours_over_cgal']:.2f}"
         topo = cells[6] if len(cells) > 6 else ""
         lines.append(format_cells(lead + [label] + cells[:6] + [ratio, topo]))
+    ours = row["ours"]
+    if ours and len(ours.get("per_seed", ())) > 1:
+        seeds = ours["per_seed"]
+        span = lambda k, f: f"{f.format(min(r[k] for r in seeds))}-{f.format(max(r[k] for r in seeds))}"
+        lines.append(" " * (sum(WIDTHS[:LEFT_ALIGNED]) + 2 * LEFT_ALIGNED) +
+                     f"ours: means of {len(seeds)} seeds; irreg {span('irregular_percent', '{:.1f}')}, "
+                     f"min {span('min_angle_deg', '{:.1f}')}, mean {span('mean_min_angle_deg', '{:.1f}')}, "
+                     f"H {span('hausdorff_1e3', '{:.1f}')}")
     cgal = row["cgal"]
     if cgal and cgal.get("available"):
         runs = cgal["calibration_runs"]
@@ -435,9 +456,19 @@ def parse_args(argv):
     parser.add_argument("--repeats", type=int, default=1,
                         help="timed runs per remesher; the fastest counts (default 1)")
     parser.add_argument("--timeout", type=float, default=1800.0, help="seconds per process")
+    parser.add_argument("--seeds", default="1,2,3",
+                        help="our runs, one per seed; quality is their mean (default 1,2,3: a run "
+                             "depends on its visiting order, which the seed picks, by up to a "
+                             "point of irregular share)")
     args = parser.parse_args(argv)
     if args.repeats < 1:
         parser.error(f"--repeats must be >= 1, got {args.repeats}")
+    try:
+        args.seeds = [int(x) for x in args.seeds.split(",") if x.strip()]
+    except ValueError:
+        parser.error(f"--seeds takes comma-separated integers, got {args.seeds!r}")
+    if not args.seeds or min(args.seeds) < 0:
+        parser.error("--seeds needs at least one seed >= 0")
 
     known = dict(MODELS)
     if args.models:
