@@ -140,7 +140,7 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
         if (a < 0 || b < 0 || a >= n || b >= n)
             throw InvalidInputError("marked edge (" + std::to_string(a) + ", " + std::to_string(b) +
                                     ") refers to a vertex out of range [0, " + std::to_string(n) + ")");
-        const auto h = m.find_halfedge(TriMesh::VertexHandle(a), TriMesh::VertexHandle(b));
+        const auto h = find_halfedge(m, TriMesh::VertexHandle(a), TriMesh::VertexHandle(b));
         if (!h.is_valid())
             throw InvalidInputError("marked edge (" + std::to_string(a) + ", " + std::to_string(b) +
                                     ") is not an edge of the mesh");

@@ -247,7 +247,7 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
     const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
     const auto e = m.edge_handle(h);
     // topology: the link condition and OpenMesh's boundary rules
-    if (!const_cast<TriMesh&>(m).is_collapse_ok(h)) return OpRefusal::Topology;
+    if (!collapse_ok(m, h)) return OpRefusal::Topology;
     const auto o = m.opposite_halfedge_handle(h);
     const bool boundary_edge = m.is_boundary(e);
     const TriMesh::VertexHandle c =
@@ -273,8 +273,8 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
     // a's edges to c and d merge with b's: two feature edges must not become one
     for (auto x : {c, d}) {
         if (!x.is_valid()) continue;
-        const auto ea = m.edge_handle(m.find_halfedge(a, x));
-        const auto eb = m.edge_handle(m.find_halfedge(b, x));
+        const auto ea = m.edge_handle(find_halfedge(m, a, x));
+        const auto eb = m.edge_handle(find_halfedge(m, b, x));
         if (work_.is_feature(ea) && work_.is_feature(eb)) return OpRefusal::Feature;
     }
 
@@ -298,7 +298,7 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
         const Vec3 &xp = m.point(p), &xq = m.point(q);
         if (!((unit_normal(xb, xp, xq) | unit_normal(m.point(a), xp, xq)) > 0.0)) return OpRefusal::Geometry;
         // no face may end up with three feature edges
-        const auto ep = m.find_halfedge(b, p), eq = m.find_halfedge(q, b);
+        const auto ep = find_halfedge(m, b, p), eq = find_halfedge(m, q, b);
         const bool fp = work_.is_feature(m.edge_handle(g)) || (ep.is_valid() && work_.is_feature(m.edge_handle(ep)));
         const bool fq = (eq.is_valid() && work_.is_feature(m.edge_handle(eq))) ||
                         work_.is_feature(m.edge_handle(m.prev_halfedge_handle(g)));
@@ -308,7 +308,7 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
               edge_near_surface(b, xb, q, xq, p)))
             return OpRefusal::Inadmissible;
         // a's edge to p becomes b's: it may now bridge between two feature vertices
-        if (!m.find_halfedge(b, p).is_valid() && !work_.is_feature(m.edge_handle(g)) && !bridge_ok(b, xb, p, xp, q))
+        if (!find_halfedge(m, b, p).is_valid() && !work_.is_feature(m.edge_handle(g)) && !bridge_ok(b, xb, p, xp, q))
             return OpRefusal::Inadmissible;
         smallest = std::min(smallest, min_triangle_angle(xb, xp, xq));
     }
@@ -318,12 +318,18 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
 
 OpRefusal LocalOps::collapse(TriMesh::HalfedgeHandle h, bool repair)
 {
-    TriMesh& m = work_.mesh;
     const OpRefusal r = check_collapse(h, nullptr, repair);
     if (r != OpRefusal::None) {
         stats_.collapses.count(r);
         return r;
     }
+    apply_collapse(h);
+    return OpRefusal::None;
+}
+
+void LocalOps::apply_collapse(TriMesh::HalfedgeHandle h)
+{
+    TriMesh& m = work_.mesh;
     const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
     const auto o = m.opposite_halfedge_handle(h);
     // the edges a-x and b-x (x = c, d) merge into one: it is a feature if either was
@@ -336,20 +342,19 @@ OpRefusal LocalOps::collapse(TriMesh::HalfedgeHandle h, bool repair)
     for (auto g : {h, o}) {
         if (!m.face_handle(g).is_valid()) continue;
         const auto x = m.to_vertex_handle(m.next_halfedge_handle(g));
-        const auto ea = m.edge_handle(m.find_halfedge(a, x));
-        const auto eb = m.edge_handle(m.find_halfedge(b, x));
+        const auto ea = m.edge_handle(find_halfedge(m, a, x));
+        const auto eb = m.edge_handle(find_halfedge(m, b, x));
         const bool fa = work_.is_feature(ea), fb = work_.is_feature(eb);
         merges.push_back({x, fa || fb, fa ? work_.edge_curve(ea) : work_.edge_curve(eb)});
     }
     m.collapse(h);
     for (const Merge& g : merges) {
-        const auto he = m.find_halfedge(b, g.x);
+        const auto he = find_halfedge(m, b, g.x);
         ESR_CHECK(he.is_valid(), "collapse lost the edge to vertex " << g.x.idx());
         work_.set_feature(m.edge_handle(he), g.feature);
         work_.set_edge_curve(m.edge_handle(he), g.feature ? g.curve : -1);
     }
     stats_.collapses.count(OpRefusal::None);
-    return OpRefusal::None;
 }
 
 OpRefusal LocalOps::collapse_edge(TriMesh::EdgeHandle e, bool repair)
@@ -364,7 +369,8 @@ OpRefusal LocalOps::collapse_edge(TriMesh::EdgeHandle e, bool repair)
         return r0;
     }
     const auto h = r1 != OpRefusal::None || (r0 == OpRefusal::None && angle0 >= angle1) ? h0 : h1;
-    return collapse(h, repair);
+    apply_collapse(h);  // checked above
+    return OpRefusal::None;
 }
 
 }  // namespace esr

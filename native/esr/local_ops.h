@@ -74,6 +74,8 @@ public:
     FidelityThresholds fidelity() const { return fidelity_; }
 
 private:
+    /// collapse(h) once check_collapse(h) has passed: OpenMesh's collapse, feature edges merged.
+    void apply_collapse(TriMesh::HalfedgeHandle h);
     /// The face (a, b, c) at the given positions passes the fidelity test, or, where the faces it
     /// replaces already fail it, is no worse than the worst of them (`old_error`, err of §4.1):
     /// so an operation may repair a bad region without making fidelity worse anywhere.

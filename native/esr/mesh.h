@@ -37,19 +37,83 @@ inline int valence(const TriMesh& m, TriMesh::VertexHandle v)
     return n;
 }
 
-/// True if v is joined to w by an edge.
-inline bool joined(const TriMesh& m, TriMesh::VertexHandle v, TriMesh::VertexHandle w)
+/// The halfedge from v to w, invalid if they are not joined: OpenMesh's find_halfedge() inline.
+inline TriMesh::HalfedgeHandle find_halfedge(const TriMesh& m, TriMesh::VertexHandle v, TriMesh::VertexHandle w)
 {
     const auto start = m.halfedge_handle(v);
-    if (!start.is_valid()) return false;
+    if (!start.is_valid()) return {};
     const int bound = static_cast<int>(m.n_halfedges());
     int n = 0;
     auto h = start;
     do {
-        if (m.to_vertex_handle(h) == w) return true;
+        if (m.to_vertex_handle(h) == w) return h;
         h = m.cw_rotated_halfedge_handle(h);
     } while (h != start && ++n < bound);
-    return false;
+    return {};
+}
+
+/// True if v is joined to w by an edge.
+inline bool joined(const TriMesh& m, TriMesh::VertexHandle v, TriMesh::VertexHandle w)
+{
+    return find_halfedge(m, v, w).is_valid();
+}
+
+/// OpenMesh's TriConnectivity::is_collapse_ok() for triangle meshes, inline and without the
+/// status tags it writes (so it is const): collapsing h (from(h) into to(h)) keeps the mesh a
+/// manifold. The link condition: the two ends share no neighbour but the tips of h's faces;
+/// neither face may have both other edges on the boundary; an interior edge may not join two
+/// boundary vertices.
+inline bool collapse_ok(const TriMesh& m, TriMesh::HalfedgeHandle h)
+{
+    const auto o = m.opposite_halfedge_handle(h);
+    const auto v0 = m.to_vertex_handle(o), v1 = m.to_vertex_handle(h);
+    if (m.status(m.edge_handle(h)).deleted() || m.status(v0).deleted() || m.status(v1).deleted()) return false;
+    TriMesh::VertexHandle vl, vr;  // the tips of the faces left and right of h
+    for (const auto g : {h, o}) {
+        if (!m.face_handle(g).is_valid()) continue;
+        const auto g1 = m.next_halfedge_handle(g), g2 = m.next_halfedge_handle(g1);
+        if (m.status(m.to_vertex_handle(g1)).deleted()) return false;
+        if (m.is_boundary(m.opposite_halfedge_handle(g1)) && m.is_boundary(m.opposite_halfedge_handle(g2)))
+            return false;
+        (g == h ? vl : vr) = m.to_vertex_handle(g1);
+    }
+    if (vl.is_valid() && vl == vr) return false;
+    if (m.is_boundary(v0) && m.is_boundary(v1) && !m.is_boundary(h) && !m.is_boundary(o)) return false;
+    // common neighbours (a valence past 64 falls back to the quadratic scan below)
+    const int bound = static_cast<int>(m.n_halfedges());
+    TriMesh::VertexHandle ring1[64];
+    int k1 = 0;
+    bool ring1_complete = true;
+    {
+        const auto start = m.halfedge_handle(v1);
+        auto g = start;
+        int n = 0;
+        do {
+            if (k1 == 64) {
+                ring1_complete = false;
+                break;
+            }
+            ring1[k1++] = m.to_vertex_handle(g);
+            g = m.cw_rotated_halfedge_handle(g);
+        } while (g != start && ++n < bound);
+    }
+    const auto start = m.halfedge_handle(v0);
+    auto g = start;
+    int n = 0;
+    do {
+        const auto w = m.to_vertex_handle(g);
+        if (w != vl && w != vr) {
+            bool common = false;
+            if (ring1_complete) {
+                for (int i = 0; i < k1 && !common; ++i) common = ring1[i] == w;
+            } else {
+                common = joined(m, v1, w);
+            }
+            if (common) return false;
+        }
+        g = m.cw_rotated_halfedge_handle(g);
+    } while (g != start && ++n < bound);
+    return true;
 }
 
 /// OpenMesh's is_flip_ok() inline: an interior edge whose opposite vertices differ and are not

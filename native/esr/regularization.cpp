@@ -281,12 +281,12 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
             // undo: the flips in reverse, then created -> a restores the faces (a, b, c), (b, a, d)
             for (auto it = flips.rbegin(); it != flips.rend(); ++it)
                 if (flip_ok(m_, *it)) m_.flip(*it);
-            const auto back = m_.find_halfedge(created, a);
-            if (back.is_valid() && m_.is_collapse_ok(back)) {
+            const auto back = find_halfedge(m_, created, a);
+            if (back.is_valid() && collapse_ok(m_, back)) {
                 m_.collapse(back);
                 --live_;
                 for (const EdgeState& st : edge_states) {
-                    const auto again = m_.find_halfedge(st.from, st.to);
+                    const auto again = find_halfedge(m_, st.from, st.to);
                     if (!again.is_valid()) continue;
                     ctx_.work.set_feature(m_.edge_handle(again), st.feature);
                     ctx_.work.set_edge_curve(m_.edge_handle(again), st.curve);
@@ -330,7 +330,7 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
     };
     std::vector<TriMesh::VertexHandle> near;  // where the pair met other irregular vertices
     for (std::size_t step = 0; step < max_steps; ++step) {
-        const auto he = m_.find_halfedge(white, third);
+        const auto he = find_halfedge(m_, white, third);
         if (!he.is_valid()) break;
         const auto e = m_.edge_handle(he);
         if (!flip_possible(e)) break;
@@ -360,7 +360,7 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
             break;
         }
         // continue in the same direction: the face of (third, x) away from the old black
-        const auto cx = m_.find_halfedge(third, x);
+        const auto cx = find_halfedge(m_, third, x);
         if (!cx.is_valid()) break;
         TriMesh::VertexHandle next_third;
         for (TriMesh::FaceHandle f : {TriMesh::FaceHandle(m_.face_handle(cx)), TriMesh::FaceHandle(m_.opposite_face_handle(cx))}) {
@@ -393,7 +393,7 @@ bool Regularizer::drift(TriMesh::EdgeHandle e)
     auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
     if (delta(a) < 0) std::swap(a, b);  // a white, b black
     ++stats_.drift_walks;
-    for (auto g : {m_.find_halfedge(a, b), m_.find_halfedge(b, a)}) {
+    for (auto g : {find_halfedge(m_, a, b), find_halfedge(m_, b, a)}) {
         if (!m_.face_handle(g).is_valid()) continue;
         const auto third = m_.to_vertex_handle(m_.next_halfedge_handle(g));
         std::vector<TriMesh::VertexHandle> touched;
@@ -454,7 +454,7 @@ bool Regularizer::move_isolated(TriMesh::VertexHandle v)
         }
         for (const Pair& pair : pairs) {
             if (!(delta(pair.white) > 0 && delta(pair.black) < 0)) continue;
-            const auto wb = m_.find_halfedge(pair.white, pair.black);
+            const auto wb = find_halfedge(m_, pair.white, pair.black);
             if (!wb.is_valid()) continue;
             for (auto g : {wb, m_.opposite_halfedge_handle(wb)}) {
                 if (!m_.face_handle(g).is_valid()) continue;

@@ -38,11 +38,45 @@ TEST(Topology, ValenceAndFlipOkAgreeWithOpenMesh)
 {
     // on a grid (boundary, corners of valence 2 and 3) with some edges flipped, and a fan
     for (TriMesh m : {mesh_of(grid(6, 5)), mesh_of(fan(7)), mesh_of(icosphere(1))}) {
+        m.request_vertex_status();  // is_collapse_ok tags vertices
+        m.request_edge_status();
         int flipped = 0;
         for (auto e : m.edges())
             if (e.idx() % 3 == 0 && m.is_flip_ok(e) && flipped++ < 10) m.flip(e);
         for (auto v : m.vertices()) EXPECT_EQ(valence(m, v), static_cast<int>(m.valence(v)));
         for (auto e : m.edges()) EXPECT_EQ(flip_ok(m, e), m.is_flip_ok(e)) << "edge " << e.idx();
+        for (auto h : m.halfedges()) {
+            EXPECT_EQ(collapse_ok(m, h), m.is_collapse_ok(h)) << "halfedge " << h.idx();
+            const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+            EXPECT_EQ(find_halfedge(m, a, b), h);
+        }
+    }
+}
+
+TEST(Topology, CollapseOkAgreesWithOpenMeshWhileCollapsing)
+{
+    // collapse a sphere and a grid down, edge after edge, checking every halfedge on the way:
+    // this passes through valence-3 vertices, tetrahedra-like caps and boundary corners
+    for (TriMesh m : {mesh_of(icosphere(2)), mesh_of(grid(5, 4))}) {
+        m.request_vertex_status();
+        m.request_edge_status();
+        m.request_face_status();
+        int collapses = 0, checked = 0;
+        for (int step = 0; step < 400; ++step) {
+            TriMesh::HalfedgeHandle pick;
+            for (auto h : m.halfedges()) {
+                if (m.status(m.edge_handle(h)).deleted()) continue;
+                ++checked;
+                const bool ours = collapse_ok(m, h);
+                ASSERT_EQ(ours, m.is_collapse_ok(h)) << "halfedge " << h.idx() << " at step " << step;
+                if (ours && !pick.is_valid() && (h.idx() * 7 + step) % 5 == 0) pick = h;
+            }
+            if (!pick.is_valid()) break;
+            m.collapse(pick);
+            ++collapses;
+        }
+        EXPECT_GT(collapses, 20);
+        EXPECT_GT(checked, 2000);
     }
 }
 
