@@ -172,12 +172,15 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
             std::size_t j = i;
             while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) ++j;
             const std::size_t uses = j - i;
-            std::ostringstream where;
-            where << "edge (" << edges[i].lo << ", " << edges[i].hi << ") in faces";
-            for (std::size_t k = i; k < j && k < i + 4; ++k) where << " " << source(edges[k].triangle);
-            if (uses > 4) where << " ...";
-            if (uses > 2) non_manifold.add(where.str());
-            else if (uses == 2 && edges[i].forward == edges[i + 1].forward) flipped.add(where.str());
+            auto where = [&] {  // only for a problem: a stream for each of the feline's 150k edges took 0.08 s
+                std::ostringstream s;
+                s << "edge (" << edges[i].lo << ", " << edges[i].hi << ") in faces";
+                for (std::size_t k = i; k < j && k < i + 4; ++k) s << " " << source(edges[k].triangle);
+                if (uses > 4) s << " ...";
+                return s.str();
+            };
+            if (uses > 2) non_manifold.add(where());
+            else if (uses == 2 && edges[i].forward == edges[i + 1].forward) flipped.add(where());
             i = j;
         }
         non_manifold.throw_if_any();
@@ -204,9 +207,10 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
         std::sort(corner_of_vertex.begin(), corner_of_vertex.end());
         ProblemList bad("vertices are non-manifold (their faces form several fans that touch "
                         "only at the vertex)");
+        std::vector<std::size_t> roots;
         for (std::size_t i = 0; i < corner_of_vertex.size();) {
             std::size_t j = i;
-            std::vector<std::size_t> roots;
+            roots.clear();
             while (j < corner_of_vertex.size() && corner_of_vertex[j].first == corner_of_vertex[i].first)
                 roots.push_back(fans.find(corner_of_vertex[j++].second));
             std::sort(roots.begin(), roots.end());
