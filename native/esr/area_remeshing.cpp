@@ -49,6 +49,8 @@ void relocate_vertex(StageContext& ctx, SurfaceMap& map, TriMesh::VertexHandle v
         }
         for (double& x : mu) x /= sum;
         ok = area_target(star, mu, target);
+    } else if (mode == RelocationMode::Centroid) {
+        ok = centroid_target(star, target);
     } else {
         ok = angle_target(star, target);
     }
@@ -227,7 +229,7 @@ void angle_based_smoothing(StageContext& ctx, int passes, bool monotone, double 
     MoveOptions move = ctx.move;
     move.keep_min_angle = monotone;
     for (int p = 0; p < passes; ++p) {
-        relocation_pass(ctx, RelocationMode::Angle, move);
+        relocation_pass(ctx, p % 2 == 0 ? RelocationMode::Angle : RelocationMode::Centroid, move);
         delaunay_flip_pass(ctx, true, repair_angle_rad);
         ctx.progress.checkpoint(Stage::AngleSmoothing, static_cast<double>(p + 1) / passes);
     }

@@ -10,7 +10,9 @@
 
 namespace esr {
 
-enum class RelocationMode { Area, Angle };
+/// Area: Eq. 3-4 with density; Angle: weighted angle-based (§3.1); Centroid: the area-weighted
+/// centroid of the star (tangential relaxation, as in CGAL's isotropic remeshing).
+enum class RelocationMode { Area, Angle, Centroid };
 
 /// Moves every smooth and curve vertex once (Gauss-Seidel) to its area- or angle-based target.
 /// Area targets use mu_i from Psi at the star's vertices (§10.5). The vertices are split into
@@ -39,7 +41,11 @@ void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Sta
 /// no face may get a worse fidelity error). Returns the number of operations.
 std::size_t remove_slivers(StageContext& ctx, double max_angle_rad);
 
-/// m_step angle-based passes, each followed by a Delaunay pass that keeps the regularity.
+/// m_step passes, angle-based and centroid in turn (angle first), each followed by a Delaunay
+/// pass that keeps the regularity. Angle-based passes alone left the mean min angle 0.5-1 deg
+/// below CGAL's; every pass a centroid one raised it by 0.3-0.6 deg but the irregular share of
+/// triceratops and cow by 0.5 and 0.25 points; taking turns kept the irregular share and gained
+/// 0.2-0.6 deg (10 models, 2-3 seeds each).
 /// `monotone`: a move may not lower its star's smallest angle (ALGORITHM.md §15). Stage 4 runs
 /// without it: on cow, helmet, triceratops and horse (3 seeds each) the mean min angle rose by
 /// 0.5-0.7 deg and the min angle did not fall; only the passes after the sliver repair use it,

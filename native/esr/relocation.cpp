@@ -362,6 +362,23 @@ bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vect
     return true;
 }
 
+bool centroid_target(const StarMap& star, Eigen::Vector2d& target)
+{
+    Eigen::Vector2d sum(0.0, 0.0);
+    double total = 0.0;
+    for (std::size_t i = 0; i < star.triangle_count(); ++i) {
+        const Eigen::Vector2d& p = star.p[i];
+        const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(i))];
+        const double area = 0.5 * std::abs(p.x() * q.y() - q.x() * p.y());  // of (0, p, q)
+        sum += area * (p + q) / 3.0;
+        total += area;
+    }
+    if (!(total > 0.0)) return false;
+    target = sum / total;
+    if (star.curve_forward >= 0) target.y() = 0.0;  // curve vertices move along the x-axis
+    return true;
+}
+
 bool angle_target(const StarMap& star, Eigen::Vector2d& target)
 {
     const int k = static_cast<int>(star.ring.size());

@@ -90,6 +90,11 @@ RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes);
 /// 1-D minimiser on the x-axis (§6.4). False when the system is singular.
 bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vector2d& target);
 
+/// Tangential relaxation: the centroid of the star's triangles weighted by their areas in the
+/// map, which is the area centroid of the star polygon (the x-axis component for curve
+/// vertices). False for a star without area.
+bool centroid_target(const StarMap& star, Eigen::Vector2d& target);
+
 /// Weighted angle-based target (ALGORITHM.md §6.2, Surazhsky & Gotsman 2002): each neighbour
 /// proposes the point on the bisector of its star-polygon angle, weighted by 1/angle^2.
 bool angle_target(const StarMap& star, Eigen::Vector2d& target);

@@ -113,7 +113,27 @@ TEST(RelocationTargets, RegularStarsAreFixedPoints)
         EXPECT_NEAR(t.norm(), 0.0, 1e-12);
         ASSERT_TRUE(angle_target(s, t));
         EXPECT_NEAR(t.norm(), 0.0, 1e-12);
+        ASSERT_TRUE(centroid_target(s, t));
+        EXPECT_NEAR(t.norm(), 0.0, 1e-12);
     }
+}
+
+TEST(RelocationTargets, CentroidTargetIsTheAreaWeightedCentroid)
+{
+    // the fan's triangles from any inner point decompose the star polygon, so their centroids
+    // weighted by area average to the polygon's centroid: a regular hexagon's centre, wherever
+    // the point sits
+    StarMap s = regular_star(6);
+    const Eigen::Vector2d offset(0.2, 0.1);
+    for (auto& p : s.p) p -= offset;
+    Eigen::Vector2d t;
+    ASSERT_TRUE(centroid_target(s, t));
+    EXPECT_NEAR((t + offset).norm(), 0.0, 1e-12);
+    // curve vertices move along the x-axis only
+    s.curve_forward = 0;
+    s.curve_backward = 3;
+    ASSERT_TRUE(centroid_target(s, t));
+    EXPECT_EQ(t.y(), 0.0);
 }
 
 TEST(RelocationTargets, AreaTargetOfATriangleIsTheBarycentricPoint)
