@@ -41,7 +41,7 @@ inline int valence(const TriMesh& m, TriMesh::VertexHandle v)
 inline TriMesh::HalfedgeHandle find_halfedge(const TriMesh& m, TriMesh::VertexHandle v, TriMesh::VertexHandle w)
 {
     const auto start = m.halfedge_handle(v);
-    if (!start.is_valid()) return {};
+    if (!start.is_valid()) return TriMesh::HalfedgeHandle();
     const int bound = static_cast<int>(m.n_halfedges());
     int n = 0;
     auto h = start;
@@ -49,7 +49,7 @@ inline TriMesh::HalfedgeHandle find_halfedge(const TriMesh& m, TriMesh::VertexHa
         if (m.to_vertex_handle(h) == w) return h;
         h = m.cw_rotated_halfedge_handle(h);
     } while (h != start && ++n < bound);
-    return {};
+    return TriMesh::HalfedgeHandle();
 }
 
 /// True if v is joined to w by an edge.
