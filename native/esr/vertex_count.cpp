@@ -80,43 +80,56 @@ void refine_violating_regions(StageContext& ctx, VertexCountStats& stats)
 namespace {
 
 // Removes vertices down to `target` by collapsing the shortest edge relative to the size field
-// first, re-queueing the edges around each kept vertex. Half-edge collapses keep every vertex
-// where it is on M_O, so no lift is needed; stage 2 then redistributes the vertices.
+// first. After a collapse the kept vertex's edges (their lengths changed) are queued again, and
+// the edges of its link only if they were refused before (a link edge still queued keeps its
+// length, so its entry stays right). Every edge has one live entry: the others are stale by
+// their stamp. Half-edge collapses keep every vertex where it is on M_O, so no lift is needed;
+// stage 2 then redistributes the vertices.
 void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
 {
     TriMesh& m = ctx.work.mesh;
-    using Entry = std::pair<double, int>;  // (length / target length, edge)
+    struct Entry {
+        double key;  // length / target length
+        int edge;
+        std::uint32_t stamp;
+        bool operator>(const Entry& o) const { return key > o.key || (key == o.key && edge > o.edge); }
+    };
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    std::vector<std::uint32_t> stamp(m.n_edges(), 0);  // the live entry's stamp; 0: none (refused)
     auto ratio = [&](TriMesh::EdgeHandle e) {
         return std::sqrt(m.calc_edge_sqr_length(e)) / size.target_length(ctx.work, e);
     };
-    for (auto e : m.edges()) queue.emplace(ratio(e), e.idx());
+    std::uint32_t clock = 0;
+    auto push = [&](TriMesh::EdgeHandle e) {
+        stamp[e.idx()] = ++clock;
+        queue.push({ratio(e), e.idx(), clock});
+    };
+    for (auto e : m.edges()) push(e);
     auto live = static_cast<std::int64_t>(ctx.work.live_vertex_count());
     const std::size_t max_pops = 20 * m.n_edges() + 1000;
-    std::vector<TriMesh::EdgeHandle> around;
+    std::vector<TriMesh::EdgeHandle> spokes, link;
     for (std::size_t pops = 0; live > target && !queue.empty() && pops < max_pops; ++pops) {
         if ((pops & 8191) == 0) ctx.progress.poll(ctx.stage);
-        const auto [key, idx] = queue.top();
+        const Entry top = queue.top();
         queue.pop();
-        const TriMesh::EdgeHandle e(idx);
-        if (m.status(e).deleted()) continue;
-        const double now = ratio(e);
-        if (now > key * (1.0 + 1e-12)) {  // grew since it was queued
-            queue.emplace(now, idx);
-            continue;
-        }
+        const TriMesh::EdgeHandle e(top.edge);
+        if (m.status(e).deleted() || stamp[e.idx()] != top.stamp) continue;
+        stamp[e.idx()] = 0;
         const auto h = m.halfedge_handle(e, 0);
         const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
         if (ctx.ops.collapse_edge(e) != OpRefusal::None) continue;
         --live;
         ++stats.collapses;
         const auto kept = m.status(a).deleted() ? b : a;
-        around.clear();
+        spokes.clear();
+        link.clear();
         for (auto g : m.voh_range(kept)) {
-            around.push_back(m.edge_handle(g));
-            if (m.face_handle(g).is_valid()) around.push_back(m.edge_handle(m.next_halfedge_handle(g)));
+            spokes.push_back(m.edge_handle(g));
+            if (m.face_handle(g).is_valid()) link.push_back(m.edge_handle(m.next_halfedge_handle(g)));
         }
-        for (auto x : around) queue.emplace(ratio(x), x.idx());
+        for (auto x : spokes) push(x);
+        for (auto x : link)
+            if (stamp[x.idx()] == 0) push(x);
     }
 }
 
