@@ -224,6 +224,101 @@ std::size_t remove_slivers(StageContext& ctx, double max_angle_rad)
     return done;
 }
 
+namespace {
+constexpr double kSliverErrorBudget = 0.5;
+
+// The smallest angle of the star's triangles with the centre at c, in the map; -1 if one folds.
+double star_min_angle(const StarMap& star, const Eigen::Vector2d& c)
+{
+    double smallest = M_PI;
+    const Vec3 x(c.x(), c.y(), 0.0);
+    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+        const Eigen::Vector2d& p = star.p[j];
+        const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(j))];
+        if (!(orient2d(c, p, q) > 0.0)) return -1.0;
+        smallest = std::min(smallest, min_triangle_angle(x, Vec3(p.x(), p.y(), 0.0), Vec3(q.x(), q.y(), 0.0)));
+    }
+    return smallest;
+}
+}  // namespace
+
+std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds)
+{
+    TriMesh& m = ctx.work.mesh;
+    MoveOptions move = ctx.move;
+    move.keep_min_angle = true;
+    MoveStats stats;
+    StarMap star;
+    std::vector<TriMesh::VertexHandle> vertices;
+    std::vector<Eigen::Vector2d> candidates;
+    for (int round = 0; round < rounds; ++round) {
+        vertices.clear();
+        for (auto f : m.faces()) {
+            const auto h = m.halfedge_handle(f);
+            const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+            const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
+            if (min_triangle_angle(m.point(a), m.point(b), m.point(c)) < max_angle_rad)
+                for (auto v : {a, b, c})
+                    if (ctx.work.type(v) != VertexType::Corner) vertices.push_back(v);
+        }
+        std::sort(vertices.begin(), vertices.end());
+        vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+        const std::size_t before = stats.moved;
+        for (auto v : vertices) {
+            if (!build_star_map(ctx.work, v, star)) continue;
+            // candidates in the map: the two smoothing targets and a few steps in every direction
+            // (along the curve for curve vertices); the best by the map's smallest angle is tried
+            candidates.clear();
+            Eigen::Vector2d t;
+            if (angle_target(star, t)) candidates.push_back(t);
+            if (centroid_target(star, t)) candidates.push_back(t);
+            const bool on_curve = star.curve_forward >= 0;
+            for (double r : {0.05, 0.15, 0.3})
+                for (int k = 0; k < (on_curve ? 2 : 12); ++k) {
+                    const double phi = on_curve ? k * M_PI : k * M_PI / 6.0;
+                    candidates.emplace_back(r * star.mean_radius * std::cos(phi),
+                                            on_curve ? 0.0 : r * star.mean_radius * std::sin(phi));
+                }
+            double best = star_min_angle(star, Eigen::Vector2d::Zero());
+            Eigen::Vector2d goal;
+            bool found = false;
+            for (const auto& cand : candidates) {
+                const double angle = star_min_angle(star, cand);
+                if (angle > best + 1e-3) {
+                    best = angle;
+                    goal = cand;
+                    found = true;
+                }
+            }
+            if (!found) continue;
+            // The star's worst fidelity error (err of §4.1, admissible up to 1) may grow only up to
+            // kSliverErrorBudget: admissible moves chosen by angle alone raised triceratops'
+            // Hausdorff error from 4.7 to 7.4e-3 (seed 1); never raising it kept fandisk's min
+            // angle at 16.8 deg (3 seeds), this budget 19.8 with the same errors.
+            auto worst_error = [&] {
+                double e = 0.0;
+                for (auto f : m.vf_range(v)) e = std::max(e, ctx.ops.face_error(f));
+                return e;
+            };
+            const double allowed = std::max(worst_error(), kSliverErrorBudget);
+            const SurfacePoint old_point = ctx.work.surface(v);
+            const Vec3 old_normal = ctx.work.surface_normal(v), old_x = m.point(v);
+            const double old_arc = ctx.work.arc(v);
+            if (move_vertex(ctx.work, ctx.map, star, goal, move, stats) == MoveRefusal::None &&
+                worst_error() > allowed) {
+                ctx.work.set_surface(v, old_point, old_normal);
+                if (ctx.work.type(v) == VertexType::Curve) ctx.work.set_curve_position(v, ctx.work.curve(v), old_arc);
+                m.point(v) = old_x;
+                --stats.moved;
+                ++stats.inadmissible;
+            }
+        }
+        if (stats.moved == before) break;
+    }
+    ctx.moves += stats;
+    return stats.moved;
+}
+
 void angle_based_smoothing(StageContext& ctx, int passes, bool monotone, double repair_angle_rad)
 {
     MoveOptions move = ctx.move;

@@ -41,6 +41,12 @@ void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Sta
 /// no face may get a worse fidelity error). Returns the number of operations.
 std::size_t remove_slivers(StageContext& ctx, double max_angle_rad);
 
+/// Moves the vertices of faces whose smallest angle is below `max_angle_rad` to the place, among
+/// their smoothing targets and short steps in 12 directions (2 along a curve), with the largest
+/// smallest angle in the star map, if the 3-D star's smallest angle does not fall (at most
+/// `rounds` rounds). Returns the number of moves.
+std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds);
+
 /// m_step passes, angle-based and centroid in turn (angle first), each followed by a Delaunay
 /// pass that keeps the regularity. Angle-based passes alone left the mean min angle 0.5-1 deg
 /// below CGAL's; every pass a centroid one raised it by 0.3-0.6 deg but the irregular share of

@@ -268,6 +268,34 @@ TEST(AreaRemeshing, ThreadsChangeNothing)
     for (std::size_t i = 0; i < result[0].size(); ++i) EXPECT_EQ(result[0][i], result[1][i]) << "vertex " << i;
 }
 
+TEST(AreaRemeshing, ImproveSliversRaisesTheSmallestAngleOnAFlatGrid)
+{
+    // a flat grid with one interior vertex pushed close to a neighbour: its faces are slivers;
+    // moving for the smallest angle must raise the grid's smallest angle and keep it flat
+    TriangleSoup s = grid(6, 6);
+    int pushed = -1;
+    for (std::size_t i = 0; i < s.vertices.size() && pushed < 0; ++i)
+        if (std::abs(s.vertices[i][0] - 0.5) < 1e-9 && std::abs(s.vertices[i][1] - 0.5) < 1e-9) pushed = static_cast<int>(i);
+    ASSERT_GE(pushed, 0);
+    s.vertices[pushed][0] += 0.14;  // a sixth of a cell from its right neighbour
+    Pipeline p(mesh_of(s));
+    auto smallest = [&] {
+        double a = M_PI;
+        for (auto f : p.work->mesh.faces()) {
+            auto h = p.work->mesh.halfedge_handle(f);
+            const auto& m = p.work->mesh;
+            a = std::min(a, min_triangle_angle(m.point(m.from_vertex_handle(h)), m.point(m.to_vertex_handle(h)),
+                                               m.point(m.to_vertex_handle(m.next_halfedge_handle(h)))));
+        }
+        return a;
+    };
+    const double before = smallest();
+    ASSERT_LT(before, 10.0 * M_PI / 180.0);
+    EXPECT_GT(improve_slivers(*p.ctx, 20.0 * M_PI / 180.0, 3), 0u);
+    EXPECT_GT(smallest(), before + 10.0 * M_PI / 180.0);
+    for (auto v : p.work->mesh.vertices()) EXPECT_NEAR(p.work->mesh.point(v)[2], 0.0, 1e-12);
+}
+
 TEST(AreaRemeshing, EqualizesTriangleAreasOnAFlatSquare)
 {
     // a grid with jittered interior vertices: area equalization lowers the spread of areas
