@@ -199,6 +199,27 @@ void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Sta
     }
 }
 
+std::size_t remove_valence_three(StageContext& ctx)
+{
+    TriMesh& m = ctx.work.mesh;
+    std::vector<TriMesh::VertexHandle> threes;
+    for (auto v : m.vertices())
+        if (ctx.work.type(v) == VertexType::Smooth && !m.is_boundary(v) && valence(m, v) == 3) threes.push_back(v);
+    std::size_t removed = 0;
+    std::vector<TriMesh::HalfedgeHandle> out;
+    for (auto v : threes) {
+        if (m.status(v).deleted() || valence(m, v) != 3) continue;
+        out.clear();
+        for (auto h : m.voh_range(v)) out.push_back(h);
+        for (auto h : out)
+            if (ctx.ops.collapse(h, true) == OpRefusal::None) {
+                ++removed;
+                break;
+            }
+    }
+    return removed;
+}
+
 std::size_t remove_slivers(StageContext& ctx, double max_angle_rad)
 {
     TriMesh& m = ctx.work.mesh;

@@ -36,6 +36,10 @@ void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>
 /// n_step alternations of n_area area passes and a flip pass.
 void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Stage stage);
 
+/// Collapses every smooth interior vertex of valence 3 into one of its neighbours (repair mode):
+/// its three faces always hold a small angle, and R drops. Returns the number removed.
+std::size_t remove_valence_three(StageContext& ctx);
+
 /// Removes slivers: every triangle whose smallest angle is below `max_angle_rad` gets its
 /// longest edge flipped or, failing that, its shortest edge collapsed (both in repair mode:
 /// no face may get a worse fidelity error). Returns the number of operations.

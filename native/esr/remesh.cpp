@@ -188,7 +188,10 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     }
     // last, the slivers that smoothing and flips left (a little: cow min angle 1.5 -> 1.9 deg)
     timer.emplace(progress, stats.stage_seconds, Stage::AngleSmoothing);
-    if (remove_slivers(ctx, kSliverAngleRad) > 0) {
+    // valence-3 vertices that fidelity kept through regularization (3 seeds: feline min angle
+    // 5.2 -> 5.9 deg, the rest unchanged)
+    const std::size_t threes = remove_valence_three(ctx);
+    if (remove_slivers(ctx, kSliverAngleRad) + threes > 0) {
         work.mesh.garbage_collection();
         angle_based_smoothing(ctx, 2, true, kFinalRepairAngleRad);
     } else {

@@ -296,6 +296,34 @@ TEST(AreaRemeshing, ImproveSliversRaisesTheSmallestAngleOnAFlatGrid)
     for (auto v : p.work->mesh.vertices()) EXPECT_NEAR(p.work->mesh.point(v)[2], 0.0, 1e-12);
 }
 
+TEST(AreaRemeshing, ValenceThreeVerticesAreCollapsed)
+{
+    // a sphere with one face split at its centre (lifted onto the sphere): one valence-3 vertex
+    TriangleSoup s = icosphere(2);
+    const auto t = s.triangles[0];
+    std::array<double, 3> c{0, 0, 0};
+    for (auto i : t)
+        for (int k = 0; k < 3; ++k) c[k] += s.vertices[i][k] / 3.0;
+    const double r = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    for (auto& x : c) x /= r;
+    const auto centre = static_cast<std::int64_t>(s.vertices.size());
+    s.vertices.push_back(c);
+    s.triangles[0] = {t[0], t[1], centre};
+    s.triangles.push_back({t[1], t[2], centre});
+    s.triangles.push_back({t[2], t[0], centre});
+    Pipeline p(mesh_of(s));
+    auto threes = [&] {
+        int n = 0;
+        for (auto v : p.work->mesh.vertices()) n += valence(p.work->mesh, v) == 3;
+        return n;
+    };
+    ASSERT_EQ(threes(), 1);
+    const std::size_t before = p.work->live_vertex_count();
+    EXPECT_EQ(remove_valence_three(*p.ctx), 1u);
+    EXPECT_EQ(threes(), 0);
+    EXPECT_EQ(p.work->live_vertex_count(), before - 1);
+}
+
 TEST(AreaRemeshing, EqualizesTriangleAreasOnAFlatSquare)
 {
     // a grid with jittered interior vertices: area equalization lowers the spread of areas
