@@ -144,6 +144,20 @@ TEST(Remesh, CancellationStopsWithCancelled)
     EXPECT_THROW(remesh(mesh_of(icosphere(3)), with_target(700), {}, {}, &stop), Cancelled);
 }
 
+TEST(Remesh, CancellationInsideAParallelPassStopsEveryLane)
+{
+    // the second poll of stage 2 comes from inside lane 0 of its first relocation pass (every
+    // 1024 vertices), while lane 1 runs on its own thread: Cancelled must reach the caller
+    struct StopInsideALane : Progress {
+        bool cancel_requested() override { return stage_ == Stage::AreaRemeshing && ++polls_ == 2; }
+        void stage_begin(Stage s) override { stage_ = s; }
+        Stage stage_ = Stage::Preparation;
+        int polls_ = 0;
+    } stop;
+    EXPECT_THROW(remesh(mesh_of(icosphere(5)), with_target(10000), {}, {}, &stop), Cancelled);
+    EXPECT_EQ(stop.polls_, 2);
+}
+
 TEST(Remesh, BadOptionsAndTargetsAreInvalidInput)
 {
     const TriMesh m = mesh_of(icosphere(1));
