@@ -122,21 +122,23 @@ namespace {
 struct RemeshCase {
     const char* name;
     std::int64_t target;
-    double max_irregular_percent, min_mean_min_angle_deg, max_hausdorff;
+    double max_irregular_percent, min_mean_min_angle_deg, max_hausdorff, min_min_angle_deg;
 };
 
 const RemeshCase kRemeshCases[] = {
-    // measured with the default seed (session 2, fidelity 54 / 72 deg): cow 8.9 % / 48.5 deg /
-    // 5.7e-3, helmet 7.7 / 49.5 / 6.1, triceratops 14.6 / 45.3 / 6.6, fandisk 5.2 / 49.2 / 2.7,
-    // horse 6.2 / 51.3 / 3.4, feline 8.0 / 50.0 / 4.0, mushroom 5.2 / 49.8 / 4.6, blobby_3cc
-    // 11.1 / 48.8 / 4.9, elephant-with-holes 34.9 / 44.7 / 5.1; the bounds leave about 3 points,
-    // 1.5 deg and 1.5e-3 (fandisk 0.9e-3: without the bridge test of local_ops its error was
-    // 4.0e-3)
-    {"cow", 4551, 12.0, 47.0, 7e-3},          {"helmet", 2728, 11.0, 48.0, 8e-3},
-    {"triceratops", 2758, 17.5, 44.0, 8e-3},  {"fandisk", 5135, 8.0, 47.5, 3.6e-3},
-    {"horse", 5695, 9.0, 50.0, 5e-3},         {"feline", 10825, 11.0, 48.5, 5.5e-3},
-    {"mushroom", 2337, 8.0, 48.0, 6e-3},      {"blobby_3cc", 1820, 14.0, 47.0, 6.5e-3},
-    {"elephant-with-holes", 2798, 38.0, 43.0, 7e-3},
+    // measured with the default seed (session 3): cow 8.7 % / 48.6 deg mean / 5.8e-3 / 2.8 deg
+    // min, helmet 8.3 / 50.6 / 6.0 / 8.4, triceratops 14.4 / 46.1 / 7.4 / 2.0, fandisk 5.4 /
+    // 49.4 / 2.9 / 18.2, horse 6.9 / 52.0 / 3.5 / 11.0, feline 8.3 / 50.1 / 3.5 / 4.1, mushroom
+    // 5.6 / 50.9 / 4.2 / 26.2, blobby_3cc 10.1 / 50.3 / 4.3 / 20.7, elephant-with-holes 35.1 /
+    // 44.6 / 6.7 / 14.0. The bounds leave about 3 points, 1.5 deg and 1.5e-3 (fandisk 0.7e-3:
+    // without the bridge test of local_ops its error was 4.0e-3). The min-angle bounds of cow,
+    // helmet and triceratops sit just under the angles at which two input creases meet; the
+    // others guard the last sliver stage (fandisk 14.8 deg without it, 3 seeds).
+    {"cow", 4551, 12.0, 47.0, 7e-3, 2.5},          {"helmet", 2728, 11.0, 48.5, 8e-3, 8.0},
+    {"triceratops", 2758, 17.5, 44.0, 9e-3, 1.8},  {"fandisk", 5135, 8.0, 47.5, 3.6e-3, 16.0},
+    {"horse", 5695, 9.5, 50.0, 5e-3, 9.0},         {"feline", 10825, 11.0, 48.5, 5.5e-3, 3.0},
+    {"mushroom", 2337, 8.0, 48.5, 6e-3, 20.0},     {"blobby_3cc", 1820, 13.5, 48.5, 6.5e-3, 15.0},
+    {"elephant-with-holes", 2798, 38.0, 43.0, 8e-3, 12.0},
 };
 
 }  // namespace
@@ -158,6 +160,7 @@ TEST(RemeshModels, TopologyCountQualityAndErrorOnEveryModel)
         const MeshQuality q = measure_quality(r.mesh);
         EXPECT_LE(q.irregular_vertex_percent, c.max_irregular_percent);
         EXPECT_GE(q.mean_min_angle_deg, c.min_mean_min_angle_deg);
+        EXPECT_GE(q.min_angle_deg, c.min_min_angle_deg);
         DistanceOptions fast;
         fast.min_area_samples = 50000;
         EXPECT_LE(surface_distance(original, r.mesh, fast).hausdorff, c.max_hausdorff);
