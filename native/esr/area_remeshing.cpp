@@ -25,8 +25,8 @@ double unit_hash(std::uint64_t seed, std::uint64_t salt)
     return static_cast<double>(z >> 11) * 0x1.0p-53;
 }
 
-// One relocation of v towards its area- or angle-based target, lifted through `map`. `star`
-// and `mu` are the caller's scratch space.
+// One relocation of v towards its area-based, angle-based or centroid target, lifted through
+// `map`. `star` and `mu` are the caller's scratch space.
 void relocate_vertex(StageContext& ctx, SurfaceMap& map, TriMesh::VertexHandle v, RelocationMode mode,
                      const MoveOptions& options, MoveStats& stats, StarMap& star, std::vector<double>& mu)
 {
