@@ -110,6 +110,35 @@ void drop_noise_chains(const TriMesh& m, std::vector<char>& feature, int max_edg
     }
 }
 
+// A face whose two feature edges meet at an angle under max_angle is a wedge between two
+// creases that no remesh keeping both can widen: the edge of the lower dihedral angle stops
+// being a feature. Returns the number dropped. At 15 deg (3 seeds): cow min angle 2.8 -> 8.8
+// deg with H 5.76 -> 5.71e-3, triceratops 2.0 -> 5.1 deg and 14.0 -> 13.2 % irregular, helmet
+// 8.4 -> 9.4 deg with mean min angle 51.1 -> 50.7; 10 deg left the cow at 6.5, 20 at 7.7.
+std::size_t drop_wedges(const TriMesh& m, std::vector<char>& feature, const std::vector<Vec3>& fn, double max_angle)
+{
+    auto dihedral = [&](TriMesh::EdgeHandle e) {
+        const auto f0 = m.face_handle(m.halfedge_handle(e, 0)), f1 = m.face_handle(m.halfedge_handle(e, 1));
+        return f0.is_valid() && f1.is_valid() ? angle_between(fn[f0.idx()], fn[f1.idx()]) : M_PI;
+    };
+    std::size_t dropped = 0;
+    for (auto f : m.faces()) {
+        for (auto h : m.fh_range(f)) {
+            // h and next(h) meet at to(h); the face's angle there is between -h and next(h)
+            const auto g = m.next_halfedge_handle(h);
+            const auto e1 = m.edge_handle(h), e2 = m.edge_handle(g);
+            if (!feature[e1.idx()] || !feature[e2.idx()] || m.is_boundary(e1) || m.is_boundary(e2)) continue;
+            const Vec3& x = m.point(m.to_vertex_handle(h));
+            const double angle = angle_between(m.point(m.from_vertex_handle(h)) - x, m.point(m.to_vertex_handle(g)) - x);
+            if (angle >= max_angle) continue;
+            feature[(dihedral(e1) < dihedral(e2) ? e1 : e2).idx()] = 0;
+            ++dropped;
+            break;
+        }
+    }
+    return dropped;
+}
+
 }  // namespace
 
 Features detect_features(const TriMesh& m, const FeatureOptions& options,
@@ -135,6 +164,9 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
         if (angle_between(fn[f0.idx()], fn[f1.idx()]) > options.feature_angle_rad) out.is_feature_edge[e.idx()] = 1;
     }
     drop_noise_chains(m, out.is_feature_edge, options.max_noise_chain_edges);
+    // creases meeting at tiny angles (folds of organic inputs: cow 2.8 deg, triceratops 2.0)
+    if (drop_wedges(m, out.is_feature_edge, fn, options.min_wedge_angle_rad) > 0)
+        drop_noise_chains(m, out.is_feature_edge, options.max_noise_chain_edges);
     for (const auto& [a, b] : marked_edges) {
         const int n = static_cast<int>(m.n_vertices());
         if (a < 0 || b < 0 || a >= n || b >= n)

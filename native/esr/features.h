@@ -52,6 +52,10 @@ struct FeatureOptions {
     /// Detected creases that end in the open after at most this many edges are dropped: on
     /// scanned and sculpted meshes they are folds of single slivers, not creases.
     int max_noise_chain_edges = 4;
+    /// Two detected creases that meet in one face at less than this angle form a wedge no
+    /// remesh keeping both can widen: the one of lower dihedral angle is dropped (marked and
+    /// boundary edges never are). 0 keeps every wedge.
+    double min_wedge_angle_rad = 0.2617993877991494;  // 15 deg
     /// When false, a boundary vertex is a corner only where the boundary meets a crease or
     /// has a single face: the turning-angle rule is not applied along boundaries.
     bool boundary_corners = true;

@@ -137,3 +137,29 @@ TEST(Features, DihedralThresholdIsRespected)
     EXPECT_EQ(detect_features(roof, strict).feature_edge_count, 8u + 2u);  // boundary + ridge
     EXPECT_EQ(detect_features(roof, loose).feature_edge_count, 8u);
 }
+
+TEST(Features, OneCreaseOfANarrowWedgeIsDropped)
+{
+    // a thin face (v, b, a) with 10 deg at v between two creases v-a and v-b (its neighbours
+    // stand up steeply); marked edges are never dropped
+    TriangleSoup s;
+    const double t = std::tan(5.0 * M_PI / 180.0);
+    s.vertices = {{0, 0, 0}, {1, t, 0}, {1, -t, 0}, {0.5, 0.4, 0.8}, {0.5, -0.4, 0.8}};
+    s.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 4, 2}};
+    const TriMesh m = mesh_of(s);
+    FeatureOptions o;
+    o.max_noise_chain_edges = 0;  // the one-edge creases would be noise otherwise
+    auto is_crease = [&](const Features& f, int a, int b) {
+        return f.is_feature(m.edge_handle(find_halfedge(m, TriMesh::VertexHandle(a), TriMesh::VertexHandle(b))));
+    };
+    o.min_wedge_angle_rad = 0.0;
+    const Features kept = detect_features(m, o);
+    EXPECT_TRUE(is_crease(kept, 0, 1));
+    EXPECT_TRUE(is_crease(kept, 0, 2));
+    o.min_wedge_angle_rad = 15.0 * M_PI / 180.0;
+    const Features dropped = detect_features(m, o);
+    EXPECT_NE(is_crease(dropped, 0, 1), is_crease(dropped, 0, 2));  // exactly one stays
+    const Features marked = detect_features(m, o, {{0, 1}, {0, 2}});
+    EXPECT_TRUE(is_crease(marked, 0, 1));
+    EXPECT_TRUE(is_crease(marked, 0, 2));
+}
