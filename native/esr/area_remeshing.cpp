@@ -1,6 +1,7 @@
 
 #include "esr/area_remeshing.h"
 
+#include "esr/random.h"
 #include "esr/regularization.h"
 
 #include <algorithm>
@@ -15,14 +16,10 @@ namespace esr {
 
 namespace {
 
-// A number in [0, 1) from (seed, salt), reproducible everywhere (splitmix64).
+// A number in [0, 1) from (seed, salt), reproducible everywhere.
 double unit_hash(std::uint64_t seed, std::uint64_t salt)
 {
-    std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + salt + 0x632BE59BD9B4E019ull;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return static_cast<double>(z >> 11) * 0x1.0p-53;
+    return unit_interval(mix64(seed * 0x9E3779B97F4A7C15ull + salt + 0x632BE59BD9B4E019ull));
 }
 
 // One relocation of v towards its area-based, angle-based or centroid target, lifted through

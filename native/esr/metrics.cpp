@@ -1,6 +1,7 @@
 #include "esr/metrics.h"
 
 #include "esr/errors.h"
+#include "esr/random.h"
 #include "esr/triangle_tree.h"
 
 #include <algorithm>
@@ -19,14 +20,7 @@ Eigen::Vector3d to_eigen(const Vec3& p) { return {p[0], p[1], p[2]}; }
 class UniformRandom {
 public:
     explicit UniformRandom(std::uint64_t seed) : state_(seed) {}
-    double next()
-    {
-        std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        z ^= z >> 31;
-        return static_cast<double>(z >> 11) * 0x1.0p-53;
-    }
+    double next() { return unit_interval(splitmix64(state_)); }
 
 private:
     std::uint64_t state_;

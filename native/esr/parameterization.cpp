@@ -1,6 +1,7 @@
 #include "esr/parameterization.h"
 
 #include "esr/errors.h"
+#include "esr/random.h"
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
@@ -352,14 +353,6 @@ bool PatchBuilder::build(TriMesh::FaceHandle f1, TriMesh::FaceHandle f2, TriMesh
 
 namespace {
 
-std::uint64_t next_random(std::uint64_t& state)
-{
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
 Bary barycentric(const Patch& p, int face, const Eigen::Vector2d& q)
 {
     const auto& c = p.corners[face];
@@ -405,7 +398,7 @@ PatchLocation locate_in_patch(const Patch& patch, const Eigen::Vector2d& q, int 
             loc.bary = clamp_bary(l);
             return loc;
         }
-        const int r = static_cast<int>(next_random(random_state) % 3);
+        const int r = static_cast<int>(splitmix64(random_state) % 3);
         int next = -2;
         for (int k = 0; k < 3; ++k) {
             const int i = (r + k) % 3;
