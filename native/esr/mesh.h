@@ -79,38 +79,14 @@ inline bool collapse_ok(const TriMesh& m, TriMesh::HalfedgeHandle h)
     }
     if (vl.is_valid() && vl == vr) return false;
     if (m.is_boundary(v0) && m.is_boundary(v1) && !m.is_boundary(h) && !m.is_boundary(o)) return false;
-    // common neighbours (a valence past 64 falls back to the quadratic scan below)
+    // no common neighbour but the tips
     const int bound = static_cast<int>(m.n_halfedges());
-    TriMesh::VertexHandle ring1[64];
-    int k1 = 0;
-    bool ring1_complete = true;
-    {
-        const auto start = m.halfedge_handle(v1);
-        auto g = start;
-        int n = 0;
-        do {
-            if (k1 == 64) {
-                ring1_complete = false;
-                break;
-            }
-            ring1[k1++] = m.to_vertex_handle(g);
-            g = m.cw_rotated_halfedge_handle(g);
-        } while (g != start && ++n < bound);
-    }
     const auto start = m.halfedge_handle(v0);
     auto g = start;
     int n = 0;
     do {
         const auto w = m.to_vertex_handle(g);
-        if (w != vl && w != vr) {
-            bool common = false;
-            if (ring1_complete) {
-                for (int i = 0; i < k1 && !common; ++i) common = ring1[i] == w;
-            } else {
-                common = joined(m, v1, w);
-            }
-            if (common) return false;
-        }
+        if (w != vl && w != vr && joined(m, v1, w)) return false;
         g = m.cw_rotated_halfedge_handle(g);
     } while (g != start && ++n < bound);
     return true;
