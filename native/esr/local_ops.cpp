@@ -24,6 +24,10 @@ void OpCounts::count(OpRefusal r)
 
 namespace {
 
+// An edge shorter than this times the mean of its removed end's other edges is "tiny" (see
+// check_collapse): no edge of a remesh is, only the seams of the input.
+constexpr double kTinyEdgeRatio = 0.05;
+
 Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c)
 {
     Vec3 n = (b - a) % (c - a);
@@ -280,6 +284,25 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
 
     // geometry and fidelity of every face that had a and keeps existing, now with b
     const Vec3 xb = m.point(b);
+    // An edge far shorter than a's others joins two vertices that are one point of the surface
+    // (seams of scans and CAD exports): the collapse moves M by at most its length, and the
+    // normals of the needles around it say nothing, so only topology and fold-over decide.
+    // Camel (its seam at x = 0 has four vertices within 3e-4 of one another): min angle 1.1 ->
+    // 2.1 deg over 3 seeds; the paper's six models do not change.
+    int tiny_state = -1;  // computed when a test would refuse
+    auto tiny = [&] {
+        if (tiny_state < 0) {
+            double others = 0.0;
+            int n = 0;
+            for (auto w : m.vv_range(a))
+                if (w != b) {
+                    others += (m.point(w) - m.point(a)).norm();
+                    ++n;
+                }
+            tiny_state = n > 0 && (xb - m.point(a)).norm() < kTinyEdgeRatio * others / n;
+        }
+        return tiny_state == 1;
+    };
     double smallest = M_PI;
     // the worst fidelity error around a, computed only if a new face fails the test
     double old_error = -1.0;
@@ -305,10 +328,12 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
         if (fp && fq && work_.is_feature(m.edge_handle(m.next_halfedge_handle(g)))) return OpRefusal::Feature;
         if (!face_admissible(b, xb, p, xp, q, xq) && !face_admissible(b, xb, p, xp, q, xq, worst_old_error()) &&
             !(repair && faces_surface(b, xb, p, xp, q, xq) && edge_near_surface(b, xb, p, xp, q) &&
-              edge_near_surface(b, xb, q, xq, p)))
+              edge_near_surface(b, xb, q, xq, p)) &&
+            !tiny())
             return OpRefusal::Inadmissible;
         // a's edge to p becomes b's: it may now bridge between two feature vertices
-        if (!find_halfedge(m, b, p).is_valid() && !work_.is_feature(m.edge_handle(g)) && !bridge_ok(b, xb, p, xp, q))
+        if (!find_halfedge(m, b, p).is_valid() && !work_.is_feature(m.edge_handle(g)) && !bridge_ok(b, xb, p, xp, q) &&
+            !tiny())
             return OpRefusal::Inadmissible;
         smallest = std::min(smallest, min_triangle_angle(xb, xp, xq));
     }

@@ -193,3 +193,38 @@ TEST(LocalOps, CornersAreNeverRemovedAndCurvesOnlyAlongThemselves)
         }
     }
 }
+
+TEST(LocalOps, ATinyEdgeCollapsesWhereItsNeedlesFailTheFidelityTest)
+{
+    // A seam of a scan: next to vertex b, one neighbour a sits 3e-4 above it (along the normal)
+    // and another, c, 2e-4 beside it. The needles between them stand across the surface and
+    // tilt the vertex normals, so collapsing c-b either way fails E_smth by the usual rules.
+    TriangleSoup soup = icosphere(2);
+    const int b = 0;
+    std::vector<int> ring;
+    for (const auto& f : soup.triangles)
+        for (int i = 0; i < 3; ++i)
+            if (f[i] == b) ring.push_back(static_cast<int>(f[(i + 1) % 3]));
+    ASSERT_GE(ring.size(), 2u);
+    const int a = ring[0], c = ring[1];
+    const auto& x = soup.vertices[b];
+    const auto& y = soup.vertices[c];
+    const double len = std::sqrt((y[0] - x[0]) * (y[0] - x[0]) + (y[1] - x[1]) * (y[1] - x[1]) + (y[2] - x[2]) * (y[2] - x[2]));
+    std::array<double, 3> xa{}, xc{};
+    for (int k = 0; k < 3; ++k) {
+        xa[k] = x[k] * (1.0 + 3e-4);
+        xc[k] = x[k] + 2e-4 * (y[k] - x[k]) / len;
+    }
+    soup.vertices[a] = xa;
+    soup.vertices[c] = xc;
+    Pipeline p(mesh_of(soup));
+    TriMesh& m = p.work->mesh;
+    const auto h = m.find_halfedge(TriMesh::VertexHandle(c), TriMesh::VertexHandle(b));
+    ASSERT_TRUE(h.is_valid());
+    // the collapse is only topology and fold-over: both directions pass, and one is applied
+    EXPECT_EQ(p.ops->check_collapse(h), OpRefusal::None);
+    EXPECT_EQ(p.ops->check_collapse(m.opposite_halfedge_handle(h)), OpRefusal::None);
+    ASSERT_EQ(p.ops->collapse_edge(m.edge_handle(h)), OpRefusal::None);
+    EXPECT_EQ(p.work->live_vertex_count(), soup.vertices.size() - 1);
+    check_invariants(p);
+}
