@@ -91,7 +91,9 @@ void PatchBuilder::remove(TriMesh::FaceHandle g)
 
 bool PatchBuilder::grow(const std::array<TriMesh::FaceHandle, 3>& seeds, PatchFailure& failure)
 {
-    std::vector<TriMesh::FaceHandle> ring, next_ring, retry;
+    auto& ring = ring_;
+    auto& next_ring = next_ring_;
+    auto& retry = retry_;
     for (int i = 0; i < 3; ++i) {
         const auto source = seeds[i];
         const auto t1 = seeds[(i + 1) % 3], t2 = seeds[(i + 2) % 3];
@@ -154,7 +156,8 @@ void PatchBuilder::trim_ears(const std::array<TriMesh::FaceHandle, 3>& keep)
         }
         return n;
     };
-    std::vector<TriMesh::FaceHandle> ears;
+    auto& ears = ears_;
+    ears.clear();
     for (auto g : members_)
         if (g.is_valid() && boundary_edges(g) == 2 && g != keep[0] && g != keep[1] && g != keep[2]) ears.push_back(g);
     std::size_t alive = 0;
@@ -205,7 +208,8 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
         }
     }
     // the boundary loop, patch on its left (faces are CCW), so the loop is CCW in the plane
-    std::vector<TriMesh::HalfedgeHandle> loop;
+    auto& loop = loop_;
+    loop.clear();
     auto in_patch = [&](TriMesh::FaceHandle f) { return f.is_valid() && local_face_[f.idx()] >= 0; };
     if (boundary_start.is_valid()) {
         auto h = boundary_start;
@@ -227,7 +231,8 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
 
     // boundary on the unit circle, arc angles proportional to 3-D edge lengths (paper §4.1)
     out.uv.assign(nv, Eigen::Vector2d::Zero());
-    std::vector<char> on_boundary(nv, 0);
+    auto& on_boundary = on_boundary_;
+    on_boundary.assign(nv, 0);
     double total = 0.0;
     for (auto h : loop) total += m_.calc_edge_length(m_.edge_handle(h));
     double run = 0.0;
@@ -240,7 +245,8 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
     }
 
     // interior by mean-value coordinates (Floater 2003), Tutte weights as the fallback
-    std::vector<int> interior_index(nv, -1);
+    auto& interior_index = interior_index_;
+    interior_index.assign(nv, -1);
     int n_interior = 0;
     for (int i = 0; i < nv; ++i)
         if (!on_boundary[i]) interior_index[i] = n_interior++;
@@ -251,38 +257,55 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
     };
     auto solve = [&](bool mean_value) -> bool {
         if (n_interior == 0) return true;
-        std::vector<Eigen::Triplet<double>> entries;
+        auto& entries = entries_;
+        entries.clear();
         Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_interior, 2);
         for (int i = 0; i < nv; ++i) {
             if (on_boundary[i]) continue;
             const int row = interior_index[i];
             const auto vi = out.vertices[i];
             const Vec3& xi = m_.point(vi);
-            std::vector<std::pair<int, double>> weights;
-            double sum = 0.0;
+            // tan(alpha / 2) of vi's angle in each face around it, once per face: the weight of
+            // edge h uses face(h) and face(opposite(h)), the face of next(opposite(h))
+            spokes_.clear();
+            half_tan_.clear();
             for (auto h : m_.voh_range(vi)) {
+                spokes_.push_back(h);
+                half_tan_.push_back(mean_value ? half_tan(m_.point(m_.to_vertex_handle(h)) - xi,
+                                                          m_.point(m_.to_vertex_handle(m_.next_halfedge_handle(h))) - xi)
+                                               : 0.0);
+            }
+            auto tan_in_face_of = [&](TriMesh::HalfedgeHandle g) {
+                return half_tan_[std::find(spokes_.begin(), spokes_.end(), g) - spokes_.begin()];
+            };
+            double sum = 0.0;
+            const std::size_t first = entries.size();
+            entries.emplace_back(row, row, 1.0);
+            for (std::size_t j = 0; j < spokes_.size(); ++j) {
+                const auto h = spokes_[j];
                 const auto vj = m_.to_vertex_handle(h);
                 double w = 1.0;
                 if (mean_value) {
-                    const Vec3 dj = m_.point(vj) - xi;
-                    const Vec3 d1 = m_.point(m_.to_vertex_handle(m_.next_halfedge_handle(h))) - xi;
-                    const auto o = m_.opposite_halfedge_handle(h);
-                    const Vec3 d2 = m_.point(m_.to_vertex_handle(m_.next_halfedge_handle(o))) - xi;
-                    const double len = dj.norm();
-                    w = len > 0.0 ? std::min((half_tan(dj, d1) + half_tan(dj, d2)) / len, 1e8) : 1e8;
+                    const double len = (m_.point(vj) - xi).norm();
+                    const double t = half_tan_[j] + tan_in_face_of(m_.next_halfedge_handle(m_.opposite_halfedge_handle(h)));
+                    w = len > 0.0 ? std::min(t / len, 1e8) : 1e8;
                 }
-                weights.emplace_back(local_vertex(vj), w);
+                entries.emplace_back(row, local_vertex(vj), w);  // normalised below
                 sum += w;
             }
             if (!(sum > 0.0)) return false;
-            entries.emplace_back(row, row, 1.0);
-            for (const auto& [j, w] : weights) {
-                if (on_boundary[j]) {
-                    rhs.row(row) += (w / sum) * out.uv[j].transpose();
+            // normalise, and move the boundary columns to the right-hand side
+            std::size_t keep = first + 1;
+            for (std::size_t q = first + 1; q < entries.size(); ++q) {
+                const int col = entries[q].col();
+                const double w = entries[q].value();
+                if (on_boundary[col]) {
+                    rhs.row(row) += (w / sum) * out.uv[col].transpose();
                 } else {
-                    entries.emplace_back(row, interior_index[j], -w / sum);
+                    entries[keep++] = Eigen::Triplet<double>(row, interior_index[col], -w / sum);
                 }
             }
+            entries.resize(keep);
         }
         Eigen::SparseMatrix<double> A(n_interior, n_interior);
         A.setFromTriplets(entries.begin(), entries.end());

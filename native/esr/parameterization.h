@@ -8,6 +8,7 @@
 #include "esr/pn_triangles.h"
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 #include <array>
 #include <cstddef>
@@ -76,6 +77,14 @@ private:
     std::uint32_t stamp_ = 0;
     std::vector<TriMesh::FaceHandle> members_;  // faces of D (removed ones are invalid handles)
     std::vector<TriMesh::VertexHandle> touched_vertices_;
+    // scratch of grow() and flatten(), kept so that a build allocates only its Patch
+    std::vector<TriMesh::FaceHandle> ring_, next_ring_, retry_, ears_;
+    std::vector<TriMesh::HalfedgeHandle> loop_;
+    std::vector<char> on_boundary_;
+    std::vector<int> interior_index_;
+    std::vector<TriMesh::HalfedgeHandle> spokes_;  // one vertex's outgoing halfedges
+    std::vector<double> half_tan_;                 // tan(alpha / 2) in the face of each
+    std::vector<Eigen::Triplet<double>> entries_;
 };
 
 /// Where a point of the patch plane lies: a local face and barycentric coordinates in it.
