@@ -48,6 +48,8 @@ void relocate_vertex(StageContext& ctx, SurfaceMap& map, TriMesh::VertexHandle v
         ok = area_target(star, mu, target);
     } else if (mode == RelocationMode::Centroid) {
         ok = centroid_target(star, target);
+    } else if (mode == RelocationMode::BestAngle) {
+        ok = best_angle_target(star, target);
     } else {
         ok = angle_target(star, target);
     }

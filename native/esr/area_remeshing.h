@@ -12,7 +12,7 @@ namespace esr {
 
 /// Area: Eq. 3-4 with density; Angle: weighted angle-based (§3.1); Centroid: the area-weighted
 /// centroid of the star (tangential relaxation, as in CGAL's isotropic remeshing).
-enum class RelocationMode { Area, Angle, Centroid };
+enum class RelocationMode { Area, Angle, Centroid, BestAngle };
 
 /// Moves every smooth and curve vertex once (Gauss-Seidel) to its area- or angle-based target.
 /// Area targets use mu_i from Psi at the star's vertices (§10.5). The vertices are split into

@@ -379,6 +379,49 @@ bool centroid_target(const StarMap& star, Eigen::Vector2d& target)
     return true;
 }
 
+namespace {
+
+// Sum over the star's triangles of their smallest angles with the centre at c; -1 if one folds.
+double star_min_angle_sum(const StarMap& star, const Eigen::Vector2d& c)
+{
+    double sum = 0.0;
+    const Vec3 x(c.x(), c.y(), 0.0);
+    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+        const Eigen::Vector2d& p = star.p[j];
+        const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(j))];
+        if (!(orient2d(c, p, q) > 0.0)) return -1.0;
+        sum += min_triangle_angle(x, Vec3(p.x(), p.y(), 0.0), Vec3(q.x(), q.y(), 0.0));
+    }
+    return sum;
+}
+
+}  // namespace
+
+bool best_angle_target(const StarMap& star, Eigen::Vector2d& target)
+{
+    double best = star_min_angle_sum(star, Eigen::Vector2d::Zero()) + 1e-3;
+    bool found = false;
+    auto consider = [&](const Eigen::Vector2d& c) {
+        const double score = star_min_angle_sum(star, c);
+        if (score > best) {
+            best = score;
+            target = c;
+            found = true;
+        }
+    };
+    Eigen::Vector2d t;
+    if (angle_target(star, t)) consider(t);
+    if (centroid_target(star, t)) consider(t);
+    const bool on_curve = star.curve_forward >= 0;
+    const int directions = on_curve ? 2 : 6;
+    for (double r : {0.05, 0.15})
+        for (int k = 0; k < directions; ++k) {
+            const double phi = 2.0 * M_PI * k / directions;
+            consider(r * star.mean_radius * Eigen::Vector2d(std::cos(phi), on_curve ? 0.0 : std::sin(phi)));
+        }
+    return found;
+}
+
 bool angle_target(const StarMap& star, Eigen::Vector2d& target)
 {
     const int k = static_cast<int>(star.ring.size());

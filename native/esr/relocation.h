@@ -95,6 +95,11 @@ bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vect
 /// vertices). False for a star without area.
 bool centroid_target(const StarMap& star, Eigen::Vector2d& target);
 
+/// The best of a few points by the sum of the star triangles' smallest angles in the map: the
+/// angle and centroid targets and steps of 0.05 and 0.15 mean radius in six directions (two
+/// along the x-axis for curve vertices). False when none beats the centre by 1e-3 rad.
+bool best_angle_target(const StarMap& star, Eigen::Vector2d& target);
+
 /// Weighted angle-based target (ALGORITHM.md §6.2, Surazhsky & Gotsman 2002): each neighbour
 /// proposes the point on the bisector of its star-polygon angle, weighted by 1/angle^2.
 bool angle_target(const StarMap& star, Eigen::Vector2d& target);

@@ -29,6 +29,11 @@ constexpr double kRoundRepairAngleRad = 10.0 * M_PI / 180.0;
 constexpr double kFinalRepairAngleRad = 13.5 * M_PI / 180.0;
 // Faces below this smallest angle have their vertices moved for it at the very end.
 constexpr double kImproveAngleRad = 20.0 * M_PI / 180.0;
+// Passes that move each vertex to the best of a few points by its star's sum of smallest angles
+// (best_angle_target), before the sliver moves. Two, over seeds 1-3: mean min angle +0.6 deg on
+// cow, helmet, triceratops, horse, fandisk and feline (one pass +0.4), irregular share unchanged,
+// Hausdorff within the seeds' spread (cow over seeds 1-8: 5.65 -> 5.70e-3), 5-6 % more time.
+constexpr int kBestAnglePasses = 2;
 
 // Bytes of memory one output vertex needs, measured generously (mesh, properties, queues).
 constexpr double kBytesPerVertex = 2048.0;
@@ -200,6 +205,9 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     // then the vertices of the faces still under 20 deg move where their smallest angle grows
     // (3 seeds: fandisk min angle 14.8 -> 19.8 deg, horse 9.0 -> 10.8, feline 4.1 -> 5.2,
     // blobby 14.1 -> 20.2; irregular share and Hausdorff error unchanged)
+    MoveOptions monotone = ctx.move;
+    monotone.keep_min_angle = true;  // the star's smallest angle never falls
+    for (int i = 0; i < kBestAnglePasses; ++i) relocation_pass(ctx, RelocationMode::BestAngle, monotone);
     if (improve_slivers(ctx, kImproveAngleRad, 3) > 0) delaunay_flip_pass(ctx, true, kFinalRepairAngleRad);
     timer.reset();
 

@@ -1,5 +1,6 @@
 #include "esr/density.h"
 #include "esr/errors.h"
+#include "esr/metrics.h"
 #include "esr/relocation.h"
 #include "fixtures.h"
 
@@ -133,6 +134,35 @@ TEST(RelocationTargets, CentroidTargetIsTheAreaWeightedCentroid)
     s.curve_forward = 0;
     s.curve_backward = 3;
     ASSERT_TRUE(centroid_target(s, t));
+    EXPECT_EQ(t.y(), 0.0);
+}
+
+TEST(RelocationTargets, BestAngleTargetRaisesTheSumOfSmallestAngles)
+{
+    // the regular hexagon's centre is optimal: nothing beats it
+    StarMap s = regular_star(6);
+    Eigen::Vector2d t;
+    EXPECT_FALSE(best_angle_target(s, t));
+    // seen from an off-centre point, the target is closer to the centre and its star triangles'
+    // smallest angles add up to more
+    const Eigen::Vector2d offset(0.2, 0.1);
+    for (auto& p : s.p) p -= offset;
+    ASSERT_TRUE(best_angle_target(s, t));
+    EXPECT_LT((t + offset).norm(), offset.norm());
+    auto sum_at = [&](const Eigen::Vector2d& c) {
+        double sum = 0.0;
+        for (int j = 0; j < 6; ++j) {
+            const Eigen::Vector2d& p = s.p[j];
+            const Eigen::Vector2d& q = s.p[(j + 1) % 6];
+            sum += min_triangle_angle(Vec3(c.x(), c.y(), 0), Vec3(p.x(), p.y(), 0), Vec3(q.x(), q.y(), 0));
+        }
+        return sum;
+    };
+    EXPECT_GT(sum_at(t), sum_at(Eigen::Vector2d::Zero()) + 1e-3);
+    // curve vertices move along the x-axis only
+    s.curve_forward = 0;
+    s.curve_backward = 3;
+    ASSERT_TRUE(best_angle_target(s, t));
     EXPECT_EQ(t.y(), 0.0);
 }
 

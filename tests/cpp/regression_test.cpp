@@ -126,19 +126,21 @@ struct RemeshCase {
 };
 
 const RemeshCase kRemeshCases[] = {
-    // measured with the default seed (session 3, wedges under 15 deg dropped): cow 8.6 % / 48.5
-    // deg mean / 6.1e-3 / 11.7 deg min, helmet 7.8 / 50.3 / 7.1 / 7.2, triceratops 13.8 / 45.3 /
-    // 6.4 / 5.2, fandisk 5.4 / 49.4 / 2.9 / 18.2, horse 7.0 / 51.9 / 4.1 / 11.8, feline 8.4 /
-    // 50.0 / 3.7 / 6.8, mushroom 5.6 / 50.9 / 4.2 / 26.2, blobby_3cc 10.1 / 50.3 / 4.3 / 20.7,
-    // elephant-with-holes 35.1 / 44.6 / 6.7 / 14.0. The bounds leave about 3 points, 1.5 deg
-    // and 1.5e-3 (fandisk 0.7e-3: without the bridge test of local_ops its error was 4.0e-3);
-    // the min-angle bounds leave a quarter or so (fandisk's 16 guards the last sliver stage: 14.8
-    // deg without it, 3 seeds; the cow's 8 the wedge rule: 2.8 without it).
-    {"cow", 4551, 12.0, 47.0, 7.5e-3, 8.0},        {"helmet", 2728, 11.0, 48.5, 8.5e-3, 5.5},
-    {"triceratops", 2758, 17.0, 44.0, 8e-3, 4.0},  {"fandisk", 5135, 8.0, 47.5, 3.6e-3, 16.0},
-    {"horse", 5695, 9.5, 50.0, 5.5e-3, 9.0},       {"feline", 10825, 11.0, 48.5, 5.5e-3, 4.0},
-    {"mushroom", 2337, 8.0, 48.5, 6e-3, 20.0},     {"blobby_3cc", 1820, 13.5, 48.5, 6.5e-3, 15.0},
-    {"elephant-with-holes", 2798, 38.0, 43.0, 8e-3, 12.0},
+    // measured with the default seed (session 4, after the best-angle passes): cow 8.6 % / 49.1
+    // deg mean / 11.7 deg min, helmet 8.1 / 50.9 / 9.5, triceratops 14.0 / 45.9 / 5.2, fandisk
+    // 5.4 / 50.1 / 18.6, horse 7.0 / 52.5 / 12.3, feline 8.4 / 50.6 / 6.8, mushroom 5.6 / 51.6 /
+    // 26.6, blobby_3cc 10.1 / 51.1 / 20.9, elephant-with-holes 35.1 / 45.4 / 14.0 (session 3's
+    // errors: cow 6.1e-3, helmet 7.1, triceratops 6.4, fandisk 2.9, horse 4.1, feline 3.7,
+    // mushroom 4.2, blobby 4.3, elephant-with-holes 6.7). The bounds leave about 3 points,
+    // 1.5 deg and 1.5e-3 (fandisk 0.7e-3: without the bridge test of local_ops its error was
+    // 4.0e-3); the min-angle bounds leave a quarter or so (fandisk's 16 guards the last sliver
+    // stage: 14.8 deg without it, 3 seeds; the cow's 8 the wedge rule: 2.8 without it). The
+    // mean bounds rose 0.5 deg with the best-angle passes (+0.55-0.8 deg on every model here).
+    {"cow", 4551, 12.0, 47.5, 7.5e-3, 8.0},        {"helmet", 2728, 11.0, 49.0, 8.5e-3, 5.5},
+    {"triceratops", 2758, 17.0, 44.5, 8e-3, 4.0},  {"fandisk", 5135, 8.0, 48.0, 3.6e-3, 16.0},
+    {"horse", 5695, 9.5, 50.5, 5.5e-3, 9.0},       {"feline", 10825, 11.0, 49.0, 5.5e-3, 4.0},
+    {"mushroom", 2337, 8.0, 49.0, 6e-3, 20.0},     {"blobby_3cc", 1820, 13.5, 49.0, 6.5e-3, 15.0},
+    {"elephant-with-holes", 2798, 38.0, 43.5, 8e-3, 12.0},
 };
 
 }  // namespace
