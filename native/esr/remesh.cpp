@@ -34,6 +34,8 @@ constexpr double kImproveAngleRad = 20.0 * M_PI / 180.0;
 // cow, helmet, triceratops, horse, fandisk and feline (one pass +0.4), irregular share unchanged,
 // Hausdorff within the seeds' spread (cow over seeds 1-8: 5.65 -> 5.70e-3), 5-6 % more time.
 constexpr int kBestAnglePasses = 2;
+// Stage 1 splits edges longer than this times the size field's length before decimating.
+constexpr double kLongEdgeRatio = 4.0 / 3.0;
 
 // Bytes of memory one output vertex needs, measured generously (mesh, properties, queues).
 constexpr double kBytesPerVertex = 2048.0;
@@ -162,6 +164,16 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     ctx.stage = Stage::VertexCount;
     refine_violating_regions(ctx, stats.vertex_count);
     const SizeField size(original, density, target);
+    // Decimation alone would keep the input's long edges (triceratops: three times the target
+    // length), so where the input has more vertices than the target those over 4/3 of it
+    // (CGAL's threshold) are split first, and decimation takes the extra vertices away where
+    // edges are short. Seeds 4-8: triceratops 13.5 -> 12.6 % irregular and 46.9 -> 48.6 deg
+    // mean min angle, camel 7.4 -> 6.9 % and +0.6 deg, horse 7.0 -> 6.7 %, elephant 10.5 ->
+    // 9.5 %; Hausdorff errors +0.3-0.75e-3 (still under the paper's and CGAL's). When refining,
+    // the splits are the count's own, longest first; forcing them beyond the target made the
+    // cow's dense, curved regions give up vertices (error 5.7 -> 7.2e-3).
+    if (static_cast<std::int64_t>(work.live_vertex_count()) > target)
+        split_long_edges(ctx, size, kLongEdgeRatio, stats.vertex_count);
     adjust_vertex_count(ctx, size, target, stats.vertex_count);
     work.mesh.garbage_collection();
     timer.reset();
@@ -256,6 +268,7 @@ Record remesh_stats_record(const RemeshStats& s)
     vc.set("splits", s.vertex_count.splits);
     vc.set("collapses", s.vertex_count.collapses);
     vc.set("refinement_splits", s.vertex_count.refinement_splits);
+    vc.set("long_splits", s.vertex_count.long_splits);
     vc.set("inadmissible_faces_before", s.vertex_count.inadmissible_faces_before);
     vc.set("inadmissible_faces_after", s.vertex_count.inadmissible_faces_after);
     vc.set("reached", s.vertex_count.reached);

@@ -135,6 +135,38 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
 
 }  // namespace
 
+void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats)
+{
+    TriMesh& m = ctx.work.mesh;
+    auto ratio = [&](TriMesh::EdgeHandle e) {
+        return std::sqrt(m.calc_edge_sqr_length(e)) / size.target_length(ctx.work, e);
+    };
+    // longest first; an entry is stale when its edge changed (was split)
+    std::priority_queue<std::pair<double, int>> queue;
+    for (auto e : m.edges()) {
+        const double r = ratio(e);
+        if (r > max_ratio) queue.push({r, e.idx()});
+    }
+    const std::size_t max_splits = 4 * m.n_vertices() + 1000;
+    std::vector<TriMesh::EdgeHandle> around;
+    for (std::size_t pops = 0; !queue.empty() && pops < 8 * max_splits && stats.long_splits < max_splits; ++pops) {
+        if ((pops & 8191) == 0) ctx.progress.poll(ctx.stage);
+        const auto [key, idx] = queue.top();
+        queue.pop();
+        const TriMesh::EdgeHandle e(idx);
+        if (m.status(e).deleted() || ratio(e) != key) continue;
+        TriMesh::VertexHandle created;
+        if (ctx.ops.split(e, &created) != OpRefusal::None) continue;
+        ++stats.long_splits;
+        around.clear();
+        for (auto g : m.voh_range(created)) around.push_back(m.edge_handle(g));
+        for (auto x : around) {
+            const double r = ratio(x);
+            if (r > max_ratio) queue.push({r, x.idx()});
+        }
+    }
+}
+
 void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
 {
     if (static_cast<std::int64_t>(ctx.work.live_vertex_count()) > target) {

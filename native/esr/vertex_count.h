@@ -28,6 +28,7 @@ struct VertexCountStats {
     int rounds = 0;
     std::size_t splits = 0, collapses = 0;
     std::size_t refinement_splits = 0;       // §4.4
+    std::size_t long_splits = 0;             // split_long_edges
     std::size_t inadmissible_faces_before = 0, inadmissible_faces_after = 0;
     bool reached = false;
 };
@@ -35,6 +36,11 @@ struct VertexCountStats {
 /// Up to 3 rounds: split the longest non-feature edge of every inadmissible face when that
 /// lowers the error of every face it touches; at most 0.5 |V| splits in all.
 void refine_violating_regions(StageContext& ctx, VertexCountStats& stats);
+
+/// Splits every edge longer than max_ratio x the size field's length, longest first, whatever
+/// the vertex count: where the input has more vertices than the target, decimation alone would
+/// keep its long edges.
+void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats);
 
 /// Splits or collapses until |V| = target (or no operation is possible); longest edges
 /// relative to the size field are split first, shortest collapsed first.

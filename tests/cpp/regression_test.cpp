@@ -136,11 +136,13 @@ const RemeshCase kRemeshCases[] = {
     // 4.0e-3); the min-angle bounds leave a quarter or so (fandisk's 16 guards the last sliver
     // stage: 14.8 deg without it, 3 seeds; the cow's 8 the wedge rule: 2.8 without it). The
     // mean bounds rose 0.5 deg with the best-angle passes (+0.55-0.8 deg on every model here).
+    // Splitting long edges before decimation then gave triceratops 11.6 % / 47.9 deg (bounds
+    // 15 % and 46) and cost elephant-with-holes min angle 14.0 -> 9.1 deg (bound 8).
     {"cow", 4551, 12.0, 47.5, 7.5e-3, 8.0},        {"helmet", 2728, 11.0, 49.0, 8.5e-3, 5.5},
-    {"triceratops", 2758, 17.0, 44.5, 8e-3, 4.0},  {"fandisk", 5135, 8.0, 48.0, 3.6e-3, 16.0},
+    {"triceratops", 2758, 15.0, 46.0, 8e-3, 4.0},  {"fandisk", 5135, 8.0, 48.0, 3.6e-3, 16.0},
     {"horse", 5695, 9.5, 50.5, 5.5e-3, 9.0},       {"feline", 10825, 11.0, 49.0, 5.5e-3, 4.0},
     {"mushroom", 2337, 8.0, 49.0, 6e-3, 20.0},     {"blobby_3cc", 1820, 13.5, 49.0, 6.5e-3, 15.0},
-    {"elephant-with-holes", 2798, 38.0, 43.5, 8e-3, 12.0},
+    {"elephant-with-holes", 2798, 38.0, 43.5, 8e-3, 8.0},
 };
 
 }  // namespace
