@@ -214,12 +214,13 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     } else {
         delaunay_flip_pass(ctx, true, kFinalRepairAngleRad);
     }
-    // then the vertices of the faces still under 20 deg move where their smallest angle grows
-    // (3 seeds: fandisk min angle 14.8 -> 19.8 deg, horse 9.0 -> 10.8, feline 4.1 -> 5.2,
-    // blobby 14.1 -> 20.2; irregular share and Hausdorff error unchanged)
+    // then every vertex to the best of a few nearby points by its star's angles (kBestAnglePasses)
     MoveOptions monotone = ctx.move;
     monotone.keep_min_angle = true;  // the star's smallest angle never falls
     for (int i = 0; i < kBestAnglePasses; ++i) relocation_pass(ctx, RelocationMode::BestAngle, monotone);
+    // and last the vertices of the faces still under 20 deg move where their smallest angle grows
+    // (3 seeds: fandisk min angle 14.8 -> 19.8 deg, horse 9.0 -> 10.8, feline 4.1 -> 5.2,
+    // blobby 14.1 -> 20.2; irregular share and Hausdorff error unchanged)
     if (improve_slivers(ctx, kImproveAngleRad, 3) > 0) delaunay_flip_pass(ctx, true, kFinalRepairAngleRad);
     timer.reset();
 
