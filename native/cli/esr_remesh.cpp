@@ -27,6 +27,7 @@ constexpr int kExitBadInput = 2;
 const char* kUsage =
     "usage: esr-remesh INPUT OUTPUT --target-vertices N [--feature-angle DEG] [--contrast G]\n"
     "                  [--density-weights FILE] [--stats-json FILE] [--seed S] [--no-regularize]\n"
+    "                  [--features-out FILE.obj]\n"
     "       esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
     "\n"
     "  INPUT OUTPUT              remesh INPUT into OUTPUT (format from the extension)\n"
@@ -38,6 +39,8 @@ const char* kUsage =
     "  --stats-json FILE         write the remeshing statistics as JSON\n"
     "  --seed S                  random seed; equal seeds give equal results (42)\n"
     "  --no-regularize           skip the connectivity regularization\n"
+    "  --features-out FILE.obj   write the creases and corners found in INPUT (OBJ lines and\n"
+    "                            points over its vertices; Blender imports it) to check them\n"
     "  --set NAME=VALUE          any field of RemeshOptions (angles in radians), e.g.\n"
     "                            --set angle_iterations=10\n"
     "\n"
@@ -126,14 +129,39 @@ void set_option(esr::RemeshOptions& options, const std::string& assignment)
     if (!found) throw UsageError("--set: no option named '" + name + "'");
 }
 
+// The features remesh() will keep, for the eye: every vertex of the input as read, each feature
+// edge as an OBJ line, each corner as an OBJ point.
+void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options, const std::string& path)
+{
+    const esr::Features features = esr::detect_features(mesh, esr::feature_options(options));
+    std::ofstream out(path);
+    if (!out) throw esr::RemeshError("cannot write '" + path + "'");
+    out << "# esr-remesh features: " << features.feature_edge_count << " feature edges, " << features.corner_count
+        << " corners, " << features.curves.size() << " curves\n";
+    out.precision(17);
+    for (auto v : mesh.vertices()) {
+        const auto& x = mesh.point(v);
+        out << "v " << x[0] << " " << x[1] << " " << x[2] << "\n";
+    }
+    for (auto e : mesh.edges()) {
+        if (!features.is_feature(e)) continue;
+        const auto h = mesh.halfedge_handle(e, 0);
+        out << "l " << mesh.from_vertex_handle(h).idx() + 1 << " " << mesh.to_vertex_handle(h).idx() + 1 << "\n";
+    }
+    for (auto v : mesh.vertices())
+        if (features.type(v) == esr::VertexType::Corner) out << "p " << v.idx() + 1 << "\n";
+    if (!out) throw esr::RemeshError("cannot write '" + path + "'");
+}
+
 int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options, bool target_given,
-               const std::string& weights_path, const std::string& stats_path)
+               const std::string& weights_path, const std::string& stats_path, const std::string& features_path)
 {
     if (files.size() != 2) throw UsageError("remeshing takes INPUT and OUTPUT");
     if (!target_given) throw UsageError("give --target-vertices N");
     if (options.target_vertex_count <= 0)
         throw esr::InvalidInputError("--target-vertices must be > 0, got " + std::to_string(options.target_vertex_count));
     const esr::InputMesh input = esr::read_mesh(files[0]);
+    if (!features_path.empty()) write_features(input.mesh, options, features_path);
     std::vector<double> weights;
     if (!weights_path.empty()) {
         const std::vector<double> given = read_weights(weights_path);
@@ -164,7 +192,7 @@ int run(const std::vector<std::string>& args)
     bool stats = false, compact = false, target_given = false;
     esr::DistanceOptions distance;
     esr::RemeshOptions options;
-    std::string weights_path, stats_path;
+    std::string weights_path, stats_path, features_path;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
         auto value = [&]() -> const std::string& {
@@ -201,6 +229,8 @@ int run(const std::vector<std::string>& args)
             weights_path = value();
         } else if (a == "--stats-json") {
             stats_path = value();
+        } else if (a == "--features-out") {
+            features_path = value();
         } else if (a == "--no-regularize") {
             options.regularize = false;
         } else if (a == "--set") {
@@ -213,7 +243,7 @@ int run(const std::vector<std::string>& args)
             files.push_back(a);
         }
     }
-    if (!stats) return run_remesh(files, options, target_given, weights_path, stats_path);
+    if (!stats) return run_remesh(files, options, target_given, weights_path, stats_path, features_path);
     if (files.empty() || files.size() > 2) throw UsageError("--stats takes one or two mesh files");
 
     const esr::InputMesh original = esr::read_mesh(files[0]);

@@ -107,6 +107,14 @@ private:
 
 }  // namespace
 
+FeatureOptions feature_options(const RemeshOptions& options)
+{
+    FeatureOptions f;
+    f.feature_angle_rad = options.feature_angle_rad;
+    f.boundary_corners = options.keep_boundaries;
+    return f;
+}
+
 RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
                     const std::vector<std::pair<int, int>>& marked_edges, const std::vector<double>& density_weights,
                     Progress* progress_in)
@@ -127,10 +135,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     std::optional<StageTimer> timer;
     timer.emplace(progress, stats.stage_seconds, Stage::Preparation);
     stats.quality_before = measure_quality(original);
-    FeatureOptions feature_options;
-    feature_options.feature_angle_rad = options.feature_angle_rad;
-    feature_options.boundary_corners = options.keep_boundaries;
-    const Features features = detect_features(original, feature_options, marked_edges);
+    const Features features = detect_features(original, feature_options(options), marked_edges);
     stats.feature_edges = features.feature_edge_count;
     stats.corners = features.corner_count;
     stats.curves = features.curves.size();

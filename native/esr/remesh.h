@@ -3,6 +3,7 @@
 // (regularization), stage 4 (angle-based smoothing). Owns garbage collection between stages.
 #pragma once
 
+#include "esr/features.h"
 #include "esr/local_ops.h"
 #include "esr/metrics.h"
 #include "esr/options.h"
@@ -44,6 +45,9 @@ struct RemeshResult {
 RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
                     const std::vector<std::pair<int, int>>& marked_edges = {},
                     const std::vector<double>& density_weights = {}, Progress* progress = nullptr);
+
+/// The feature detection options remesh() derives from `options` (feature angle, boundary corners).
+FeatureOptions feature_options(const RemeshOptions& options);
 
 /// The statistics as a report (quality before and after, per-stage counts and times).
 Record remesh_stats_record(const RemeshStats& stats);

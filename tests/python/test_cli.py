@@ -65,3 +65,19 @@ def test_usage_errors_exit_2(cli, tmp_path):
     assert run(cli, "--stats", tmp_path / "missing.off").returncode == 2
     r = run(cli, "--help")
     assert r.returncode == 0 and "--stats" in r.stdout
+
+
+def test_features_out_lists_the_detected_creases_and_corners(cli, models, tmp_path):
+    out, feats, stats = tmp_path / "fandisk.off", tmp_path / "features.obj", tmp_path / "stats.json"
+    r = run(cli, models / "fandisk.off", out, "--target-vertices", 2000, "--features-out", feats,
+            "--stats-json", stats)
+    assert r.returncode == 0, r.stderr
+    lines = feats.read_text().splitlines()
+    expected = json.loads(stats.read_text())["features"]
+    n_vertices = sum(1 for l in lines if l.startswith("v "))
+    edges = [tuple(map(int, l.split()[1:])) for l in lines if l.startswith("l ")]
+    corners = [int(l.split()[1]) for l in lines if l.startswith("p ")]
+    assert len(edges) == expected["feature_edges"] > 0
+    assert len(corners) == expected["corners"] > 0
+    assert all(1 <= i <= n_vertices for e in edges for i in e) and all(1 <= i <= n_vertices for i in corners)
+    assert lines[0].startswith("# esr-remesh features: %d feature edges" % expected["feature_edges"])
