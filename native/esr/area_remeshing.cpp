@@ -250,15 +250,8 @@ constexpr double kSliverErrorBudget = 0.5;
 // The smallest angle of the star's triangles with the centre at c, in the map; -1 if one folds.
 double star_min_angle(const StarMap& star, const Eigen::Vector2d& c)
 {
-    double smallest = M_PI;
-    const Vec3 x(c.x(), c.y(), 0.0);
-    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
-        const Eigen::Vector2d& p = star.p[j];
-        const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(j))];
-        if (!(orient2d(c, p, q) > 0.0)) return -1.0;
-        smallest = std::min(smallest, min_triangle_angle(x, Vec3(p.x(), p.y(), 0.0), Vec3(q.x(), q.y(), 0.0)));
-    }
-    return smallest;
+    double smallest, sum;
+    return star_angles(star, c, smallest, sum) ? smallest : -1.0;
 }
 }  // namespace
 
@@ -289,16 +282,8 @@ std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds)
             // candidates in the map: the two smoothing targets and a few steps in every direction
             // (along the curve for curve vertices); the best by the map's smallest angle is tried
             candidates.clear();
-            Eigen::Vector2d t;
-            if (angle_target(star, t)) candidates.push_back(t);
-            if (centroid_target(star, t)) candidates.push_back(t);
-            const bool on_curve = star.curve_forward >= 0;
-            for (double r : {0.05, 0.15, 0.3})
-                for (int k = 0; k < (on_curve ? 2 : 12); ++k) {
-                    const double phi = on_curve ? k * M_PI : k * M_PI / 6.0;
-                    candidates.emplace_back(r * star.mean_radius * std::cos(phi),
-                                            on_curve ? 0.0 : r * star.mean_radius * std::sin(phi));
-                }
+            for_each_nearby_point(star, {0.05, 0.15, 0.3}, 12,
+                                  [&](const Eigen::Vector2d& c) { candidates.push_back(c); });
             double best = star_min_angle(star, Eigen::Vector2d::Zero());
             Eigen::Vector2d goal;
             bool found = false;

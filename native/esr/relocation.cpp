@@ -379,46 +379,39 @@ bool centroid_target(const StarMap& star, Eigen::Vector2d& target)
     return true;
 }
 
-namespace {
-
-// Sum over the star's triangles of their smallest angles with the centre at c; -1 if one folds.
-double star_min_angle_sum(const StarMap& star, const Eigen::Vector2d& c)
+bool star_angles(const StarMap& star, const Eigen::Vector2d& c, double& smallest, double& sum)
 {
-    double sum = 0.0;
+    double low = M_PI, total = 0.0;
     const Vec3 x(c.x(), c.y(), 0.0);
     for (std::size_t j = 0; j < star.triangle_count(); ++j) {
         const Eigen::Vector2d& p = star.p[j];
         const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(j))];
-        if (!(orient2d(c, p, q) > 0.0)) return -1.0;
-        sum += min_triangle_angle(x, Vec3(p.x(), p.y(), 0.0), Vec3(q.x(), q.y(), 0.0));
+        if (!(orient2d(c, p, q) > 0.0)) return false;
+        const double a = min_triangle_angle(x, Vec3(p.x(), p.y(), 0.0), Vec3(q.x(), q.y(), 0.0));
+        low = std::min(low, a);
+        total += a;
     }
-    return sum;
+    smallest = low;
+    sum = total;
+    return true;
 }
-
-}  // namespace
 
 bool best_angle_target(const StarMap& star, Eigen::Vector2d& target)
 {
-    double best = star_min_angle_sum(star, Eigen::Vector2d::Zero()) + 1e-3;
+    auto score = [&](const Eigen::Vector2d& c) {
+        double smallest, sum;
+        return star_angles(star, c, smallest, sum) ? sum : -1.0;
+    };
+    double best = score(Eigen::Vector2d::Zero()) + 1e-3;
     bool found = false;
-    auto consider = [&](const Eigen::Vector2d& c) {
-        const double score = star_min_angle_sum(star, c);
-        if (score > best) {
-            best = score;
+    for_each_nearby_point(star, {0.05, 0.15}, 6, [&](const Eigen::Vector2d& c) {
+        const double s = score(c);
+        if (s > best) {
+            best = s;
             target = c;
             found = true;
         }
-    };
-    Eigen::Vector2d t;
-    if (angle_target(star, t)) consider(t);
-    if (centroid_target(star, t)) consider(t);
-    const bool on_curve = star.curve_forward >= 0;
-    const int directions = on_curve ? 2 : 6;
-    for (double r : {0.05, 0.15})
-        for (int k = 0; k < directions; ++k) {
-            const double phi = 2.0 * M_PI * k / directions;
-            consider(r * star.mean_radius * Eigen::Vector2d(std::cos(phi), on_curve ? 0.0 : std::sin(phi)));
-        }
+    });
     return found;
 }
 

@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cmath>
+#include <initializer_list>
 #include <vector>
 
 namespace esr {
@@ -95,13 +97,37 @@ bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vect
 /// vertices). False for a star without area.
 bool centroid_target(const StarMap& star, Eigen::Vector2d& target);
 
-/// The best of a few points by the sum of the star triangles' smallest angles in the map: the
-/// angle and centroid targets and steps of 0.05 and 0.15 mean radius in six directions (two
-/// along the x-axis for curve vertices). False when none beats the centre by 1e-3 rad.
+/// Over the star's triangles with the centre at c in the map: the smallest angle and the sum of
+/// each triangle's smallest angle. False (nothing set) when a triangle folds.
+bool star_angles(const StarMap& star, const Eigen::Vector2d& c, double& smallest, double& sum);
+
+/// Calls visit(point) for points near the star's centre, in this order: the angle target, the
+/// centroid target, then steps of r x mean radius for each r of `radii` in `directions`
+/// directions (both ways along the x-axis for a curve vertex).
+template <class Visit>
+void for_each_nearby_point(const StarMap& star, std::initializer_list<double> radii, int directions, Visit&& visit);
+
+/// The best of the nearby points (radii 0.05 and 0.15, six directions) by the sum of the star
+/// triangles' smallest angles in the map. False when none beats the centre by 1e-3 rad.
 bool best_angle_target(const StarMap& star, Eigen::Vector2d& target);
 
 /// Weighted angle-based target (ALGORITHM.md §6.2, Surazhsky & Gotsman 2002): each neighbour
 /// proposes the point on the bisector of its star-polygon angle, weighted by 1/angle^2.
 bool angle_target(const StarMap& star, Eigen::Vector2d& target);
+
+template <class Visit>
+void for_each_nearby_point(const StarMap& star, std::initializer_list<double> radii, int directions, Visit&& visit)
+{
+    Eigen::Vector2d t;
+    if (angle_target(star, t)) visit(t);
+    if (centroid_target(star, t)) visit(t);
+    const bool on_curve = star.curve_forward >= 0;
+    if (on_curve) directions = 2;
+    for (double r : radii)
+        for (int k = 0; k < directions; ++k) {
+            const double phi = 2.0 * M_PI * k / directions;
+            visit(Eigen::Vector2d(r * star.mean_radius * std::cos(phi), on_curve ? 0.0 : r * star.mean_radius * std::sin(phi)));
+        }
+}
 
 }  // namespace esr

@@ -96,9 +96,7 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
     };
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
     std::vector<std::uint32_t> stamp(m.n_edges(), 0);  // the live entry's stamp; 0: none (refused)
-    auto ratio = [&](TriMesh::EdgeHandle e) {
-        return std::sqrt(m.calc_edge_sqr_length(e)) / size.target_length(ctx.work, e);
-    };
+    auto ratio = [&](TriMesh::EdgeHandle e) { return size.length_ratio(ctx.work, e); };
     std::uint32_t clock = 0;
     auto push = [&](TriMesh::EdgeHandle e) {
         stamp[e.idx()] = ++clock;
@@ -138,9 +136,7 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
 void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats)
 {
     TriMesh& m = ctx.work.mesh;
-    auto ratio = [&](TriMesh::EdgeHandle e) {
-        return std::sqrt(m.calc_edge_sqr_length(e)) / size.target_length(ctx.work, e);
-    };
+    auto ratio = [&](TriMesh::EdgeHandle e) { return size.length_ratio(ctx.work, e); };
     // longest first; an entry is stale when its edge changed (was split)
     std::priority_queue<std::pair<double, int>> queue;
     for (auto e : m.edges()) {
@@ -205,7 +201,7 @@ void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t 
         // shortest first for collapses
         candidates.clear();
         for (auto e : m.edges()) {
-            const double ratio = std::sqrt(m.calc_edge_sqr_length(e)) / size.target_length(ctx.work, e);
+            const double ratio = size.length_ratio(ctx.work, e);
             candidates.emplace_back(delta > 0 ? -ratio : ratio, e);
         }
         std::sort(candidates.begin(), candidates.end(),

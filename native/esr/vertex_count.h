@@ -5,6 +5,7 @@
 
 #include "esr/stage_context.h"
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -17,6 +18,11 @@ public:
     SizeField(const TriMesh& original, const Density& density, std::int64_t target_vertex_count);
     /// Target length at an edge of M (Psi averaged at its two ends).
     double target_length(const WorkMesh& work, TriMesh::EdgeHandle e) const;
+    /// An edge's length over its target length.
+    double length_ratio(const WorkMesh& work, TriMesh::EdgeHandle e) const
+    {
+        return std::sqrt(work.mesh.calc_edge_sqr_length(e)) / target_length(work, e);
+    }
 
 private:
     const TriMesh& original_;

@@ -381,7 +381,7 @@ TEST(VertexCount, LongEdgesAreSplitWhateverTheCount)
     const TriMesh& m = p.work->mesh;
     auto longest = [&] {
         double r = 0.0;
-        for (auto e : m.edges()) r = std::max(r, std::sqrt(m.calc_edge_sqr_length(e)) / size.target_length(*p.work, e));
+        for (auto e : m.edges()) r = std::max(r, size.length_ratio(*p.work, e));
         return r;
     };
     ASSERT_GT(longest(), 1.8);
