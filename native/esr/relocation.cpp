@@ -216,6 +216,25 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     const SurfacePoint old_point = work.surface(v);
     const Vec3 old_normal = work.surface_normal(v);
     const double old_arc = work.arc(v);
+    // star triangle j with the centre at xv, and the surface normals facing it
+    auto star_face = [&](std::size_t j, const Vec3& xv) {
+        const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
+        FaceSample f;
+        f.x[0] = xv;
+        f.x[1] = m.point(a);
+        f.x[2] = m.point(b);
+        Vec3 nf = (f.x[1] - f.x[0]) % (f.x[2] - f.x[0]);
+        const double len = nf.norm();
+        if (len > 0.0) nf /= len;
+        f.n[0] = map.normal_facing(work, v, nf);
+        f.n[1] = map.normal_facing(work, a, nf);
+        f.n[2] = map.normal_facing(work, b, nf);
+        return f;
+    };
+    double old_worst = 1.0;  // the star's worst fidelity error as it is, for allow_no_worse
+    if (options.allow_no_worse)
+        for (std::size_t j = 0; j < star.triangle_count(); ++j)
+            old_worst = std::max(old_worst, fidelity_error(star_face(j, old_x), options.fidelity));
     for (std::size_t j = 0; j < star.triangle_count(); ++j) {
         const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
         const Vec3 old_n = (m.point(a) - old_x) % (m.point(b) - old_x);
@@ -228,20 +247,12 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     m.point(v) = new_x;
     bool admissible = true;
     for (std::size_t j = 0; j < star.triangle_count() && admissible; ++j) {
-        const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
-        FaceSample f;
-        f.x[0] = new_x;
-        f.x[1] = m.point(a);
-        f.x[2] = m.point(b);
-        Vec3 nf = (f.x[1] - f.x[0]) % (f.x[2] - f.x[0]);
-        const double len = nf.norm();
-        if (len > 0.0) nf /= len;
-        f.n[0] = map.normal_facing(work, v, nf);
-        f.n[1] = map.normal_facing(work, a, nf);
-        f.n[2] = map.normal_facing(work, b, nf);
-        // a "no worse than before" rule here, as collapses have, measured a worse Hausdorff
-        // error on the helmet (10.5e-3 against 7.4e-3): moves must give admissible faces
-        admissible = is_admissible(f, options.fidelity, map.min_twice_area());
+        const FaceSample f = star_face(j, new_x);
+        // A "no worse than before" rule for every move, as collapses have, measured a worse
+        // Hausdorff error on the helmet (10.5e-3 against 7.4e-3): moves give admissible faces,
+        // except the last sliver moves (allow_no_worse, which improve_slivers checks by distance).
+        admissible = is_admissible(f, options.fidelity, map.min_twice_area()) ||
+                     (old_worst > 1.0 && fidelity_error(f, options.fidelity) <= old_worst);
     }
     if (!admissible) {
         work.set_surface(v, old_point, old_normal);

@@ -67,6 +67,9 @@ struct MoveOptions {
     double kernel_epsilon = 1e-6;  // orient(p_new, p_j, p_j+1) > eps * mean_radius^2
     bool keep_min_angle = false;   // refuse moves that lower the star's smallest 3-D angle (§15)
     int refused_step_halvings = 2; // a move refused for fidelity or angle is retried this often at half length
+    /// Where the star already fails the fidelity test, faces whose fidelity error is no worse
+    /// than the star's worst pass too (improve_slivers' second try).
+    bool allow_no_worse = false;
 };
 
 /// Moves the star's centre towards `target` in the map (the x-axis for curve vertices, whose

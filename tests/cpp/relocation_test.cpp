@@ -1,4 +1,5 @@
 // The star map and the relocation primitive: vertices move freely and stay exactly on M_O.
+#include "esr/local_ops.h"
 #include "esr/mesh_io.h"
 #include "esr/relocation.h"
 #include "esr/triangle_tree.h"
@@ -177,6 +178,43 @@ TEST(Relocation, InadmissibleMovesAreRefused)
         move_vertex(*r.work, *r.map, star, Eigen::Vector2d(0.3 * star.mean_radius, 0.0), tight, stats);
     }
     EXPECT_GT(stats.inadmissible, 0u);
+    expect_on_surface(r);
+}
+
+TEST(Relocation, NoWorseMovesPassWhereTheStarAlreadyFails)
+{
+    // The bumpy grid at tight thresholds: most stars fail the fidelity test as they are, so no
+    // move passes it; with allow_no_worse a move passes when no face gets a worse error than the
+    // star's worst had, and never otherwise.
+    TriangleSoup s = grid(6, 6);
+    for (auto& p : s.vertices) p[2] = 0.15 * std::sin(6.0 * p[0]);
+    Reference r(mesh_of(s));
+    MoveOptions tight;
+    tight.fidelity = FidelityThresholds::from_angles(0.02, 0.03);
+    MoveOptions relaxed = tight;
+    relaxed.allow_no_worse = true;
+    LocalOps ops(*r.work, *r.map, tight.fidelity);
+    auto worst_error = [&](TriMesh::VertexHandle v) {
+        double e = 0.0;
+        for (auto f : r.work->mesh.vf_range(v)) e = std::max(e, ops.face_error(f));
+        return e;
+    };
+    StarMap star;
+    MoveStats strict_stats, relaxed_stats;
+    std::size_t passed = 0;
+    for (auto v : r.work->mesh.vertices()) {
+        if (!build_star_map(*r.work, v, star)) continue;
+        const Eigen::Vector2d goal(0.0, 0.2 * star.mean_radius);  // along the ridges
+        ASSERT_NE(move_vertex(*r.work, *r.map, star, goal, tight, strict_stats), MoveRefusal::None);
+        const double before = worst_error(v);
+        if (move_vertex(*r.work, *r.map, star, goal, relaxed, relaxed_stats) != MoveRefusal::None) continue;
+        ++passed;
+        EXPECT_GT(before, 1.0) << "vertex " << v.idx();
+        EXPECT_LE(worst_error(v), before * (1.0 + 1e-9)) << "vertex " << v.idx();
+    }
+    EXPECT_EQ(strict_stats.moved, 0u);
+    EXPECT_GT(passed, 0u);
+    EXPECT_GT(relaxed_stats.inadmissible, 0u);  // the worse ones are still refused
     expect_on_surface(r);
 }
 
