@@ -246,26 +246,10 @@ std::size_t remove_slivers(StageContext& ctx, double max_angle_rad)
 
 namespace {
 constexpr double kSliverErrorBudget = 0.5;
-// A sliver move that needs MoveOptions::allow_no_worse may widen its star's gap to M_O (the
-// largest distance from a face centroid to its lift) only up to this x the star's mean radius.
-// 0.1 keeps every Hausdorff error of seeds 1-6 on the paper models as it was; 0.2 raised the
-// cow's to 6.4e-3 on seed 2 (5.9 before).
+// The sliver moves' second try (MoveOptions::relaxed_gap_fraction): 0.1 keeps every Hausdorff
+// error of seeds 1-6 on the paper models as it was; 0.2 raised the cow's to 6.4e-3 on seed 2
+// (5.9 before).
 constexpr double kRelaxedGapFraction = 0.1;
-
-// The largest distance between the centroid of a face around v and its lift onto M_O.
-double star_gap(StageContext& ctx, TriMesh::VertexHandle v)
-{
-    const TriMesh& m = ctx.work.mesh;
-    double gap = 0.0;
-    for (auto h : m.voh_range(v)) {
-        if (!m.face_handle(h).is_valid()) continue;
-        const auto a = m.to_vertex_handle(h), b = m.to_vertex_handle(m.next_halfedge_handle(h));
-        const auto lifted = ctx.map.lift(ctx.work, {v, a, b}, {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}, 0);
-        if (!lifted) return HUGE_VAL;
-        gap = std::max(gap, (ctx.map.position(*lifted) - (m.point(v) + m.point(a) + m.point(b)) / 3.0).norm());
-    }
-    return gap;
-}
 
 // The smallest angle of the star's triangles with the centre at c, in the map; -1 if one folds.
 double star_min_angle(const StarMap& star, const Eigen::Vector2d& c)
@@ -280,8 +264,14 @@ std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds)
     TriMesh& m = ctx.work.mesh;
     MoveOptions move = ctx.move;
     move.keep_min_angle = true;
-    MoveOptions relaxed = move;
-    relaxed.allow_no_worse = true;
+    // Where the star already fails the fidelity test (an input face kept whole between vertices
+    // whose normals differ by more than theta_dist, a crease end), no move can pass it: a
+    // refused move is tried again accepting faces no worse than the star's worst, if the star's
+    // gap to M_O stays small. Over seeds 1-6, min angle: cow 8.0 -> 9.2 deg, helmet 9.1 ->
+    // 10.2, triceratops 5.1 -> 5.8, horse 10.9 -> 11.1, feline 5.8 -> 5.9; irregular share and
+    // Hausdorff errors unchanged (within 0.07 points and 0.04e-3); fandisk, camel, elephant,
+    // mushroom and the open meshes within 0.3 deg.
+    move.relaxed_gap_fraction = kRelaxedGapFraction;
     MoveStats stats;
     StarMap star;
     std::vector<TriMesh::VertexHandle> vertices;
@@ -331,23 +321,8 @@ std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds)
             const SurfacePoint old_point = ctx.work.surface(v);
             const Vec3 old_normal = ctx.work.surface_normal(v), old_x = m.point(v);
             const double old_arc = ctx.work.arc(v);
-            // Where the star already fails the fidelity test (an input face kept whole between
-            // vertices whose normals differ by more than theta_dist, a crease end), no move can
-            // pass it: a refused move is tried again accepting faces no worse than the star's
-            // worst, if the star's gap to M_O stays small. Over seeds 1-6, min angle: cow 8.0 ->
-            // 9.2 deg, helmet 9.1 -> 10.2, triceratops 5.1 -> 5.8, horse 10.9 -> 11.1, feline
-            // 5.8 -> 5.9; irregular share and Hausdorff errors unchanged (within 0.07 points
-            // and 0.04e-3); fandisk, camel, elephant, mushroom, the open meshes within 0.3 deg.
-            MoveRefusal refusal = move_vertex(ctx.work, ctx.map, star, goal, move, stats);
-            const bool second_try = refusal == MoveRefusal::Inadmissible;
-            double gap_limit = 0.0;
-            if (second_try) {
-                gap_limit = std::max(star_gap(ctx, v), kRelaxedGapFraction * star.mean_radius);
-                --stats.inadmissible;  // counted once, by the outcome of the second try
-                refusal = move_vertex(ctx.work, ctx.map, star, goal, relaxed, stats);
-            }
-            if (refusal == MoveRefusal::None &&
-                (worst_error() > allowed || (second_try && star_gap(ctx, v) > gap_limit))) {
+            if (move_vertex(ctx.work, ctx.map, star, goal, move, stats) == MoveRefusal::None &&
+                worst_error() > allowed) {
                 ctx.work.set_surface(v, old_point, old_normal);
                 if (ctx.work.type(v) == VertexType::Curve) ctx.work.set_curve_position(v, ctx.work.curve(v), old_arc);
                 m.point(v) = old_x;

@@ -176,7 +176,7 @@ int containing_triangle(const StarMap& star, const Eigen::Vector2d& p, Bary& b)
 // One attempt of move_vertex at `goal` (inside the kernel): lift, validate, apply or leave v as
 // it was.
 MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& goal,
-                     const MoveOptions& options)
+                     const MoveOptions& options, bool no_worse)
 {
     TriMesh& m = work.mesh;
     const auto v = star.center;
@@ -231,8 +231,8 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
         f.n[2] = map.normal_facing(work, b, nf);
         return f;
     };
-    double old_worst = 1.0;  // the star's worst fidelity error as it is, for allow_no_worse
-    if (options.allow_no_worse)
+    double old_worst = 1.0;  // the star's worst fidelity error as it is, for no_worse
+    if (no_worse)
         for (std::size_t j = 0; j < star.triangle_count(); ++j)
             old_worst = std::max(old_worst, fidelity_error(star_face(j, old_x), options.fidelity));
     for (std::size_t j = 0; j < star.triangle_count(); ++j) {
@@ -250,7 +250,7 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
         const FaceSample f = star_face(j, new_x);
         // A "no worse than before" rule for every move, as collapses have, measured a worse
         // Hausdorff error on the helmet (10.5e-3 against 7.4e-3): moves give admissible faces,
-        // except the last sliver moves (allow_no_worse, which improve_slivers checks by distance).
+        // unless `no_worse` (move_vertex's second try, which checks the gap to M_O).
         admissible = is_admissible(f, options.fidelity, map.min_twice_area()) ||
                      (old_worst > 1.0 && fidelity_error(f, options.fidelity) <= old_worst);
     }
@@ -264,6 +264,20 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
 }
 
 }  // namespace
+
+double star_gap(const WorkMesh& work, SurfaceMap& map, TriMesh::VertexHandle v)
+{
+    const TriMesh& m = work.mesh;
+    double gap = 0.0;
+    for (auto h : m.voh_range(v)) {
+        if (!m.face_handle(h).is_valid()) continue;
+        const auto a = m.to_vertex_handle(h), b = m.to_vertex_handle(m.next_halfedge_handle(h));
+        const auto lifted = map.lift(work, {v, a, b}, {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}, 0);
+        if (!lifted) return HUGE_VAL;
+        gap = std::max(gap, (map.position(*lifted) - (m.point(v) + m.point(a) + m.point(b)) / 3.0).norm());
+    }
+    return gap;
+}
 
 MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& target,
                         const MoveOptions& options, MoveStats& stats)
@@ -291,10 +305,29 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
     // where the full one cannot, which is what a line search would find. Two halvings against
     // none, 3 seeds each: mean min angle +0.4 deg on cow and helmet, +0.25 on horse, -0.1 on
     // triceratops, irregular share within +-0.3 points.
-    MoveRefusal r = MoveRefusal::None;
-    for (int attempt = 0; attempt <= options.refused_step_halvings; ++attempt, goal *= 0.5) {
-        r = try_move(work, map, star, goal, options);
-        if (r != MoveRefusal::Inadmissible && r != MoveRefusal::NoGain) break;
+    auto attempts = [&](bool no_worse) {
+        MoveRefusal r = MoveRefusal::None;
+        Eigen::Vector2d step = goal;
+        for (int attempt = 0; attempt <= options.refused_step_halvings; ++attempt, step *= 0.5) {
+            r = try_move(work, map, star, step, options, no_worse);
+            if (r != MoveRefusal::Inadmissible && r != MoveRefusal::NoGain) break;
+        }
+        return r;
+    };
+    MoveRefusal r = attempts(false);
+    if (r == MoveRefusal::Inadmissible && options.relaxed_gap_fraction > 0.0) {
+        // the second try: faces no worse than the star's worst, if the gap to M_O stays small
+        const double limit = std::max(star_gap(work, map, v), options.relaxed_gap_fraction * star.mean_radius);
+        const SurfacePoint old_point = work.surface(v);
+        const Vec3 old_normal = work.surface_normal(v), old_x = work.mesh.point(v);
+        const double old_arc = work.arc(v);
+        r = attempts(true);
+        if (r == MoveRefusal::None && star_gap(work, map, v) > limit) {
+            work.set_surface(v, old_point, old_normal);
+            if (on_curve) work.set_curve_position(v, work.curve(v), old_arc);
+            work.mesh.point(v) = old_x;
+            r = MoveRefusal::Inadmissible;
+        }
     }
     if (r != MoveRefusal::None) return refuse(r);
     if (halvings > 0) ++stats.backed_off;

@@ -67,9 +67,11 @@ struct MoveOptions {
     double kernel_epsilon = 1e-6;  // orient(p_new, p_j, p_j+1) > eps * mean_radius^2
     bool keep_min_angle = false;   // refuse moves that lower the star's smallest 3-D angle (§15)
     int refused_step_halvings = 2; // a move refused for fidelity or angle is retried this often at half length
-    /// Where the star already fails the fidelity test, faces whose fidelity error is no worse
-    /// than the star's worst pass too (improve_slivers' second try).
-    bool allow_no_worse = false;
+    /// When > 0, a move refused for fidelity is tried again accepting, where the star already
+    /// fails the fidelity test, faces no worse (in fidelity error) than its worst, and kept if
+    /// the star's gap to M_O (star_gap) stays under max(its gap before, this x mean radius).
+    /// 0: no second try.
+    double relaxed_gap_fraction = 0.0;
 };
 
 /// Moves the star's centre towards `target` in the map (the x-axis for curve vertices, whose
@@ -78,6 +80,9 @@ struct MoveOptions {
 /// point. Counts the outcome in `stats`.
 MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& target,
                         const MoveOptions& options, MoveStats& stats);
+
+/// The largest distance between the centroid of a face around v and its lift onto M_O.
+double star_gap(const WorkMesh& work, SurfaceMap& map, TriMesh::VertexHandle v);
 
 /// M's smooth and curve vertices split for parallel relocation: `lanes[i]` are the vertices of
 /// slab i of M (cut across the longest side of its bounding box, equal counts) that have no

@@ -184,15 +184,15 @@ TEST(Relocation, InadmissibleMovesAreRefused)
 TEST(Relocation, NoWorseMovesPassWhereTheStarAlreadyFails)
 {
     // The bumpy grid at tight thresholds: most stars fail the fidelity test as they are, so no
-    // move passes it; with allow_no_worse a move passes when no face gets a worse error than the
-    // star's worst had, and never otherwise.
+    // move passes it; with the second try (its gap check out of the way) a move passes when no
+    // face gets a worse error than the star's worst had, and never otherwise.
     TriangleSoup s = grid(6, 6);
     for (auto& p : s.vertices) p[2] = 0.15 * std::sin(6.0 * p[0]);
     Reference r(mesh_of(s));
     MoveOptions tight;
     tight.fidelity = FidelityThresholds::from_angles(0.02, 0.03);
     MoveOptions relaxed = tight;
-    relaxed.allow_no_worse = true;
+    relaxed.relaxed_gap_fraction = 1e9;
     LocalOps ops(*r.work, *r.map, tight.fidelity);
     auto worst_error = [&](TriMesh::VertexHandle v) {
         double e = 0.0;
@@ -216,6 +216,22 @@ TEST(Relocation, NoWorseMovesPassWhereTheStarAlreadyFails)
     EXPECT_GT(passed, 0u);
     EXPECT_GT(relaxed_stats.inadmissible, 0u);  // the worse ones are still refused
     expect_on_surface(r);
+
+    // With no room for the gap, a second try is kept only if the star's gap does not grow.
+    Reference q(mesh_of(s));
+    relaxed.relaxed_gap_fraction = 1e-12;
+    std::size_t kept = 0;
+    for (auto v : q.work->mesh.vertices()) {
+        if (!build_star_map(*q.work, v, star)) continue;
+        const double before = star_gap(*q.work, *q.map, v);
+        if (move_vertex(*q.work, *q.map, star, Eigen::Vector2d(0.0, 0.2 * star.mean_radius), relaxed,
+                        relaxed_stats) != MoveRefusal::None)
+            continue;
+        ++kept;
+        EXPECT_LE(star_gap(*q.work, *q.map, v), before * (1.0 + 1e-9)) << "vertex " << v.idx();
+    }
+    EXPECT_LT(kept, passed);
+    expect_on_surface(q);
 }
 
 TEST(Relocation, ThousandsOfRandomMovesStayOnTheSphere)
