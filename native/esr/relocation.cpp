@@ -211,7 +211,7 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
             before = std::min(before, min_triangle_angle(old_x, xa, xb));
             after = std::min(after, min_triangle_angle(new_x, xa, xb));
         }
-        if (after < before) return MoveRefusal::NoGain;
+        if (after < before && after < options.min_angle_floor_rad) return MoveRefusal::NoGain;
     }
     const SurfacePoint old_point = work.surface(v);
     const Vec3 old_normal = work.surface_normal(v);

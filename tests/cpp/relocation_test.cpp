@@ -1,6 +1,7 @@
 // The star map and the relocation primitive: vertices move freely and stay exactly on M_O.
 #include "esr/local_ops.h"
 #include "esr/mesh_io.h"
+#include "esr/metrics.h"
 #include "esr/relocation.h"
 #include "esr/triangle_tree.h"
 #include "fixtures.h"
@@ -179,6 +180,41 @@ TEST(Relocation, InadmissibleMovesAreRefused)
     }
     EXPECT_GT(stats.inadmissible, 0u);
     expect_on_surface(r);
+}
+
+TEST(Relocation, KeepMinAngleAboveAFloor)
+{
+    // Vertex 12 of the flat 4 x 4 grid: its star's smallest angle is 45 deg, and every step
+    // lowers it (a small one a little, a long one a lot).
+    Reference r(mesh_of(grid(4, 4)));
+    const auto v = TriMesh::VertexHandle(12);
+    auto star_min = [&] {
+        double low = M_PI;
+        for (auto f : r.work->mesh.vf_range(v)) {
+            Vec3 x[3];
+            int i = 0;
+            for (auto w : r.work->mesh.fv_range(f)) x[i++] = r.work->mesh.point(w);
+            low = std::min(low, min_triangle_angle(x[0], x[1], x[2]));
+        }
+        return low;
+    };
+    StarMap star;
+    ASSERT_TRUE(build_star_map(*r.work, v, star));
+    ASSERT_NEAR(star_min(), M_PI / 4.0, 1e-9);
+    MoveOptions strict;
+    strict.keep_min_angle = true;
+    strict.refused_step_halvings = 0;
+    MoveOptions floor = strict;
+    floor.min_angle_floor_rad = 40.0 * M_PI / 180.0;
+    MoveStats stats;
+    const Eigen::Vector2d small(0.03 * star.mean_radius, 0.01 * star.mean_radius);
+    const Eigen::Vector2d large(0.3 * star.mean_radius, 0.1 * star.mean_radius);
+    EXPECT_EQ(move_vertex(*r.work, *r.map, star, small, strict, stats), MoveRefusal::NoGain);
+    EXPECT_EQ(move_vertex(*r.work, *r.map, star, large, floor, stats), MoveRefusal::NoGain);
+    EXPECT_NEAR(star_min(), M_PI / 4.0, 1e-9);  // refused moves change nothing
+    EXPECT_EQ(move_vertex(*r.work, *r.map, star, small, floor, stats), MoveRefusal::None);
+    EXPECT_LT(star_min(), M_PI / 4.0 - 1e-3);
+    EXPECT_GE(star_min(), floor.min_angle_floor_rad);
 }
 
 TEST(Relocation, NoWorseMovesPassWhereTheStarAlreadyFails)
