@@ -34,13 +34,13 @@ constexpr double kImproveAngleRad = 20.0 * M_PI / 180.0;
 // cow, helmet, triceratops, horse, fandisk and feline (one pass +0.4), irregular share unchanged,
 // Hausdorff within the seeds' spread (cow over seeds 1-8: 5.65 -> 5.70e-3), 5-6 % more time.
 constexpr int kBestAnglePasses = 2;
-// In those passes a move may lower its star's smallest angle while it stays above this. Strictly
-// monotone passes refused most of their moves: over seeds 1-6 this raised the mean min angle by
-// 0.4-0.5 deg (cow 49.8 -> 50.2, helmet 51.6 -> 52.0, triceratops 49.0 -> 49.5, horse 52.3 ->
-// 52.8, feline 50.9 -> 51.3) with the same Hausdorff errors (within 0.1e-3) and irregular share;
-// seeds 1-3 on fandisk, camel, elephant, mushroom and blobby +0.25-0.5 deg (fandisk's and
-// mushroom's errors +0.2-0.3e-3 there, still under CGAL's). No floor at all gave
-// +0.6-0.8 deg but min angles 1-2 deg lower and blobby's error 7.6e-3 on seed 2; 30 deg the
+// In those passes a move may lower its star's smallest angle while it stays at or above this.
+// Strictly monotone passes refused most of their moves: over seeds 1-6 this raised the mean min
+// angle by 0.4-0.5 deg (cow 49.8 -> 50.2, helmet 51.6 -> 52.0, triceratops 49.0 -> 49.5, horse
+// 52.3 -> 52.8, feline 50.9 -> 51.3) with the same Hausdorff errors (within 0.1e-3) and
+// irregular share; seeds 1-3 on fandisk, camel, elephant, mushroom and blobby +0.25-0.5 deg
+// (fandisk's and mushroom's errors +0.2-0.3e-3 there, still under CGAL's). No floor at all gave
+// +0.6-0.8 deg but min angles 0.4-1.8 deg lower and blobby's error 7.6e-3 on seed 2; 30 deg the
 // same error; 45 and 50 deg +0.3 and +0.15 deg.
 constexpr double kBestAngleFloorRad = 40.0 * M_PI / 180.0;
 // Stage 1 splits edges longer than this times the size field's length before decimating.
