@@ -211,7 +211,10 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
             before = std::min(before, min_triangle_angle(old_x, xa, xb));
             after = std::min(after, min_triangle_angle(new_x, xa, xb));
         }
-        if (after < before && after < options.min_angle_floor_rad) return MoveRefusal::NoGain;
+        // the floor is for smooth vertices: with it, boundary vertices sliding along the rim
+        // raised the mushroom's error 4.3 -> 4.6e-3 (seeds 1-3) for 0.02 deg
+        const double floor = on_curve ? HUGE_VAL : options.min_angle_floor_rad;
+        if (after < before && after < floor) return MoveRefusal::NoGain;
     }
     const SurfacePoint old_point = work.surface(v);
     const Vec3 old_normal = work.surface_normal(v);

@@ -66,7 +66,7 @@ struct MoveOptions {
     int max_halvings = 4;          // §6.5 back-off: try p + tau (p_new - p), tau = 1/2, 1/4, ...
     double kernel_epsilon = 1e-6;  // orient(p_new, p_j, p_j+1) > eps * mean_radius^2
     bool keep_min_angle = false;   // refuse moves that lower the star's smallest 3-D angle (§15)
-    double min_angle_floor_rad = HUGE_VAL;  // ... unless it stays at or above this
+    double min_angle_floor_rad = HUGE_VAL;  // ... unless it stays at or above this (smooth vertices)
     int refused_step_halvings = 2; // a move refused for fidelity or angle is retried this often at half length
     /// When > 0, a move refused for fidelity is tried again accepting, where the star already
     /// fails the fidelity test, faces no worse (in fidelity error) than its worst, and kept if
