@@ -39,7 +39,7 @@ constexpr int kBestAnglePasses = 2;
 // angle by 0.4-0.5 deg (cow 49.8 -> 50.2, helmet 51.6 -> 52.0, triceratops 49.0 -> 49.5, horse
 // 52.3 -> 52.8, feline 50.9 -> 51.3) with the same Hausdorff errors (within 0.1e-3) and
 // irregular share; seeds 1-3 on fandisk, camel, elephant, mushroom and blobby +0.25-0.5 deg
-// (fandisk's error +0.2e-3 there, still CGAL's). Curve vertices keep the strict rule (try_move).
+// (fandisk's error +0.2e-3 there, at CGAL's). Curve vertices keep the strict rule (try_move).
 // No floor at all gave
 // +0.6-0.8 deg but min angles 0.4-1.8 deg lower and blobby's error 7.6e-3 on seed 2; 30 deg the
 // same error; 45 and 50 deg +0.3 and +0.15 deg.

@@ -69,6 +69,22 @@ MoveStats random_moves(Reference& r, int passes, double step_ratio, std::uint32_
     return stats;
 }
 
+// A 6 x 6 grid with ridges along y (z = 0.15 sin 6x), and fidelity thresholds so tight that
+// moves across the ridges fail them.
+TriangleSoup bumpy_grid()
+{
+    TriangleSoup s = grid(6, 6);
+    for (auto& p : s.vertices) p[2] = 0.15 * std::sin(6.0 * p[0]);
+    return s;
+}
+
+MoveOptions tight_fidelity()
+{
+    MoveOptions o;
+    o.fidelity = FidelityThresholds::from_angles(0.02, 0.03);
+    return o;
+}
+
 }  // namespace
 
 TEST(StarMap, KeepsLengthsAndScalesAnglesToTwoPi)
@@ -167,11 +183,8 @@ TEST(Relocation, FoldingMovesAreRefusedAndCounted)
 TEST(Relocation, InadmissibleMovesAreRefused)
 {
     // A bumpy surface with tight thresholds: moving a vertex across a ridge breaks E_smth.
-    TriangleSoup s = grid(6, 6);
-    for (auto& p : s.vertices) p[2] = 0.15 * std::sin(6.0 * p[0]);
-    Reference r(mesh_of(s));
-    MoveOptions tight;
-    tight.fidelity = FidelityThresholds::from_angles(0.02, 0.03);
+    Reference r(mesh_of(bumpy_grid()));
+    const MoveOptions tight = tight_fidelity();
     StarMap star;
     MoveStats stats;
     for (auto v : r.work->mesh.vertices()) {
@@ -222,11 +235,8 @@ TEST(Relocation, NoWorseMovesPassWhereTheStarAlreadyFails)
     // The bumpy grid at tight thresholds: most stars fail the fidelity test as they are, so no
     // move passes it; with the second try (its gap check out of the way) a move passes when no
     // face gets a worse error than the star's worst had, and never otherwise.
-    TriangleSoup s = grid(6, 6);
-    for (auto& p : s.vertices) p[2] = 0.15 * std::sin(6.0 * p[0]);
-    Reference r(mesh_of(s));
-    MoveOptions tight;
-    tight.fidelity = FidelityThresholds::from_angles(0.02, 0.03);
+    Reference r(mesh_of(bumpy_grid()));
+    const MoveOptions tight = tight_fidelity();
     MoveOptions relaxed = tight;
     relaxed.relaxed_gap_fraction = 1e9;
     LocalOps ops(*r.work, *r.map, tight.fidelity);
@@ -254,7 +264,7 @@ TEST(Relocation, NoWorseMovesPassWhereTheStarAlreadyFails)
     expect_on_surface(r);
 
     // With no room for the gap, a second try is kept only if the star's gap does not grow.
-    Reference q(mesh_of(s));
+    Reference q(mesh_of(bumpy_grid()));
     relaxed.relaxed_gap_fraction = 1e-12;
     std::size_t kept = 0;
     for (auto v : q.work->mesh.vertices()) {
