@@ -133,7 +133,7 @@ void set_option(esr::RemeshOptions& options, const std::string& assignment)
 // edge as an OBJ line, each corner as an OBJ point.
 void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options, const std::string& path)
 {
-    const esr::Features features = esr::detect_features(mesh, esr::feature_options(options));
+    const esr::Features features = esr::detect_features(mesh, esr::feature_options(options, mesh));
     std::ofstream out(path);
     if (!out) throw esr::RemeshError("cannot write '" + path + "'");
     out << "# esr-remesh features: " << features.feature_edge_count << " feature edges, " << features.corner_count

@@ -110,6 +110,49 @@ void drop_noise_chains(const TriMesh& m, std::vector<char>& feature, int max_edg
     }
 }
 
+// Removes detected creases that touch no other crease, chains from a free end (one feature edge)
+// through vertices with two to another free end, and closed loops of such vertices, when they
+// are shorter than min_length. Each walk stops at that length. Boundary edges stay.
+std::size_t drop_short_isolated_creases(const TriMesh& m, std::vector<char>& feature, double min_length)
+{
+    if (!(min_length > 0.0)) return 0;
+    std::size_t removed = 0;
+    std::vector<TriMesh::EdgeHandle> chain;
+    for (auto v : m.vertices()) {
+        const int start_edges = count_feature_edges(m, feature, v);
+        if (start_edges != 1 && start_edges != 2) continue;
+        chain.clear();
+        TriMesh::VertexHandle at = v;
+        TriMesh::EdgeHandle came;
+        bool boundary = false, isolated = false;
+        double length = 0.0;
+        for (std::size_t step = 0; step < m.n_edges() && length < min_length; ++step) {
+            TriMesh::HalfedgeHandle next;
+            for (auto h : m.voh_range(at))
+                if (feature[m.edge_handle(h).idx()] && m.edge_handle(h) != came) next = h;
+            if (!next.is_valid()) break;
+            came = m.edge_handle(next);
+            boundary = boundary || m.is_boundary(came);
+            chain.push_back(came);
+            length += m.calc_edge_length(came);
+            at = m.to_vertex_handle(next);
+            if (start_edges == 2 && at == v) {  // back at the start: a closed loop
+                isolated = true;
+                break;
+            }
+            const int n = count_feature_edges(m, feature, at);
+            if (n != 2) {
+                isolated = n == 1 && start_edges == 1;  // reached another free end
+                break;
+            }
+        }
+        if (boundary || !isolated || !(length < min_length)) continue;
+        for (auto e : chain) feature[e.idx()] = 0;
+        removed += chain.size();
+    }
+    return removed;
+}
+
 // A face whose two feature edges meet at an angle under max_angle is a wedge between two
 // creases that no remesh keeping both can widen: the edge of the lower dihedral angle stops
 // being a feature. Returns the number dropped. At 15 deg (3 seeds): cow min angle 2.8 -> 8.8
@@ -164,6 +207,7 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
         if (angle_between(fn[f0.idx()], fn[f1.idx()]) > options.feature_angle_rad) out.is_feature_edge[e.idx()] = 1;
     }
     drop_noise_chains(m, out.is_feature_edge, options.max_noise_chain_edges);
+    drop_short_isolated_creases(m, out.is_feature_edge, options.min_isolated_crease_length);
     // creases meeting at tiny angles (folds of organic inputs: cow 2.8 deg, triceratops 2.0)
     if (drop_wedges(m, out.is_feature_edge, fn, options.min_wedge_angle_rad) > 0)
         drop_noise_chains(m, out.is_feature_edge, options.max_noise_chain_edges);

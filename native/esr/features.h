@@ -52,6 +52,10 @@ struct FeatureOptions {
     /// Detected creases that end in the open after at most this many edges are dropped: on
     /// scanned and sculpted meshes they are folds of single slivers, not creases.
     int max_noise_chain_edges = 4;
+    /// Detected creases that touch no other crease (open at both ends, or closed loops) and are
+    /// shorter than this length are dropped: shorter than about two result edges, a crease is
+    /// kept only as fixed corners with caps between them (remesh() sets it). 0 keeps them.
+    double min_isolated_crease_length = 0.0;
     /// Two detected creases that meet in one face at less than this angle form a wedge no
     /// remesh keeping both can widen: the one of lower dihedral angle is dropped (marked and
     /// boundary edges never are). 0 keeps every wedge.
@@ -62,7 +66,7 @@ struct FeatureOptions {
 };
 
 /// Finds the features of `original`: edges whose face normals differ by more than the feature
-/// angle (less short dangling chains), every edge in `marked_edges` (pairs of vertex indices,
+/// angle (less short dangling chains and short isolated creases), every edge in `marked_edges` (pairs of vertex indices,
 /// e.g. Blender's sharp edges), and every boundary edge. Throws InvalidInputError when a marked pair is not an edge.
 Features detect_features(const TriMesh& original, const FeatureOptions& options,
                          const std::vector<std::pair<int, int>>& marked_edges = {});

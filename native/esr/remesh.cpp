@@ -47,6 +47,14 @@ constexpr double kBestAngleFloorRad = 40.0 * M_PI / 180.0;
 // Stage 1 splits edges longer than this times the size field's length before decimating.
 constexpr double kLongEdgeRatio = 4.0 / 3.0;
 
+// Detected creases touching no other crease and shorter than this many result edges are not
+// kept (FeatureOptions::min_isolated_crease_length). Seeds 1-8: feline min angle 4.1 -> 7.9 deg,
+// 8.2 -> 8.1 % irregular, error 3.6 -> 3.5e-3 (its 56 detected edges are 1-edge folds: a chain
+// of seven across 1.5 result edges made a cap of three corners at 2.2 deg, 3-edge loops round
+// single faces); triceratops 5.3 -> 5.8 deg, 11.8 -> 11.6 %; horse error 3.85 -> 3.56e-3; cow,
+// camel, fandisk unchanged. Open chains alone left the feline at 7.4 deg and 8.5 %.
+constexpr double kMinIsolatedCreaseEdges = 2.0;
+
 // Bytes of memory one output vertex needs, measured generously (mesh, properties, queues).
 constexpr double kBytesPerVertex = 2048.0;
 
@@ -117,11 +125,17 @@ private:
 
 }  // namespace
 
-FeatureOptions feature_options(const RemeshOptions& options)
+FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& original)
 {
     FeatureOptions f;
     f.feature_angle_rad = options.feature_angle_rad;
     f.boundary_corners = options.keep_boundaries;
+    // the edge length of equilateral triangles covering the surface with the target's 2N faces
+    double area = 0.0;
+    for (auto face : original.faces()) area += original.calc_face_area(face);
+    const double n = static_cast<double>(options.target_vertex_count > 0 ? options.target_vertex_count
+                                                                         : static_cast<std::int64_t>(original.n_vertices()));
+    if (n > 0.0) f.min_isolated_crease_length = kMinIsolatedCreaseEdges * std::sqrt(2.0 * area / (std::sqrt(3.0) * n));
     return f;
 }
 
@@ -145,7 +159,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     std::optional<StageTimer> timer;
     timer.emplace(progress, stats.stage_seconds, Stage::Preparation);
     stats.quality_before = measure_quality(original);
-    const Features features = detect_features(original, feature_options(options), marked_edges);
+    const Features features = detect_features(original, feature_options(options, original), marked_edges);
     stats.feature_edges = features.feature_edge_count;
     stats.corners = features.corner_count;
     stats.curves = features.curves.size();

@@ -46,8 +46,9 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
                     const std::vector<std::pair<int, int>>& marked_edges = {},
                     const std::vector<double>& density_weights = {}, Progress* progress = nullptr);
 
-/// The feature detection options remesh() derives from `options` (feature angle, boundary corners).
-FeatureOptions feature_options(const RemeshOptions& options);
+/// The feature detection options remesh() derives from `options` (feature angle, boundary
+/// corners) and from the target edge length on `original` (isolated creases too short to keep).
+FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& original);
 
 /// The statistics as a report (quality before and after, per-stage counts and times).
 Record remesh_stats_record(const RemeshStats& stats);

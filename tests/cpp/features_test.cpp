@@ -163,3 +163,14 @@ TEST(Features, OneCreaseOfANarrowWedgeIsDropped)
     EXPECT_TRUE(is_crease(marked, 0, 1));
     EXPECT_TRUE(is_crease(marked, 0, 2));
 }
+
+TEST(Features, CreasesTouchingTheBoundaryAreNeverIsolated)
+{
+    // the roof's ridge runs from boundary to boundary: kept however long the isolated limit
+    TriangleSoup s = grid(2, 2);
+    const double lift = std::tan(40.0 * M_PI / 180.0) * 0.5;
+    for (auto& p : s.vertices) p[2] = lift * (1.0 - std::abs(2.0 * p[0] - 1.0));
+    FeatureOptions o;
+    o.min_isolated_crease_length = 100.0;
+    EXPECT_EQ(detect_features(mesh_of(s), o).feature_edge_count, 8u + 2u);  // boundary + ridge
+}

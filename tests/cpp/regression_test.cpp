@@ -5,6 +5,7 @@
 #include "esr/mesh_io.h"
 #include "esr/features.h"
 #include "esr/metrics.h"
+#include "esr/remesh.h"
 
 #include <gtest/gtest.h>
 
@@ -94,6 +95,27 @@ TEST(Models, OriginalRowsOfTable1AreReproduced)
     EXPECT_EQ(cow.valence_histogram[6], 1359u);
 }
 
+TEST(Models, ShortIsolatedCreasesAreNotKeptAtThePaperCounts)
+{
+    // The feline's 56 detected crease edges are folds a few input edges long (a chain of seven
+    // across 1.5 result edges, loops of three round single faces): none is kept at its paper
+    // count. Fandisk's creases all connect and are all kept.
+    REQUIRE_MODEL("feline");
+    REQUIRE_MODEL("fandisk");
+    RemeshOptions options;
+    const TriMesh feline = read_mesh(model_path("feline")).mesh;
+    options.target_vertex_count = 10825;
+    FeatureOptions fo = feature_options(options, feline);
+    EXPECT_EQ(detect_features(feline, fo).feature_edge_count, 0u);
+    fo.min_isolated_crease_length = 0.0;
+    EXPECT_EQ(detect_features(feline, fo).feature_edge_count, 56u);
+    const TriMesh fandisk = read_mesh(model_path("fandisk")).mesh;
+    options.target_vertex_count = 5135;
+    const Features f = detect_features(fandisk, feature_options(options, fandisk));
+    EXPECT_EQ(f.feature_edge_count, 699u);
+    EXPECT_EQ(f.corner_count, 25u);
+}
+
 TEST(Models, DistanceOfAModelToItselfIsZeroAndToAShiftedCopyIsTheShift)
 {
     REQUIRE_MODEL("cow");
@@ -114,8 +136,6 @@ TEST(Models, DistanceOfAModelToItselfIsZeroAndToAShiftedCopyIsTheShift)
 // multi-component models. Bounds are the quality measured when they were written with a
 // margin (see the closing notes of the pipeline issue); the paper's own numbers are the goal
 // recorded in bench/run_benchmark.py, not asserted here yet.
-
-#include "esr/remesh.h"
 
 namespace {
 
