@@ -1,5 +1,6 @@
 #include "esr/density.h"
 
+#include "esr/angles.h"
 #include "esr/errors.h"
 
 #include <algorithm>
@@ -25,7 +26,7 @@ Curvature discrete_curvature(const TriMesh& m)
             const auto e = m.edge_handle(h);
             const Vec3 n0 = fn[m.face_handle(h).idx()];
             const Vec3 n1 = fn[m.opposite_face_handle(h).idx()];
-            const double beta = std::atan2((n0 % n1).norm(), n0 | n1);
+            const double beta = angle_between(n0, n1);
             mean += m.calc_edge_length(e) * beta;
         }
         const double third = area / 3.0;

@@ -1,5 +1,6 @@
 #include "esr/features.h"
 
+#include "esr/angles.h"
 #include "esr/errors.h"
 
 #include <cmath>
@@ -23,12 +24,10 @@ double corner_angle(const TriMesh& mesh, TriMesh::HalfedgeHandle h)
     const Vec3& v = mesh.point(mesh.to_vertex_handle(h));
     const Vec3 a = mesh.point(mesh.from_vertex_handle(h)) - v;
     const Vec3 b = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))) - v;
-    return std::atan2((a % b).norm(), a | b);
+    return angle_between(a, b);
 }
 
 namespace {
-
-double angle_between(const Vec3& a, const Vec3& b) { return std::atan2((a % b).norm(), a | b); }
 
 // The feature edges at v in counter-clockwise order, as outgoing halfedges.
 int count_feature_edges(const TriMesh& m, const std::vector<char>& feature, TriMesh::VertexHandle v)

@@ -1,13 +1,11 @@
 #include "esr/fidelity.h"
 
+#include "esr/angles.h"
+
 #include <algorithm>
 #include <limits>
 
 namespace esr {
-
-namespace {
-double angle_between(const Vec3& a, const Vec3& b) { return std::atan2((a % b).norm(), a | b); }
-}  // namespace
 
 bool is_admissible(const FaceSample& f, const FidelityThresholds& t, double min_twice_area)
 {

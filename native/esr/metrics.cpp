@@ -107,30 +107,11 @@ double bbox_diagonal(const TriMesh& mesh)
     return any ? (hi - lo).norm() : 0.0;
 }
 
-double min_triangle_angle(const Vec3& a, const Vec3& b, const Vec3& c)
-{
-    // the smallest angle is opposite the shortest side (law of sines): one atan2, not three
-    const double ab = (b - a).sqrnorm(), bc = (c - b).sqrnorm(), ca = (a - c).sqrnorm();
-    const Vec3 *apex = &c, *p = &a, *q = &b;  // apex opposite the shortest side p-q
-    if (bc <= ab && bc <= ca) {
-        apex = &a;
-        p = &b;
-        q = &c;
-    } else if (ca <= ab && ca <= bc) {
-        apex = &b;
-        p = &c;
-        q = &a;
-    }
-    const Vec3 u = *p - *apex, w = *q - *apex;
-    return std::atan2((u % w).norm(), u | w);
-}
-
 void triangle_angles(const Vec3& a, const Vec3& b, const Vec3& c, double angles_rad[3])
 {
-    auto angle = [](const Vec3& u, const Vec3& w) { return std::atan2((u % w).norm(), u | w); };
-    angles_rad[0] = angle(b - a, c - a);
-    angles_rad[1] = angle(c - b, a - b);
-    angles_rad[2] = angle(a - c, b - c);
+        angles_rad[0] = angle_between(b - a, c - a);
+    angles_rad[1] = angle_between(c - b, a - b);
+    angles_rad[2] = angle_between(a - c, b - c);
 }
 
 Topology measure_topology(const TriMesh& mesh)

@@ -2,6 +2,7 @@
 // of a mesh. Used for the CLI report, the regression bounds and the add-on's summary.
 #pragma once
 
+#include "esr/angles.h"
 #include "esr/mesh.h"
 
 #include <cstddef>
@@ -43,10 +44,6 @@ MeshQuality measure_quality(const TriMesh& mesh);
 
 /// Length of the diagonal of the axis-aligned bounding box of the live vertices (0 if none).
 double bbox_diagonal(const TriMesh& mesh);
-
-/// The smallest interior angle of triangle (a, b, c), radians (one atan2: it is opposite the
-/// shortest side).
-double min_triangle_angle(const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// The three interior angles of triangle (a, b, c) in radians, via atan2 (ALGORITHM.md §0).
 void triangle_angles(const Vec3& a, const Vec3& b, const Vec3& c, double angles_rad[3]);

@@ -50,7 +50,7 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions
             const auto o = m.opposite_face_handle(h[k]);
             if (!o.is_valid()) return true;
             const Vec3 n0 = face_normal(m, f), n1 = face_normal(m, o);
-            return std::atan2((n0 % n1).norm(), n0 | n1) > kMaxCurvedEdgeAngle;
+            return angle_between(n0, n1) > kMaxCurvedEdgeAngle;
         };
         // Edge control point near P_i towards P_j.
         auto edge_point = [&](int i, int j) {

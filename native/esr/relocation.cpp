@@ -36,8 +36,6 @@ namespace {
 
 constexpr double kMinScaledAngle = 1e-6;
 
-double angle_between(const Vec3& a, const Vec3& b) { return std::atan2((a % b).norm(), a | b); }
-
 Eigen::Vector2d polar(double r, double phi) { return {r * std::cos(phi), r * std::sin(phi)}; }
 
 }  // namespace
@@ -153,7 +151,7 @@ bool in_kernel(const StarMap& star, const Eigen::Vector2d& p, double eps)
 // The star triangle (by polar angle) that contains p, and p's barycentrics in (0, p_j, p_j+1).
 int containing_triangle(const StarMap& star, const Eigen::Vector2d& p, Bary& b)
 {
-    double a = std::atan2(p.y(), p.x());
+    double a = fast_atan2(p.y(), p.x());
     if (a < 0.0) a += 2.0 * M_PI;
     const int n = static_cast<int>(star.triangle_count());
     const int k = static_cast<int>(star.ring.size());
@@ -355,15 +353,22 @@ RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes)
     if (movable.empty()) return split;
     const Vec3 extent = hi - lo;
     const int axis = extent[0] >= extent[1] && extent[0] >= extent[2] ? 0 : (extent[1] >= extent[2] ? 1 : 2);
-    // slab of every vertex by rank along the axis (ties by index: the same split on any machine)
+    // slab of every vertex by rank along the axis (ties by index: the same split on any machine);
+    // slab i holds the ranks r with floor(r lanes / n) = i, i.e. up to ceil((i + 1) n / lanes),
+    // found by partitioning, not sorting
     std::vector<TriMesh::VertexHandle> ranked = movable;
-    std::sort(ranked.begin(), ranked.end(), [&](auto a, auto b) {
+    auto before = [&](auto a, auto b) {
         const double xa = m.point(a)[axis], xb = m.point(b)[axis];
         return xa < xb || (xa == xb && a.idx() < b.idx());
-    });
+    };
     std::vector<int> slab(m.n_vertices(), -1);  // corners stay -1: they never move
-    for (std::size_t r = 0; r < ranked.size(); ++r)
-        slab[ranked[r].idx()] = static_cast<int>(r * n_lanes / ranked.size());
+    auto from = ranked.begin();
+    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
+        const auto to = ranked.begin() + static_cast<std::ptrdiff_t>(((lane + 1) * ranked.size() + n_lanes - 1) / n_lanes);
+        if (lane + 1 < n_lanes) std::nth_element(from, to, ranked.end(), before);
+        for (auto it = from; it != to; ++it) slab[it->idx()] = static_cast<int>(lane);
+        from = to;
+    }
     for (auto v : movable) {
         bool inner = true;
         for (auto w : m.vv_range(v))
@@ -379,7 +384,10 @@ bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vect
     // does not depend on (x, y), so Eq. 4 is linear least squares in (x, y).
     const std::size_t n = star.triangle_count();
     if (mu.size() != n || n == 0) return false;
-    std::vector<double> a(n), b(n), c(n);
+    thread_local std::vector<double> a, b, c;  // every move of every pass: no allocation
+    a.resize(n);
+    b.resize(n);
+    c.resize(n);
     double total = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
         const Eigen::Vector2d& p = star.p[i];
@@ -483,7 +491,7 @@ bool angle_target(const StarMap& star, Eigen::Vector2d& target)
         if (!(len_next > 0.0) || !(len_prev > 0.0)) return false;
         const Eigen::Vector2d dir = to_next / len_next, back = to_prev / len_prev;
         const double cos_a = std::clamp(dir.dot(back), -1.0, 1.0), sin_a = dir.x() * back.y() - dir.y() * back.x();
-        double alpha = std::atan2(sin_a, cos_a);
+        double alpha = fast_atan2(sin_a, cos_a);
         if (alpha < 0.0) alpha += 2.0 * M_PI;
         if (!(alpha > 1e-9)) return false;
         const double cos_half = std::copysign(std::sqrt(0.5 * (1.0 + cos_a)), sin_a);

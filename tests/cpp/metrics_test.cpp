@@ -168,3 +168,48 @@ TEST(Metrics, HausdorffIsTwoSided)
     EXPECT_LT(d.backward_max, 1e-12);
     EXPECT_DOUBLE_EQ(d.hausdorff, d.forward_max);
 }
+
+TEST(Angles, FastAtan2IsWithinTwoUlpOfLibm)
+{
+    // every octant, ratios near 0, 0.66 (the reduction's switch) and 1, and tiny / huge scales
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    double worst_ulp = 0.0;
+    for (int i = 0; i < 200000; ++i) {
+        double y = unit(rng), x = unit(rng);
+        if (i % 5 == 1) y = x * (0.66 + 1e-3 * unit(rng));
+        if (i % 5 == 2) y = x * (1.0 + 1e-9 * unit(rng));
+        if (i % 5 == 3) y *= 1e-12;
+        if (i % 7 == 0) {
+            x *= 1e200;
+            y *= 1e200;
+        }
+        const double exact = std::atan2(y, x), fast = fast_atan2(y, x);
+        const double ulp = std::nextafter(std::fabs(exact), HUGE_VAL) - std::fabs(exact);
+        worst_ulp = std::max(worst_ulp, std::fabs(fast - exact) / ulp);
+    }
+    EXPECT_LE(worst_ulp, 2.0);
+}
+
+TEST(Angles, FastAtan2AgreesAtZerosInfinitiesAndNan)
+{
+    const double inf = HUGE_VAL;
+    const double cases[][2] = {{0.0, 1.0}, {0.0, -1.0}, {-0.0, -1.0}, {1.0, 0.0}, {-1.0, 0.0}, {0.0, 0.0},
+                               {0.0, -0.0}, {1.0, 1.0}, {-1.0, -1.0}, {inf, 1.0}, {1.0, inf}, {inf, -inf}};
+    for (const auto& c : cases) EXPECT_EQ(fast_atan2(c[0], c[1]), std::atan2(c[0], c[1])) << c[0] << ", " << c[1];
+    EXPECT_TRUE(std::isnan(fast_atan2(std::nan(""), 1.0)));
+    EXPECT_TRUE(std::isnan(fast_atan2(1.0, std::nan(""))));
+}
+
+TEST(Angles, MinTriangleAngleIsTheSmallestOfTheThree)
+{
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int i = 0; i < 1000; ++i) {
+        const Vec3 a(unit(rng), unit(rng), unit(rng)), b(unit(rng), unit(rng), unit(rng)), c(unit(rng), unit(rng), unit(rng));
+        double angles[3];
+        triangle_angles(a, b, c, angles);
+        EXPECT_NEAR(min_triangle_angle(a, b, c), std::min({angles[0], angles[1], angles[2]}), 1e-12);
+        EXPECT_NEAR(angles[0] + angles[1] + angles[2], M_PI, 1e-9);
+    }
+}
