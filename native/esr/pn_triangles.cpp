@@ -33,6 +33,18 @@ Bary clamp_bary(const Bary& b)
 PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions& options) : patches_(m.n_faces())
 {
     const double diagonal = bbox_diagonal(m);
+    // Straight edges, once per edge (each face asked for its edges twice, two face normals each:
+    // 0.15 s of the feline's 100k faces went there).
+    std::vector<Vec3> face_normals(m.n_faces());
+    for (auto f : m.faces()) face_normals[f.idx()] = face_normal(m, f);
+    std::vector<char> straight_edge(m.n_edges(), 1);
+    for (auto e : m.edges()) {
+        // a sharp edge that is not a crease (below the feature angle, or a pruned fold): the
+        // cubic edge curve would bulge far off the mesh, so keep it straight too
+        const auto f0 = m.face_handle(m.halfedge_handle(e, 0)), f1 = m.face_handle(m.halfedge_handle(e, 1));
+        if (features.is_feature(e) || !f0.is_valid() || !f1.is_valid()) continue;
+        straight_edge[e.idx()] = angle_between(face_normals[f0.idx()], face_normals[f1.idx()]) > kMaxCurvedEdgeAngle;
+    }
     for (auto f : m.faces()) {
         const auto h = face_corners(m, f);
         Vec3 P[3], N[3];
@@ -43,14 +55,7 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions
         // The edge from corner i to corner i+1 is the halfedge h[i+1].
         auto straight = [&](int i, int j) {
             const int k = (i + 1) % 3 == j ? j : i;  // the halfedge that ends at the later corner
-            const auto e = m.edge_handle(h[k]);
-            if (features.is_feature(e)) return true;
-            // a sharp edge that is not a crease (below the feature angle, or a pruned fold):
-            // the cubic edge curve would bulge far off the mesh, so keep it straight too
-            const auto o = m.opposite_face_handle(h[k]);
-            if (!o.is_valid()) return true;
-            const Vec3 n0 = face_normal(m, f), n1 = face_normal(m, o);
-            return angle_between(n0, n1) > kMaxCurvedEdgeAngle;
+            return straight_edge[m.edge_handle(h[k]).idx()] != 0;
         };
         // Edge control point near P_i towards P_j.
         auto edge_point = [&](int i, int j) {
@@ -89,7 +94,7 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions
         p.n[3] = edge_normal(0, 1);  // n110
         p.n[4] = edge_normal(1, 2);  // n011
         p.n[5] = edge_normal(2, 0);  // n101
-        p.flat = face_normal(m, f);
+        p.flat = face_normals[f.idx()];
     }
 }
 
