@@ -456,10 +456,12 @@ def parse_args(argv):
     parser.add_argument("--repeats", type=int, default=1,
                         help="timed runs per remesher; the fastest counts (default 1)")
     parser.add_argument("--timeout", type=float, default=1800.0, help="seconds per process")
-    parser.add_argument("--seeds", default="1,2,3",
-                        help="our runs, one per seed; quality is their mean (default 1,2,3: a run "
+    parser.add_argument("--seeds", default="1,2,3,4,5,6,7,8",
+                        help="our runs, one per seed; quality is their mean (default 1-8: a run "
                              "depends on its visiting order, which the seed picks, by up to a "
-                             "point of irregular share)")
+                             "point of irregular share, and min angle and Hausdorff error are one "
+                             "face's and one point's: a change of one ulp in atan2 moved their "
+                             "3-seed means by up to 3 deg and 0.4e-3)")
     args = parser.parse_args(argv)
     if args.repeats < 1:
         parser.error(f"--repeats must be >= 1, got {args.repeats}")
