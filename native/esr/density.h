@@ -17,7 +17,11 @@ struct DensityOptions {
     int smoothing_iterations = 5;       // k_smooth
     double smoothing_step = 0.5;        // lambda of the Jacobi update
     double low_percentile = 0.05, high_percentile = 0.95;
-    double max_ratio = 100.0;           // rho_max: largest / smallest target area
+    // rho_max: largest / smallest target area before the contrast. ALGORITHM.md's 100 (edges up
+    // to 10x apart at gamma = 1) starved the flat half: the cow's error at gamma = 1 equalled
+    // uniform's (6.22 / 6.23e-3, seeds 1-8); at 30, 5.41 and 5.94 on seeds 1-8 and 9-16 against
+    // uniform's 6.23 and 6.49 (at 10, 6.03 with two seeds over 7.8). Gamma = 0 is not affected.
+    double max_ratio = 30.0;
     double painted_density_ratio = 4.0; // vertex density at weight 1 over weight 0
 };
 

@@ -213,12 +213,12 @@ TEST(RemeshModels, FandiskKeepsEveryCorner)
 }
 
 // The contrast bar (paper §3.3.3 and its Venus rows): with gamma = 1 the cow is sampled
-// densely where it is curved. Curvature of an output edge is |K| (angle deficit) at the original
-// vertex nearest its midpoint; the mean length of the most curved tenth of the edges must be at
-// most 0.6 of the flattest half's. The bar's second half, a lower Hausdorff error than uniform,
-// is not asserted because it does not hold: on seeds 1-3 the cow's error with gamma = 1 was
-// 5.7-6.3e-3 against 5.4-5.5e-3 uniform, and the RMS error was equal (0.66e-3); the largest
-// errors sit at single spiky original vertices, which curvature sampling does not target.
+// densely where it is curved, and its Hausdorff error is lower than uniform sampling's.
+// Curvature of an output edge is |K| (angle deficit) at the original vertex nearest its
+// midpoint; the mean length of the most curved tenth of the edges must be at most 0.6 of the
+// flattest half's. The error is a maximum over one point, and a run's depends on its seed
+// (uniform 5.0-8.9e-3 over seeds 1-16), so it is compared as a mean over seeds 1-4 (uniform
+// 6.0, gamma = 1 5.4e-3 when written; seeds 1-16: 6.36 against 5.68).
 namespace {
 
 double curved_over_flat_edge_length(const TriMesh& original, const TriMesh& result)
@@ -266,4 +266,23 @@ TEST(RemeshModels, ContrastOneAdaptsTheCowToCurvature)
     EXPECT_LT(ratio_adaptive, ratio_uniform);
     EXPECT_NEAR(static_cast<double>(a.mesh.n_vertices()), 4551.0, 0.015 * 4551.0);
     std::printf("cow contrast 1: curved/flat edge length %.3f (uniform %.3f)\n", ratio_adaptive, ratio_uniform);
+}
+
+TEST(RemeshModels, ContrastOneLowersTheCowsError)
+{
+    REQUIRE_MODEL("cow");
+    const TriMesh original = read_mesh(model_path("cow")).mesh;
+    double uniform_error = 0.0, adaptive_error = 0.0;
+    for (int seed = 1; seed <= 4; ++seed) {
+        RemeshOptions uniform;
+        uniform.target_vertex_count = 4551;
+        uniform.random_seed = static_cast<std::uint64_t>(seed);
+        RemeshOptions adaptive = uniform;
+        adaptive.density_contrast = 1.0;
+        uniform_error += surface_distance(original, remesh(original, uniform).mesh).hausdorff / 4.0;
+        adaptive_error += surface_distance(original, remesh(original, adaptive).mesh).hausdorff / 4.0;
+    }
+    std::printf("cow Hausdorff, mean of seeds 1-4: contrast 1 %.2fe-3, uniform %.2fe-3\n", 1e3 * adaptive_error,
+                1e3 * uniform_error);
+    EXPECT_LT(adaptive_error, uniform_error);
 }
