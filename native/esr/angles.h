@@ -10,10 +10,10 @@
 
 namespace esr {
 
-/// atan2(y, x) within 2 ulp of libm's (tests/cpp/angles_test.cpp), with the same results at
-/// zeros, infinities and NaN. Cephes' atan: the ratio t of the smaller to the larger magnitude,
-/// reduced to |t| <= 0.42 by atan t = pi/4 + atan((t - 1)/(t + 1)) above 0.66, then a (4, 5)
-/// rational in t^2. About twice as fast as libm's correctly rounded atan2 here.
+/// atan2(y, x) within 2 ulp of libm's (tests Angles.* in metrics_test.cpp), with the same
+/// results at zeros, infinities and NaN. Cephes' atan: the ratio t of the smaller to the larger
+/// magnitude, reduced to |t| <= 0.42 by atan t = pi/4 + atan((t - 1)/(t + 1)) above 0.66, then a
+/// (4, 5) rational in t^2. About 1.5 times as fast as libm's here (30 against 45 ns a call).
 inline double fast_atan2(double y, double x)
 {
     const double ax = std::fabs(x), ay = std::fabs(y);

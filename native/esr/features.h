@@ -66,8 +66,9 @@ struct FeatureOptions {
 };
 
 /// Finds the features of `original`: edges whose face normals differ by more than the feature
-/// angle (less short dangling chains and short isolated creases), every edge in `marked_edges` (pairs of vertex indices,
-/// e.g. Blender's sharp edges), and every boundary edge. Throws InvalidInputError when a marked pair is not an edge.
+/// angle (less short dangling chains and short isolated creases), every edge in `marked_edges`
+/// (pairs of vertex indices, e.g. Blender's sharp edges), and every boundary edge. Throws
+/// InvalidInputError when a marked pair is not an edge.
 Features detect_features(const TriMesh& original, const FeatureOptions& options,
                          const std::vector<std::pair<int, int>>& marked_edges = {});
 

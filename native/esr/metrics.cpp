@@ -109,7 +109,7 @@ double bbox_diagonal(const TriMesh& mesh)
 
 void triangle_angles(const Vec3& a, const Vec3& b, const Vec3& c, double angles_rad[3])
 {
-        angles_rad[0] = angle_between(b - a, c - a);
+    angles_rad[0] = angle_between(b - a, c - a);
     angles_rad[1] = angle_between(c - b, a - b);
     angles_rad[2] = angle_between(a - c, b - c);
 }

@@ -33,8 +33,8 @@ Bary clamp_bary(const Bary& b)
 PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions& options) : patches_(m.n_faces())
 {
     const double diagonal = bbox_diagonal(m);
-    // Straight edges, once per edge (each face asked for its edges twice, two face normals each:
-    // 0.15 s of the feline's 100k faces went there).
+    // Straight edges once per edge, face normals once per face (each face used to compute both
+    // for each of its six control points: the feline's preparation 0.26 -> 0.23 s).
     std::vector<Vec3> face_normals(m.n_faces());
     for (auto f : m.faces()) face_normals[f.idx()] = face_normal(m, f);
     std::vector<char> straight_edge(m.n_edges(), 1);

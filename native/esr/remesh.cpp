@@ -49,9 +49,9 @@ constexpr double kLongEdgeRatio = 4.0 / 3.0;
 
 // Detected creases touching no other crease and shorter than this many result edges are not
 // kept (FeatureOptions::min_isolated_crease_length). Seeds 1-8: feline min angle 4.1 -> 7.9 deg,
-// 8.2 -> 8.1 % irregular, error 3.6 -> 3.5e-3 (its 56 detected edges are 1-edge folds: a chain
-// of seven across 1.5 result edges made a cap of three corners at 2.2 deg, 3-edge loops round
-// single faces); triceratops 5.3 -> 5.8 deg, 11.8 -> 11.6 %; horse error 3.85 -> 3.56e-3; cow,
+// 8.2 -> 8.1 % irregular, error 3.6 -> 3.5e-3 (its 56 detected edges are folds a few input
+// edges long: a chain of seven across 1.5 result edges made a cap of three corners at 2.2 deg,
+// 3-edge loops ran round single faces); triceratops 5.3 -> 5.8 deg, 11.8 -> 11.6 %; horse error 3.85 -> 3.56e-3; cow,
 // camel, fandisk unchanged. Open chains alone left the feline at 7.4 deg and 8.5 %.
 constexpr double kMinIsolatedCreaseEdges = 2.0;
 
