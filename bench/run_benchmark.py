@@ -263,15 +263,15 @@ def bench_model(args, name, target, out_dir):
                 "hausdorff_1e3", "seconds")
         row["paper"] = dict(zip(keys, PAPER_TABLE1[name]))
 
-    # ours: one whole-process run per seed (timed: the fastest of --repeats of the first seed);
-    # the quality columns are the means over the seeds, the spread is kept beside them
+    # ours: one whole-process run per seed; the quality columns are the means over the seeds,
+    # the spread is kept beside them. Times come from the alternating runs below.
     ours_path = out_dir / f"{name}.ours.off"
     per_seed = []
-    for i, seed in enumerate(args.seeds):
+    for seed in args.seeds:
         ours_path.unlink(missing_ok=True)  # a kept file from an earlier run must not be measured
         cmd = [str(args.esr), str(model_path), str(ours_path),
                "--target-vertices", str(target), "--seed", str(seed)]
-        run = run_best_of(cmd, args.timeout, args.repeats if i == 0 else 1)
+        run = run_timed(cmd, args.timeout)
         if run.returncode != 0 or not ours_path.exists():
             reason = (first_line(run.stderr, f"exit status {run.returncode}")
                       if run.returncode != 0 else "no output written")
@@ -293,14 +293,14 @@ def bench_model(args, name, target, out_dir):
             ours[key] = sum(r[key] for r in per_seed) / len(per_seed)
         row["ours"] = ours
 
-    # CGAL: calibration (not timed), then one timed run with the chosen L
+    # CGAL: calibration, then a run with the chosen L for the quality columns
     try:
         scratch_path = out_dir / f"{name}.cgal-calibration.off"
         edge_length, runs, within = calibrate_edge_length(
             args, model_path, target, surface_area(points, triangles), scratch_path)
         scratch_path.unlink(missing_ok=True)
         cgal_path = out_dir / f"{name}.cgal.off"
-        report = run_cgal(args, model_path, cgal_path, edge_length, args.repeats)
+        report = run_cgal(args, model_path, cgal_path, edge_length)
         row["cgal"] = {"available": True, "edge_length": edge_length,
                        "calibration_runs": runs, "within_1_percent": within,
                        "seconds": report["seconds_wall"],
@@ -315,6 +315,30 @@ def bench_model(args, name, target, out_dir):
         row["cgal"] = {"available": False, "error": str(exc)}
 
     ours, cgal = row["ours"], row["cgal"]
+    if ours.get("available") and cgal.get("available"):
+        # the timed runs alternate, ours then CGAL, --repeats times, each keeping its fastest:
+        # this machine's speed drifts by tens of percent within minutes, and both then drift
+        # together (until session 5 the two were timed minutes apart)
+        timing_path = out_dir / f"{name}.timing.off"
+        ours_cmd = [str(args.esr), str(model_path), str(timing_path),
+                    "--target-vertices", str(target), "--seed", str(args.seeds[0])]
+        ours_runs, cgal_runs = [], []
+        try:
+            for _ in range(args.repeats):
+                run = run_timed(ours_cmd, args.timeout)
+                if run.returncode != 0:
+                    raise RuntimeError(first_line(run.stderr, f"exit status {run.returncode}"))
+                ours_runs.append(run)
+                cgal_runs.append(run_cgal(args, model_path, timing_path, cgal["edge_length"]))
+        except (RuntimeError, ValueError, KeyError) as exc:
+            row["timing_error"] = str(exc)
+        timing_path.unlink(missing_ok=True)
+        if ours_runs and len(cgal_runs) == len(ours_runs):
+            fastest = min(ours_runs, key=lambda r: r.seconds)
+            ours["seconds"], ours["cpu_seconds"] = fastest.seconds, fastest.cpu_seconds
+            quick = min(cgal_runs, key=lambda r: r["seconds_wall"])
+            cgal["seconds"], cgal["cpu_seconds"] = quick["seconds_wall"], quick["cpu_seconds"]
+            cgal["seconds_remesh_in_process"] = quick["seconds_remesh"]
     row["time_ratio_ours_over_cgal"] = (
         ours["seconds"] / cgal["seconds"]
         if ours.get("available") and cgal.get("available") and cgal["seconds"] > 0 else None)
@@ -454,7 +478,8 @@ def parse_args(argv):
     parser.add_argument("--cgal-iterations", type=int, default=5)
     parser.add_argument("--cgal-feature-angle", type=float, default=60.0, help="degrees")
     parser.add_argument("--repeats", type=int, default=1,
-                        help="timed runs per remesher; the fastest counts (default 1)")
+                        help="timed runs per remesher, alternating ours and CGAL's; the fastest "
+                             "of each counts (default 1)")
     parser.add_argument("--timeout", type=float, default=1800.0, help="seconds per process")
     parser.add_argument("--seeds", default="1,2,3,4,5,6,7,8",
                         help="our runs, one per seed; quality is their mean (default 1-8: a run "
@@ -497,7 +522,7 @@ def main(argv=None):
     print(f"CGAL: {args.cgal} ({tool_version(args.cgal)}), {args.cgal_iterations} iterations, "
           f"feature angle {args.cgal_feature_angle:g} deg, borders and sharp edges protected")
     print(f"models: {args.models_dir}; seconds = wall clock of one whole process "
-          f"(read + remesh + write), fastest of {args.repeats}; "
+          f"(read + remesh + write), fastest of {args.repeats} alternating runs (ours, CGAL, ...); "
           f"metrics by esr-remesh --stats for both")
     load = os.getloadavg()[0]
     if load > 0.5:
