@@ -33,7 +33,10 @@ constexpr double kImproveAngleRad = 20.0 * M_PI / 180.0;
 // (best_angle_target), before the sliver moves. Two, over seeds 1-3: mean min angle +0.6 deg on
 // cow, helmet, triceratops, horse, fandisk and feline (one pass +0.4), irregular share unchanged,
 // Hausdorff within the seeds' spread (cow over seeds 1-8: 5.65 -> 5.70e-3), 5-6 % more time.
-constexpr int kBestAnglePasses = 2;
+// Three since session 6, over seeds 1-8: +0.15-0.23 deg more on those six, helmet and blobby_3cc
+// (helmet 51.6 -> 51.8, blobby 51.5 -> 51.7, both now above CGAL's 51.7 / 51.6), errors within
+// 0.07e-3 but blobby's 5.0 -> 5.4e-3, about 2.5 % more time.
+constexpr int kBestAnglePasses = 3;
 // In those passes a move may lower its star's smallest angle while it stays at or above this.
 // Strictly monotone passes refused most of their moves: over seeds 1-6 this raised the mean min
 // angle by 0.4-0.5 deg (cow 49.8 -> 50.2, helmet 51.6 -> 52.0, triceratops 49.0 -> 49.5, horse
