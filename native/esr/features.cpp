@@ -77,6 +77,17 @@ void sector_normals(const TriMesh& m, const std::vector<char>& feature, const st
     close_sector();
 }
 
+// Walking a chain of feature edges: the (last) feature halfedge out of `at` other than the edge
+// the walk came in by; invalid at a dead end.
+TriMesh::HalfedgeHandle next_feature_halfedge(const TriMesh& m, const std::vector<char>& feature,
+                                              TriMesh::VertexHandle at, TriMesh::EdgeHandle came)
+{
+    TriMesh::HalfedgeHandle next;
+    for (auto h : m.voh_range(at))
+        if (feature[m.edge_handle(h).idx()] && m.edge_handle(h) != came) next = h;
+    return next;
+}
+
 // Removes detected feature chains that start at a dangling end (a vertex with one feature edge)
 // and reach a junction or another end within `max_edges` edges. Boundary edges stay.
 void drop_noise_chains(const TriMesh& m, std::vector<char>& feature, int max_edges)
@@ -91,9 +102,7 @@ void drop_noise_chains(const TriMesh& m, std::vector<char>& feature, int max_edg
             TriMesh::EdgeHandle came;
             bool boundary = false;
             for (int step = 0; step <= max_edges; ++step) {
-                TriMesh::HalfedgeHandle next;
-                for (auto h : m.voh_range(at))
-                    if (feature[m.edge_handle(h).idx()] && m.edge_handle(h) != came) next = h;
+                const auto next = next_feature_halfedge(m, feature, at, came);
                 if (!next.is_valid()) break;
                 came = m.edge_handle(next);
                 boundary = boundary || m.is_boundary(came);
@@ -126,9 +135,7 @@ std::size_t drop_short_isolated_creases(const TriMesh& m, std::vector<char>& fea
         bool boundary = false, isolated = false;
         double length = 0.0;
         for (std::size_t step = 0; step < m.n_edges() && length < min_length; ++step) {
-            TriMesh::HalfedgeHandle next;
-            for (auto h : m.voh_range(at))
-                if (feature[m.edge_handle(h).idx()] && m.edge_handle(h) != came) next = h;
+            const auto next = next_feature_halfedge(m, feature, at, came);
             if (!next.is_valid()) break;
             came = m.edge_handle(next);
             boundary = boundary || m.is_boundary(came);
