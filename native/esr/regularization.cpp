@@ -103,6 +103,7 @@ private:
     void easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh::EdgeHandle>* flipped_edges);
     int collapse_energy_change(TriMesh::EdgeHandle e) const;
     int local_energy(const std::vector<TriMesh::VertexHandle>& vs) const;
+    bool split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector<TriMesh::VertexHandle>& touched);
     bool finish_walk(const std::vector<TriMesh::VertexHandle>& near, int energy,
                      std::vector<TriMesh::VertexHandle>& touched);
     bool drift(TriMesh::EdgeHandle e);
@@ -121,6 +122,11 @@ private:
     std::size_t spent_ = 0;  // accepted operations, against the budget
     std::vector<std::uint64_t> version_;
     std::vector<std::uint64_t> tabu_;
+    std::vector<char> split_here_;  // 1: made by a long-edge split of drain_queue
+    bool split_here(TriMesh::VertexHandle v) const
+    {
+        return v.idx() < static_cast<int>(split_here_.size()) && split_here_[v.idx()];
+    }
     std::priority_queue<std::pair<int, int>, std::vector<std::pair<int, int>>, std::greater<>> queue_;
 };
 
@@ -183,20 +189,29 @@ void Regularizer::easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh
     }
 }
 
-// The R change of collapsing the interior edge e (either direction: the merged valence is the
-// same), ALGORITHM.md §14.2, with corners not counted; the merged vertex is a corner if one was.
+// The R change of collapsing e (either direction: the merged vertex is the same), ALGORITHM.md
+// §14.2 made generic for boundary edges: the merged vertex has valence d_a + d_b - 2 - (faces of
+// e), is a boundary vertex if a or b was, and a corner (not counted) if a or b was; the vertex
+// opposite e in each of its faces loses one.
 int Regularizer::collapse_energy_change(TriMesh::EdgeHandle e) const
 {
     const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
     const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
     const int da = delta(a), db = delta(b);
     int d = -da * da - db * db;
-    if (counted(a) && counted(b)) d += (da + db + 2) * (da + db + 2);
+    int faces = 0;
     for (auto g : {h, o}) {
+        if (!m_.face_handle(g).is_valid()) continue;
+        ++faces;
         const auto x = m_.to_vertex_handle(m_.next_halfedge_handle(g));
         if (!counted(x)) continue;
         const int dx = delta(x);
         d += (dx - 1) * (dx - 1) - dx * dx;
+    }
+    if (counted(a) && counted(b)) {
+        const int merged = valence(m_, a) + valence(m_, b) - 2 - faces;
+        const int dm = merged - (m_.is_boundary(a) || m_.is_boundary(b) ? 4 : 6);
+        d += dm * dm;
     }
     return d;
 }
@@ -207,6 +222,65 @@ int Regularizer::local_energy(const std::vector<TriMesh::VertexHandle>& vs) cons
     for (auto v : vs)
         if (!m_.status(v).deleted()) r += delta(v) * delta(v);
     return r;
+}
+
+// Splits the long edge e, runs the easy flips around the new vertex, and keeps the result only
+// if R, counting `energy` (the change of R so far), ends lower; otherwise undoes it exactly (the
+// easy flips back, then the new vertex collapsed into its first end).
+bool Regularizer::split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector<TriMesh::VertexHandle>& touched)
+{
+    const auto h = m_.halfedge_handle(e, 0);
+    const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+    // R over the 2-ring of the edge covers every valence the split and its flips change
+    std::vector<TriMesh::VertexHandle> region;
+    for (auto v : {a, b})
+        for (auto w : m_.vv_range(v)) {
+            region.push_back(w);
+            for (auto u : m_.vv_range(w)) region.push_back(u);
+        }
+    std::sort(region.begin(), region.end());
+    region.erase(std::unique(region.begin(), region.end()), region.end());
+    const int before = local_energy(region);
+    struct EdgeState {
+        TriMesh::VertexHandle from, to;
+        bool feature;
+        int curve;
+    };
+    std::vector<EdgeState> edge_states;  // a's and b's edges, whose handles a collapse may swap
+    for (auto v : {a, b})
+        for (auto g : m_.voh_range(v)) {
+            const auto ge = m_.edge_handle(g);
+            edge_states.push_back({v, m_.to_vertex_handle(g), ctx_.work.is_feature(ge), ctx_.work.edge_curve(ge)});
+        }
+    TriMesh::VertexHandle created;
+    if (ctx_.ops.split(e, &created) != OpRefusal::None) return false;
+    ++live_;
+    std::vector<TriMesh::EdgeHandle> flips;
+    easy_flips_around(created, &flips);
+    region.push_back(created);
+    if (energy + local_energy(region) - before < 0) {
+        ++stats_.long_splits;
+        touched.push_back(created);
+        return true;
+    }
+    // undo: the flips in reverse, then created -> a restores the faces (a, b, c), (b, a, d)
+    for (auto it = flips.rbegin(); it != flips.rend(); ++it)
+        if (flip_ok(m_, *it)) m_.flip(*it);
+    const auto back = find_halfedge(m_, created, a);
+    if (back.is_valid() && collapse_ok(m_, back)) {
+        m_.collapse(back);
+        --live_;
+        for (const EdgeState& st : edge_states) {
+            const auto again = find_halfedge(m_, st.from, st.to);
+            if (!again.is_valid()) continue;
+            ctx_.work.set_feature(m_.edge_handle(again), st.feature);
+            ctx_.work.set_edge_curve(m_.edge_handle(again), st.curve);
+        }
+        return false;
+    }
+    // cannot happen for a fresh split; keep the (valid) split rather than leave it half undone
+    touched.push_back(created);
+    return true;
 }
 
 // A walk that brought its pair next to other irregular vertices without lowering R yet: the
@@ -244,59 +318,10 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
             touched.push_back(kept);
             return true;
         }
-        case EdgeKind::Long: {
+        case EdgeKind::Long:
             if (m_.is_boundary(e) || ctx_.work.is_feature(e)) break;
-            // R over the 2-ring of the edge covers every valence the split and its flips change
-            std::vector<TriMesh::VertexHandle> region;
-            for (auto v : {a, b})
-                for (auto w : m_.vv_range(v)) {
-                    region.push_back(w);
-                    for (auto u : m_.vv_range(w)) region.push_back(u);
-                }
-            std::sort(region.begin(), region.end());
-            region.erase(std::unique(region.begin(), region.end()), region.end());
-            const int before = local_energy(region);
-            struct EdgeState {
-                TriMesh::VertexHandle from, to;
-                bool feature;
-                int curve;
-            };
-            std::vector<EdgeState> edge_states;  // a's and b's edges, whose handles a collapse may swap
-            for (auto v : {a, b})
-                for (auto g : m_.voh_range(v)) {
-                    const auto ge = m_.edge_handle(g);
-                    edge_states.push_back({v, m_.to_vertex_handle(g), ctx_.work.is_feature(ge), ctx_.work.edge_curve(ge)});
-                }
-            TriMesh::VertexHandle created;
-            if (ctx_.ops.split(e, &created) != OpRefusal::None) break;
-            ++live_;
-            std::vector<TriMesh::EdgeHandle> flips;
-            easy_flips_around(created, &flips);
-            region.push_back(created);
-            if (energy + local_energy(region) - before < 0) {
-                ++stats_.long_splits;
-                touched.push_back(created);
-                return true;
-            }
-            // undo: the flips in reverse, then created -> a restores the faces (a, b, c), (b, a, d)
-            for (auto it = flips.rbegin(); it != flips.rend(); ++it)
-                if (flip_ok(m_, *it)) m_.flip(*it);
-            const auto back = find_halfedge(m_, created, a);
-            if (back.is_valid() && collapse_ok(m_, back)) {
-                m_.collapse(back);
-                --live_;
-                for (const EdgeState& st : edge_states) {
-                    const auto again = find_halfedge(m_, st.from, st.to);
-                    if (!again.is_valid()) continue;
-                    ctx_.work.set_feature(m_.edge_handle(again), st.feature);
-                    ctx_.work.set_edge_curve(m_.edge_handle(again), st.curve);
-                }
-                break;
-            }
-            // cannot happen for a fresh split; keep the (valid) split rather than leave it half undone
-            touched.push_back(created);
-            return true;
-        }
+            if (split_long_edge(e, energy, touched)) return true;
+            break;
         default: break;
         }
     }
@@ -523,9 +548,14 @@ void Regularizer::drain_queue(std::size_t start_count)
             }
             break;
         case EdgeKind::Long: {
+            // unchecked: a split that raises R at first often opens easy flips and walks later
+            // (keeping it only when R ends lower, as finish_walk does, cost the helmet 1.1
+            // points of irregularity on seeds 9-16)
             TriMesh::VertexHandle created;
             ok = ctx_.ops.split(e, &created) == OpRefusal::None;
             if (ok) {
+                if (split_here_.size() <= static_cast<std::size_t>(created.idx())) split_here_.resize(created.idx() + 1, 0);
+                split_here_[created.idx()] = 1;
                 ++stats_.long_splits;
                 ++live_;
                 easy_flips_around(created, nullptr);
@@ -534,7 +564,12 @@ void Regularizer::drain_queue(std::size_t start_count)
             break;
         }
         case EdgeKind::Short: {
-            ok = ctx_.ops.collapse_edge(e) == OpRefusal::None;
+            // never the vertex of a split of this stage: a split and a collapse can undo each
+            // other until the budget runs out (the helmet, seed 11: 22,590 of each, 1.5 s, 18 %
+            // irregular). Refusing collapses that raise R instead changed most runs and cost
+            // the cow's contrast run 0.6e-3 of error (seeds 1-4); this rule changed no cow,
+            // horse or feline run of seeds 1-4.
+            ok = !split_here(a) && !split_here(b) && ctx_.ops.collapse_edge(e) == OpRefusal::None;
             if (ok) {
                 ++stats_.short_collapses;
                 --live_;

@@ -286,3 +286,20 @@ TEST(RemeshModels, ContrastOneLowersTheCowsError)
                 1e3 * uniform_error);
     EXPECT_LT(adaptive_error, uniform_error);
 }
+
+// On the helmet with seed 11 a long-edge split and a short-edge collapse undid each other until
+// the regularization's budget ran out (22,590 of each, 1.5 s, 18 % irregular). Vertices made by
+// the stage's splits are no longer collapsed by it.
+TEST(RemeshModels, RegularizationOfTheHelmetEndsBeforeItsBudget)
+{
+    REQUIRE_MODEL("helmet");
+    const TriMesh original = read_mesh(model_path("helmet")).mesh;
+    RemeshOptions options;
+    options.target_vertex_count = 2728;
+    options.random_seed = 11;
+    const RemeshResult r = remesh(original, options);
+    EXPECT_FALSE(r.stats.regularization.stopped_by_budget);
+    EXPECT_LT(r.stats.regularization.long_splits, 1000u);
+    EXPECT_LT(r.stats.regularization.short_collapses, 1000u);
+    EXPECT_LE(measure_quality(r.mesh).irregular_vertex_percent, 10.0);
+}
