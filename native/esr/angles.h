@@ -50,4 +50,23 @@ inline double min_triangle_angle(const Vec3& a, const Vec3& b, const Vec3& c)
     return angle_between(a - c, b - c);
 }
 
+/// tan of the smallest interior angle of (a, b, c), which orders triangles as
+/// min_triangle_angle does (the smallest angle is at most 60 deg, where tan increases) for a
+/// division instead of an atan2: for comparisons, where most of the remesher's angles go. 0 for a
+/// degenerate triangle.
+inline double min_angle_tan(const Vec3& a, const Vec3& b, const Vec3& c)
+{
+    const double ab = (b - a).sqrnorm(), bc = (c - b).sqrnorm(), ca = (a - c).sqrnorm();
+    Vec3 u, v;
+    if (bc <= ab && bc <= ca) u = b - a, v = c - a;
+    else if (ca <= ab && ca <= bc) u = c - b, v = a - b;
+    else u = a - c, v = b - c;
+    const double dot = u | v;
+    return dot > 0.0 ? (u % v).norm() / dot : 0.0;
+}
+
+/// The min_angle_tan of a smallest angle of x radians: infinite from 90 deg on, which no
+/// smallest angle reaches, so that "below x" holds for every triangle.
+inline double min_angle_tan_bound(double x) { return x >= M_PI_2 ? HUGE_VAL : x > 0.0 ? std::tan(x) : 0.0; }
+
 }  // namespace esr

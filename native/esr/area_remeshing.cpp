@@ -136,15 +136,15 @@ void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>
 }
 
 namespace {
-// The smallest angle of the two faces of e.
-double smallest_angle_at(const TriMesh& m, TriMesh::EdgeHandle e)
+// The min_angle_tan of the smaller smallest angle of the two faces of e.
+double smallest_angle_tan_at(const TriMesh& m, TriMesh::EdgeHandle e)
 {
-    double smallest = M_PI;
+    double smallest = HUGE_VAL;
     for (int i = 0; i < 2; ++i) {
         const auto h = m.halfedge_handle(e, i);
         if (!m.face_handle(h).is_valid()) continue;
-        smallest = std::min(smallest, min_triangle_angle(m.point(m.from_vertex_handle(h)), m.point(m.to_vertex_handle(h)),
-                                                         m.point(m.to_vertex_handle(m.next_halfedge_handle(h)))));
+        smallest = std::min(smallest, min_angle_tan(m.point(m.from_vertex_handle(h)), m.point(m.to_vertex_handle(h)),
+                                                    m.point(m.to_vertex_handle(m.next_halfedge_handle(h)))));
     }
     return smallest;
 }
@@ -160,6 +160,7 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
             queue.push_back(e);
             queued[e.idx()] = 1;
         }
+    const double repair_tan = min_angle_tan_bound(repair_angle_rad);
     const std::size_t budget = 20 * m.n_edges();
     std::size_t flips = 0, steps = 0;
     while (!queue.empty() && steps++ < budget) {
@@ -170,7 +171,7 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
         bool repair = false;
         if (keep_regularity) {
             if (!flip_ok(m, e)) continue;
-            repair = smallest_angle_at(m, e) < repair_angle_rad;
+            repair = smallest_angle_tan_at(m, e) < repair_tan;
             if (!repair && flip_valence_energy_change(ctx.work, e) > 0) continue;
         }
         if (ctx.ops.flip(e, true, 1e-3, repair) != OpRefusal::None) continue;

@@ -111,9 +111,12 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_ga
     if (!(orient2d(pd, pb, pc) > tol && orient2d(pc, pa, pd) > tol)) return refuse(OpRefusal::Geometry);
 
     // the Delaunay rule: the smallest angle must grow
-    const double before = std::min(min_triangle_angle(xa, xb, xc), min_triangle_angle(xb, xa, xd));
-    const double after = std::min(min_triangle_angle(xc, xa, xd), min_triangle_angle(xd, xb, xc));
-    if (require_gain && !(after > before + min_gain_rad)) return refuse(OpRefusal::NoGain);
+    if (require_gain) {  // compared by tan first: most flips asked for fail here (no atan2)
+        const double before = std::min(min_angle_tan(xa, xb, xc), min_angle_tan(xb, xa, xd));
+        const double after = std::min(min_angle_tan(xc, xa, xd), min_angle_tan(xd, xb, xc));
+        if (!(after > before) || !(fast_atan2(after, 1.0) > fast_atan2(before, 1.0) + min_gain_rad))
+            return refuse(OpRefusal::NoGain);
+    }
 
     // no fold-over against the faces they replace (area-weighted, so that a degenerate cap,
     // whose own normal means nothing, does not block its repair), then fidelity

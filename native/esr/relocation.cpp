@@ -202,16 +202,17 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     // validate the 3-D star: no fold-over, every face admissible (§4.1, §4.3)
     const Vec3 old_x = m.point(v);
     if (options.keep_min_angle) {
-        double before = M_PI, after = M_PI;
+        // smallest angles compared by their tangents (min_angle_tan)
+        double before = HUGE_VAL, after = HUGE_VAL;
         for (std::size_t j = 0; j < star.triangle_count(); ++j) {
             const Vec3& xa = m.point(star.ring[j]);
             const Vec3& xb = m.point(star.ring[star.next(static_cast<int>(j))]);
-            before = std::min(before, min_triangle_angle(old_x, xa, xb));
-            after = std::min(after, min_triangle_angle(new_x, xa, xb));
+            before = std::min(before, min_angle_tan(old_x, xa, xb));
+            after = std::min(after, min_angle_tan(new_x, xa, xb));
         }
         // the floor is for smooth vertices: with it, boundary vertices sliding along the rim
         // raised the mushroom's error 4.3 -> 4.6e-3 (seeds 1-3) for 0.02 deg
-        const double floor = on_curve ? HUGE_VAL : options.min_angle_floor_rad;
+        const double floor = on_curve ? HUGE_VAL : min_angle_tan_bound(options.min_angle_floor_rad);
         if (after < before && after < floor) return MoveRefusal::NoGain;
     }
     const SurfacePoint old_point = work.surface(v);
