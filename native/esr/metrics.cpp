@@ -28,6 +28,7 @@ private:
 
 struct OneSided {
     double max = 0.0, sum = 0.0, sum_squares = 0.0;
+    Eigen::Vector3d max_at = Eigen::Vector3d::Zero();  // the sample farthest from the other mesh
     std::size_t samples = 0;
 };
 
@@ -46,7 +47,10 @@ OneSided sample_distances(const TriMesh& from, const TriMesh& to, const Distance
             bound = b * b;
         }
         const double d = std::sqrt(tree.nearest(q, bound).squared_distance);
-        out.max = std::max(out.max, d);
+        if (d > out.max) {
+            out.max = d;
+            out.max_at = q;
+        }
         out.sum += d;
         out.sum_squares += d * d;
         ++out.samples;
@@ -232,6 +236,8 @@ SurfaceDistance surface_distance(const TriMesh& reference, const TriMesh& other,
     };
     d.forward_max = fwd.max * scale;
     d.backward_max = bwd.max * scale;
+    d.forward_max_at = Vec3(fwd.max_at.x(), fwd.max_at.y(), fwd.max_at.z());
+    d.backward_max_at = Vec3(bwd.max_at.x(), bwd.max_at.y(), bwd.max_at.z());
     d.forward_mean = mean(fwd) * scale;
     d.backward_mean = mean(bwd) * scale;
     d.forward_rms = rms(fwd) * scale;

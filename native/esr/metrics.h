@@ -64,6 +64,8 @@ struct SurfaceDistance {
     double rms = 0.0;
     double mean = 0.0;
     double forward_max = 0.0, backward_max = 0.0;
+    Vec3 forward_max_at{0.0, 0.0, 0.0};   // where: the sample of A farthest from B
+    Vec3 backward_max_at{0.0, 0.0, 0.0};  // the sample of B farthest from A (model units)
     double forward_rms = 0.0, backward_rms = 0.0;
     double forward_mean = 0.0, backward_mean = 0.0;
     std::size_t forward_samples = 0, backward_samples = 0;

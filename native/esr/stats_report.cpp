@@ -37,6 +37,13 @@ Record distance_record(const SurfaceDistance& d)
     r.set("mean_over_bbox_diag", d.mean);
     r.set("forward_max", d.forward_max);
     r.set("backward_max", d.backward_max);
+    auto point = [](const Vec3& x) {
+        Record p = Record::list();
+        for (int i = 0; i < 3; ++i) p.push(x[i]);
+        return p;
+    };
+    r.set("forward_max_at", point(d.forward_max_at));
+    r.set("backward_max_at", point(d.backward_max_at));
     r.set("forward_rms", d.forward_rms);
     r.set("backward_rms", d.backward_rms);
     r.set("forward_samples", d.forward_samples);

@@ -167,6 +167,8 @@ TEST(Metrics, HausdorffIsTwoSided)
     EXPECT_NEAR(d.forward_max, 0.5 / std::sqrt(2.0), 1e-12);
     EXPECT_LT(d.backward_max, 1e-12);
     EXPECT_DOUBLE_EQ(d.hausdorff, d.forward_max);
+    // the farthest sample of A is on its far edge, x = 1
+    EXPECT_NEAR(d.forward_max_at[0], 1.0, 1e-12);
 }
 
 TEST(Angles, FastAtan2IsWithinTwoUlpOfLibm)
