@@ -121,6 +121,32 @@ double SurfaceMap::shorter_way(int curve_id, double d) const
     return d;
 }
 
+double SurfaceMap::curve_chord_gap(int curve_id, double sa, double sb, const Vec3& xa, const Vec3& xb) const
+{
+    const FeatureCurve& curve = features_.curves[curve_id];
+    const auto& S = curve.arc_length;
+    const std::size_t n = curve.halfedges.size();  // curve points 0..n (n = 0 again if closed)
+    const double lo = std::min(sa, sb), hi = std::max(sa, sb);
+    const Vec3 d = xb - xa;
+    const double dd = d.sqrnorm();
+    auto gap_to = [&](const Vec3& x) {
+        const double t = dd > 0.0 ? std::clamp(((x - xa) | d) / dd, 0.0, 1.0) : 0.0;
+        return (x - (xa + t * d)).norm();
+    };
+    auto point = [&](std::size_t j) {
+        return original_.point(j < n ? original_.from_vertex_handle(curve.halfedges[j]) : original_.to_vertex_handle(curve.halfedges[n - 1]));
+    };
+    // the points strictly inside (lo, hi); on a closed curve lo and hi may lie outside [0, L)
+    const double L = curve.length();
+    double gap = 0.0;
+    for (std::size_t j = 0; j < (curve.closed ? n : n + 1); ++j) {
+        double sj = S[j];
+        if (curve.closed && L > 0.0) sj = lo + std::fmod(std::fmod(sj - lo, L) + L, L);
+        if (sj > lo && sj < hi) gap = std::max(gap, gap_to(point(j)));
+    }
+    return gap;
+}
+
 double SurfaceMap::arc_on_curve(const WorkMesh& work, TriMesh::VertexHandle v, int curve_id, double near_arc) const
 {
     if (work.type(v) == VertexType::Curve && work.curve(v) == curve_id) return work.arc(v);

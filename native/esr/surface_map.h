@@ -66,6 +66,10 @@ public:
     /// Arc length of vertex v on `curve`: its own for a curve vertex; for a corner the end of
     /// the curve it stands on, the one nearer `near_arc` when it stands on both.
     double arc_on_curve(const WorkMesh& work, TriMesh::VertexHandle v, int curve, double near_arc) const;
+    /// The largest distance from the segment (xa, xb) of the original curve's vertices strictly
+    /// between arc lengths sa and sb; on a closed curve these may lie outside [0, length), e.g.
+    /// s - 0.1 and s + 0.2 for the way through s across the curve's start.
+    double curve_chord_gap(int curve, double sa, double sb, const Vec3& xa, const Vec3& xb) const;
     /// The arc length halfway between a and b along `curve` (the shorter way on a closed curve).
     double arc_midpoint(const WorkMesh& work, TriMesh::VertexHandle a, TriMesh::VertexHandle b, int curve) const;
 

@@ -350,3 +350,23 @@ TEST(Relocation, TrackingOnTheCow)
     }
     EXPECT_TRUE(r.map->pool().lists_consistent());
 }
+
+TEST(Relocation, CurveChordGapIsTheSagittaOfTheSkippedBoundaryVertices)
+{
+    // A 12-gon disk: one closed boundary curve of 12 edges (turns of 30 deg, no corners).
+    Reference r(mesh_of(fan(12)));
+    ASSERT_EQ(r.features.curves.size(), 1u);
+    const FeatureCurve& curve = r.features.curves[0];
+    const double edge = curve.arc_length[1], L = curve.length();
+    auto point_at = [&](double s) { return r.map->position(r.map->point_on_curve(0, s)); };
+    // the chord over two edges skips one boundary vertex at distance 1 - cos 30 deg from it
+    const double sagitta = 1.0 - std::cos(M_PI / 6.0);
+    for (double s0 : {0.0, 3.0 * edge, L - edge}) {  // the last one crosses the curve's start
+        const double s1 = s0 + 2.0 * edge;
+        EXPECT_NEAR(r.map->curve_chord_gap(0, s0, s1, point_at(s0), point_at(s1)), sagitta, 1e-9) << s0;
+        // the same arc with its ends swapped
+        EXPECT_NEAR(r.map->curve_chord_gap(0, s1, s0, point_at(s1), point_at(s0)), sagitta, 1e-9) << s0;
+    }
+    // within one edge nothing is skipped
+    EXPECT_EQ(r.map->curve_chord_gap(0, 0.2 * edge, 0.9 * edge, point_at(0.2 * edge), point_at(0.9 * edge)), 0.0);
+}
