@@ -27,6 +27,14 @@ double corner_angle(const TriMesh& mesh, TriMesh::HalfedgeHandle h)
     return angle_between(a, b);
 }
 
+double angle_deficit(const TriMesh& mesh, TriMesh::VertexHandle v)
+{
+    double total = 0.0;
+    for (auto h : mesh.vih_range(v))
+        if (mesh.face_handle(h).is_valid()) total += corner_angle(mesh, h);
+    return 2.0 * M_PI - total;
+}
+
 namespace {
 
 // The feature edges at v in counter-clockwise order, as outgoing halfedges.
@@ -250,6 +258,9 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
             if (m.is_boundary(v) && valence(m, v) == 2) type = VertexType::Corner;
         } else if (n_feature != 0) {
             type = VertexType::Corner;
+        } else if (options.cone_deficit_rad > 0.0 && !m.is_boundary(v) &&
+                   angle_deficit(m, v) > options.cone_deficit_rad) {
+            type = VertexType::Corner;  // the tip of a cone
         }
         out.vertex_type[v.idx()] = type;
         out.corner_count += type == VertexType::Corner;

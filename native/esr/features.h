@@ -60,6 +60,13 @@ struct FeatureOptions {
     /// remesh keeping both can widen: the one of lower dihedral angle is dropped (marked and
     /// boundary edges never are). 0 keeps every wedge.
     double min_wedge_angle_rad = 0.2617993877991494;  // 15 deg
+    /// An interior vertex without creases whose angle deficit (2 pi minus its face angles)
+    /// exceeds this is a corner: the tip of a cone (the cow's horns and tail, the feline's
+    /// claws), where the largest distances to the input were when no vertex stayed on it.
+    /// 90 deg, seeds 1-16: the cow's Hausdorff error 6.2 -> 5.5e-3, the feline's 3.4 -> 3.1
+    /// (60, 75 and 120 deg measured less well, README). A smooth tip sampled finely has no such
+    /// vertex. 0: none.
+    double cone_deficit_rad = 1.5707963267948966;
     /// When false, a boundary vertex is a corner only where the boundary meets a crease or
     /// has a single face: the turning-angle rule is not applied along boundaries.
     bool boundary_corners = true;
@@ -77,5 +84,7 @@ Vec3 face_normal(const TriMesh& mesh, TriMesh::FaceHandle f);
 
 /// The interior angle of face(h) at to_vertex(h), in radians.
 double corner_angle(const TriMesh& mesh, TriMesh::HalfedgeHandle h);
+/// 2 pi minus the sum of v's face angles: the discrete Gaussian curvature at an interior v.
+double angle_deficit(const TriMesh& mesh, TriMesh::VertexHandle v);
 
 }  // namespace esr

@@ -174,3 +174,40 @@ TEST(Features, CreasesTouchingTheBoundaryAreNeverIsolated)
     o.min_isolated_crease_length = 100.0;
     EXPECT_EQ(detect_features(mesh_of(s), o).feature_edge_count, 8u + 2u);  // boundary + ridge
 }
+
+namespace {
+// A closed cone: apex, a ring of 16 vertices at height 0 and radius `radius`, and a base
+// centre. The apex is a smooth vertex (its lateral edges bend by under 60 deg); the base ring
+// is a crease.
+TriangleSoup closed_cone(double radius)
+{
+    TriangleSoup s;
+    s.vertices.push_back({0, 0, 1});  // apex
+    const int n = 16;
+    for (int k = 0; k < n; ++k)
+        s.vertices.push_back({radius * std::cos(2 * M_PI * k / n), radius * std::sin(2 * M_PI * k / n), 0});
+    s.vertices.push_back({0, 0, 0});  // base centre
+    for (int k = 0; k < n; ++k) {
+        s.triangles.push_back({0, 1 + k, 1 + (k + 1) % n});
+        s.triangles.push_back({n + 1, 1 + (k + 1) % n, 1 + k});
+    }
+    return s;
+}
+}  // namespace
+
+TEST(Features, TheTipOfASharpConeIsACorner)
+{
+    // radius 0.4 at height 1: apex face angles about 8.9 deg, deficit about 218 deg
+    const TriMesh sharp = mesh_of(closed_cone(0.4));
+    EXPECT_GT(angle_deficit(sharp, TriMesh::VertexHandle(0)), M_PI);
+    const Features f = detect_features(sharp, FeatureOptions{});
+    EXPECT_EQ(f.type(TriMesh::VertexHandle(0)), VertexType::Corner);
+    EXPECT_EQ(f.type(TriMesh::VertexHandle(17)), VertexType::Smooth);  // the flat base centre
+    FeatureOptions off;
+    off.cone_deficit_rad = 0.0;
+    EXPECT_EQ(detect_features(sharp, off).type(TriMesh::VertexHandle(0)), VertexType::Smooth);
+    // radius 4: a blunt cone, deficit about 17 deg, stays smooth
+    const TriMesh blunt = mesh_of(closed_cone(4.0));
+    EXPECT_LT(angle_deficit(blunt, TriMesh::VertexHandle(0)), 0.5 * M_PI);
+    EXPECT_EQ(detect_features(blunt, FeatureOptions{}).type(TriMesh::VertexHandle(0)), VertexType::Smooth);
+}
