@@ -23,7 +23,7 @@ struct RemeshOptions {
     int area_iterations_per_step = 2;    // n_area, paper 1-3
     bool regularize = true;              // §5 connectivity regularization
     int angle_iterations = 6;            // m_step, paper 5-10
-    int regularization_rounds = 2;       // stage 3 + stage 4 alternations (paper: one)
+    int regularization_rounds = 3;       // stage 3 + stage 4 alternations (paper: one; README)
     double patch_lifetime_factor = 1.0;  // tau, §4.4: x result face count (paper 0.1-0.3; 1 measured 2x faster)
     std::uint64_t random_seed = 42;      // walks and visiting orders are reproducible
 };

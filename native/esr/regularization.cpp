@@ -11,6 +11,8 @@ namespace esr {
 
 namespace {
 
+constexpr int kFlipSearchDepth = 5;  // flip_search: 4 and 6 measured (README)
+
 enum class EdgeKind { None = -1, Easy = 0, Long = 1, Short = 2, Drifting = 3 };
 
 class Regularizer {
@@ -104,6 +106,8 @@ private:
     int collapse_energy_change(TriMesh::EdgeHandle e) const;
     int local_energy(const std::vector<TriMesh::VertexHandle>& vs) const;
     bool split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector<TriMesh::VertexHandle>& touched);
+    bool flip_search(const std::vector<TriMesh::VertexHandle>& around, int energy, int depth,
+                     std::vector<TriMesh::VertexHandle>& touched);
     bool finish_walk(const std::vector<TriMesh::VertexHandle>& near, int energy,
                      std::vector<TriMesh::VertexHandle>& touched);
     bool drift(TriMesh::EdgeHandle e);
@@ -283,11 +287,46 @@ bool Regularizer::split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector
     return true;
 }
 
+// Flips that lower R in the end: an easy one (energy + its change < 0) among the edges of
+// `around`, or one that keeps energy <= 0 followed by such a search, one level shallower, around
+// its quad (the pair stepping aside, or a defect moving towards another). Whatever does not
+// end lower is undone. Depth 5 at the end of walks, seeds 1-8 with three rounds: irregular
+// helmet 7.6 -> 5.8 %, cow 8.9 -> 7.4, horse 6.7 -> 5.4, feline 8.1 -> 6.5 (README).
+bool Regularizer::flip_search(const std::vector<TriMesh::VertexHandle>& around, int energy, int depth,
+                              std::vector<TriMesh::VertexHandle>& touched)
+{
+    std::vector<TriMesh::EdgeHandle> edges;
+    for (auto v : around)
+        for (auto h : m_.voh_range(v)) edges.push_back(m_.edge_handle(h));
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    // first an easy flip anywhere here, then the deeper searches
+    for (int pass = 0; pass < 2; ++pass)
+        for (auto e : edges) {
+            if (m_.status(e).deleted() || tabu(e) || !flip_possible(e)) continue;
+            const int d = flip_energy_change(e);
+            if (pass == 0 ? energy + d >= 0 : (depth <= 1 || energy + d > 0)) continue;
+            if (ctx_.ops.flip(e, false) != OpRefusal::None) continue;
+            const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
+            const std::vector<TriMesh::VertexHandle> quad{m_.from_vertex_handle(h), m_.to_vertex_handle(h),
+                                                          m_.to_vertex_handle(m_.next_halfedge_handle(h)),
+                                                          m_.to_vertex_handle(m_.next_halfedge_handle(o))};
+            if (pass == 0 || flip_search(quad, energy + d, depth - 1, touched)) {
+                ++stats_.searched_flips;
+                touched.insert(touched.end(), quad.begin(), quad.end());
+                return true;
+            }
+            if (flip_ok(m_, e)) m_.flip(e);  // undo: the vertices did not move, so it is valid
+        }
+    return false;
+}
+
 // A walk that brought its pair next to other irregular vertices without lowering R yet: the
 // puzzle (paper §5.1) goes on with the easy, short or long edge that appeared there. The walk is
 // kept when that one operation makes the total change of R negative; a tentative split is undone
 // exactly (its easy flips back, then the new vertex collapsed into its first end), a collapse is
-// only applied when its exact R change (§14.2) already decides.
+// only applied when its exact R change (§14.2) already decides. Failing those, a short search of
+// flips (flip_search) may still find a way down.
 bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, int energy,
                               std::vector<TriMesh::VertexHandle>& touched)
 {
@@ -325,7 +364,7 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
         default: break;
         }
     }
-    return false;
+    return flip_search(near, energy, kFlipSearchDepth, touched);
 }
 
 // One side of a drifting-edge walk (ALGORITHM.md §14.4). The pair (white, black) moves across

@@ -100,6 +100,7 @@ void accumulate(RegularizationStats& total, const RegularizationStats& pass, boo
     total.drift_flips += pass.drift_flips;
     total.drift_failures += pass.drift_failures;
     total.isolated_moves += pass.isolated_moves;
+    total.searched_flips += pass.searched_flips;
     total.refused += pass.refused;
     total.pops += pass.pops;
     if (first) total.energy_before = pass.energy_before;
@@ -315,6 +316,7 @@ Record remesh_stats_record(const RemeshStats& s)
     rg.set("drift_flips", s.regularization.drift_flips);
     rg.set("drift_failures", s.regularization.drift_failures);
     rg.set("isolated_moves", s.regularization.isolated_moves);
+    rg.set("searched_flips", s.regularization.searched_flips);
     rg.set("refused", s.regularization.refused);
     rg.set("energy_before", s.regularization.energy_before);
     rg.set("energy_after", s.regularization.energy_after);

@@ -158,11 +158,18 @@ const RemeshCase kRemeshCases[] = {
     // mean bounds rose 0.5 deg with the best-angle passes (+0.55-0.8 deg on every model here).
     // Splitting long edges before decimation then gave triceratops 11.6 % / 47.9 deg (bounds
     // 15 % and 46) and cost elephant-with-holes min angle 14.0 -> 9.1 deg (bound 8).
-    {"cow", 4551, 12.0, 47.5, 7.5e-3, 8.0},        {"helmet", 2728, 11.0, 49.0, 8.5e-3, 5.5},
-    {"triceratops", 2758, 15.0, 46.0, 8e-3, 4.0},  {"fandisk", 5135, 8.0, 48.0, 3.6e-3, 16.0},
-    {"horse", 5695, 9.5, 50.5, 5.5e-3, 9.0},       {"feline", 10825, 11.0, 49.0, 5.5e-3, 4.0},
-    {"mushroom", 2337, 8.0, 49.0, 6e-3, 20.0},     {"blobby_3cc", 1820, 13.5, 49.0, 6.5e-3, 15.0},
-    {"elephant-with-holes", 2798, 38.0, 43.5, 8e-3, 8.0},
+    // Session 7 (flip search at the end of walks, three rounds, cone tips as corners, the curve
+    // chord rule), default seed: cow 7.8 % / 49.9 deg / 10.1 deg / 5.2e-3, helmet 5.5 / 52.4 /
+    // 14.8 / 5.7, triceratops 10.0 / 49.7 / 7.0 / 5.9, fandisk 4.9 / 50.6 / 20.6 / 2.4, horse
+    // 5.5 / 53.7 / 8.6 / 3.6, feline 6.7 / 51.3 / 7.1 / 3.1, mushroom 4.0 / 51.7 / 27.7 / 4.0,
+    // blobby_3cc 8.7 / 51.9 / 20.2 / 3.7, elephant-with-holes 35.5 / 45.7 / 9.0 / 5.8. The
+    // irregular and error bounds were tightened to about 2-2.5 points and 1.5e-3 over the worst
+    // of seeds 1-8 where that left room; the horse's min angle spans 6.5-12.7 deg over seeds 1-16.
+    {"cow", 4551, 10.0, 47.5, 7.0e-3, 8.0},        {"helmet", 2728, 8.0, 49.0, 8.0e-3, 5.5},
+    {"triceratops", 2758, 12.5, 46.0, 8e-3, 4.0},  {"fandisk", 5135, 7.0, 48.0, 3.6e-3, 16.0},
+    {"horse", 5695, 7.5, 50.5, 5.5e-3, 6.0},       {"feline", 10825, 8.5, 49.0, 4.5e-3, 4.0},
+    {"mushroom", 2337, 6.0, 49.0, 5.5e-3, 20.0},   {"blobby_3cc", 1820, 11.0, 49.0, 5.0e-3, 15.0},
+    {"elephant-with-holes", 2798, 38.0, 43.5, 7.5e-3, 8.0},
 };
 
 }  // namespace
@@ -268,7 +275,11 @@ TEST(RemeshModels, ContrastOneAdaptsTheCowToCurvature)
     std::printf("cow contrast 1: curved/flat edge length %.3f (uniform %.3f)\n", ratio_adaptive, ratio_uniform);
 }
 
-TEST(RemeshModels, ContrastOneLowersTheCowsError)
+// Session 6 asserted a lower error with contrast 1 (5.41 against 6.02e-3, seeds 1-4). Session 7
+// made the uniform run's worst places, the cow's cone tips, corners: over seeds 1-16 both are
+// now 5.5e-3 (contrast 5.45, uniform 5.49), so only "no higher" is asserted, with the spread
+// of four seeds.
+TEST(RemeshModels, ContrastOneDoesNotRaiseTheCowsError)
 {
     REQUIRE_MODEL("cow");
     const TriMesh original = read_mesh(model_path("cow")).mesh;
@@ -284,7 +295,7 @@ TEST(RemeshModels, ContrastOneLowersTheCowsError)
     }
     std::printf("cow Hausdorff, mean of seeds 1-4: contrast 1 %.2fe-3, uniform %.2fe-3\n", 1e3 * adaptive_error,
                 1e3 * uniform_error);
-    EXPECT_LT(adaptive_error, uniform_error);
+    EXPECT_LT(adaptive_error, 1.05 * uniform_error);
 }
 
 // On the helmet with seed 11 a long-edge split and a short-edge collapse undid each other until
