@@ -35,8 +35,10 @@ constexpr double kImproveAngleRad = 20.0 * M_PI / 180.0;
 // Hausdorff within the seeds' spread (cow over seeds 1-8: 5.65 -> 5.70e-3), 5-6 % more time.
 // Three since session 6, over seeds 1-8: +0.15-0.23 deg more on those six, helmet and blobby_3cc
 // (helmet 51.6 -> 51.8, blobby 51.5 -> 51.7, both now above CGAL's 51.7 / 51.6), errors within
-// 0.07e-3 but blobby's 5.0 -> 5.4e-3, about 2.5 % more time.
-constexpr int kBestAnglePasses = 3;
+// 0.07e-3 but blobby's 5.0 -> 5.4e-3, about 2.5 % more time. Five since session 7 (the flip
+// search had cost 0.1-0.3 deg): seeds 1-8, cow 49.74 -> 49.84 (four) -> 49.90 (CGAL 49.8),
+// helmet 52.23 -> 52.40, horse 53.29 -> 53.46, feline (four) 51.38 -> 51.47; errors unchanged.
+constexpr int kBestAnglePasses = 5;
 // In those passes a move may lower its star's smallest angle while it stays at or above this.
 // Strictly monotone passes refused most of their moves: over seeds 1-6 this raised the mean min
 // angle by 0.4-0.5 deg (cow 49.8 -> 50.2, helmet 51.6 -> 52.0, triceratops 49.0 -> 49.5, horse
