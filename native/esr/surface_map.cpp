@@ -136,13 +136,22 @@ double SurfaceMap::curve_chord_gap(int curve_id, double sa, double sb, const Vec
     auto point = [&](std::size_t j) {
         return original_.point(j < n ? original_.from_vertex_handle(curve.halfedges[j]) : original_.to_vertex_handle(curve.halfedges[n - 1]));
     };
-    // the points strictly inside (lo, hi); on a closed curve lo and hi may lie outside [0, L)
+    // the points strictly inside (lo, hi), found by bisection (a curve may have thousands of
+    // points and this runs for every move of a curve vertex); on a closed curve lo and hi may
+    // lie outside [0, L), so each copy of the curve shifted by k L that overlaps is searched
     const double L = curve.length();
+    const std::size_t last = curve.closed ? n - 1 : n;  // point n of a closed curve is point 0
     double gap = 0.0;
-    for (std::size_t j = 0; j < (curve.closed ? n : n + 1); ++j) {
-        double sj = S[j];
-        if (curve.closed && L > 0.0) sj = lo + std::fmod(std::fmod(sj - lo, L) + L, L);
-        if (sj > lo && sj < hi) gap = std::max(gap, gap_to(point(j)));
+    auto scan = [&](double from, double to) {  // points with from < S[j] < to
+        auto j = static_cast<std::size_t>(std::upper_bound(S.begin(), S.end(), from) - S.begin());
+        for (; j <= last && S[j] < to; ++j) gap = std::max(gap, gap_to(point(j)));
+    };
+    if (!curve.closed || !(L > 0.0)) {
+        scan(lo, hi);
+    } else if (hi - lo >= L) {
+        scan(-1.0, L);  // all of it
+    } else {
+        for (double k = std::floor(lo / L); k * L < hi; k += 1.0) scan(lo - k * L, hi - k * L);
     }
     return gap;
 }
