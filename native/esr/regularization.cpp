@@ -12,6 +12,9 @@ namespace esr {
 namespace {
 
 constexpr int kFlipSearchDepth = 5;  // flip_search: 4 and 6 measured (README)
+// Checked flips one search may try: the depth alone bounds it only exponentially. The most any
+// search tried on cow, helmet, triceratops, feline and elephant-with-holes was 95.
+constexpr int kFlipSearchBudget = 500;
 
 enum class EdgeKind { None = -1, Easy = 0, Long = 1, Short = 2, Drifting = 3 };
 
@@ -126,6 +129,7 @@ private:
     std::size_t spent_ = 0;  // accepted operations, against the budget
     std::vector<std::uint64_t> version_;
     std::vector<std::uint64_t> tabu_;
+    int search_budget_ = 0;         // flips flip_search may still try
     std::vector<char> split_here_;  // 1: made by a long-edge split of drain_queue
     bool split_here(TriMesh::VertexHandle v) const
     {
@@ -306,6 +310,7 @@ bool Regularizer::flip_search(const std::vector<TriMesh::VertexHandle>& around, 
             if (m_.status(e).deleted() || tabu(e) || !flip_possible(e)) continue;
             const int d = flip_energy_change(e);
             if (pass == 0 ? energy + d >= 0 : (depth <= 1 || energy + d > 0)) continue;
+            if (search_budget_-- <= 0) return false;
             if (ctx_.ops.flip(e, false) != OpRefusal::None) continue;
             const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
             const std::vector<TriMesh::VertexHandle> quad{m_.from_vertex_handle(h), m_.to_vertex_handle(h),
@@ -364,6 +369,7 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
         default: break;
         }
     }
+    search_budget_ = kFlipSearchBudget;
     return flip_search(near, energy, kFlipSearchDepth, touched);
 }
 
