@@ -458,12 +458,15 @@ bool centroid_target(const StarMap& star, Eigen::Vector2d& target)
 bool star_angles(const StarMap& star, const Eigen::Vector2d& c, double& smallest, double& sum)
 {
     double low = M_PI, total = 0.0;
-    const Vec3 x(c.x(), c.y(), 0.0);
     for (std::size_t j = 0; j < star.triangle_count(); ++j) {
         const Eigen::Vector2d& p = star.p[j];
         const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(j))];
-        if (!(orient2d(c, p, q) > 0.0)) return false;
-        const double a = min_triangle_angle(x, Vec3(p.x(), p.y(), 0.0), Vec3(q.x(), q.y(), 0.0));
+        const double twice_area = orient2d(c, p, q);
+        if (!(twice_area > 0.0)) return false;
+        // the smallest angle is opposite the shortest side (min_triangle_angle, in 2-D)
+        const double cp = (p - c).squaredNorm(), pq = (q - p).squaredNorm(), qc = (c - q).squaredNorm();
+        const double dot = pq <= cp && pq <= qc ? (p - c).dot(q - c) : qc <= cp ? (q - p).dot(c - p) : (c - q).dot(p - q);
+        const double a = fast_atan2(twice_area, dot);
         low = std::min(low, a);
         total += a;
     }

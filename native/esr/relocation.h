@@ -132,11 +132,15 @@ void for_each_nearby_point(const StarMap& star, std::initializer_list<double> ra
     if (centroid_target(star, t)) visit(t);
     const bool on_curve = star.curve_forward >= 0;
     if (on_curve) directions = 2;
-    for (double r : radii)
+    // the directions by one rotation each, not a sincos each (they were 3 % of the cow's run)
+    const Eigen::Vector2d turn(std::cos(2.0 * M_PI / directions), std::sin(2.0 * M_PI / directions));
+    for (double r : radii) {
+        Eigen::Vector2d u(1.0, 0.0);
         for (int k = 0; k < directions; ++k) {
-            const double phi = 2.0 * M_PI * k / directions;
-            visit(Eigen::Vector2d(r * star.mean_radius * std::cos(phi), on_curve ? 0.0 : r * star.mean_radius * std::sin(phi)));
+            visit(Eigen::Vector2d(r * star.mean_radius * u.x(), on_curve ? 0.0 : r * star.mean_radius * u.y()));
+            u = Eigen::Vector2d(u.x() * turn.x() - u.y() * turn.y(), u.x() * turn.y() + u.y() * turn.x());
         }
+    }
 }
 
 }  // namespace esr
