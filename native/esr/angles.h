@@ -40,14 +40,23 @@ inline double fast_atan2(double y, double x)
 /// The angle between a and b in [0, pi] (0 if either is zero).
 inline double angle_between(const Vec3& a, const Vec3& b) { return fast_atan2((a % b).norm(), a | b); }
 
+/// The two sides (u, v) of triangle (a, b, c) at the corner opposite its shortest side, whose
+/// angle is the triangle's smallest (ties in the order bc, ca, ab).
+inline void smallest_corner_sides(const Vec3& a, const Vec3& b, const Vec3& c, Vec3& u, Vec3& v)
+{
+    const double ab = (b - a).sqrnorm(), bc = (c - b).sqrnorm(), ca = (a - c).sqrnorm();
+    if (bc <= ab && bc <= ca) u = b - a, v = c - a;
+    else if (ca <= ab && ca <= bc) u = c - b, v = a - b;
+    else u = a - c, v = b - c;
+}
+
 /// The smallest interior angle of triangle (a, b, c), radians: the angle opposite the shortest
 /// side (law of sines), so one atan2 and not three.
 inline double min_triangle_angle(const Vec3& a, const Vec3& b, const Vec3& c)
 {
-    const double ab = (b - a).sqrnorm(), bc = (c - b).sqrnorm(), ca = (a - c).sqrnorm();
-    if (bc <= ab && bc <= ca) return angle_between(b - a, c - a);
-    if (ca <= ab && ca <= bc) return angle_between(c - b, a - b);
-    return angle_between(a - c, b - c);
+    Vec3 u, v;
+    smallest_corner_sides(a, b, c, u, v);
+    return angle_between(u, v);
 }
 
 /// tan of the smallest interior angle of (a, b, c), which orders triangles as
@@ -56,11 +65,8 @@ inline double min_triangle_angle(const Vec3& a, const Vec3& b, const Vec3& c)
 /// degenerate triangle.
 inline double min_angle_tan(const Vec3& a, const Vec3& b, const Vec3& c)
 {
-    const double ab = (b - a).sqrnorm(), bc = (c - b).sqrnorm(), ca = (a - c).sqrnorm();
     Vec3 u, v;
-    if (bc <= ab && bc <= ca) u = b - a, v = c - a;
-    else if (ca <= ab && ca <= bc) u = c - b, v = a - b;
-    else u = a - c, v = b - c;
+    smallest_corner_sides(a, b, c, u, v);
     const double dot = u | v;
     return dot > 0.0 ? (u % v).norm() / dot : 0.0;
 }

@@ -105,6 +105,16 @@ private:
     // After an operation around `seeds`: bump versions in the 2-ring (lifting tabus), smooth the
     // 1-ring once by angles, and re-classify the edges of the 2-ring.
     void after_change(const std::vector<TriMesh::VertexHandle>& seeds);
+    // every edge with an end in `vs`, once each, in handle order
+    std::vector<TriMesh::EdgeHandle> edges_around(const std::vector<TriMesh::VertexHandle>& vs) const
+    {
+        std::vector<TriMesh::EdgeHandle> edges;
+        for (auto v : vs)
+            for (auto h : m_.voh_range(v)) edges.push_back(m_.edge_handle(h));
+        std::sort(edges.begin(), edges.end());
+        edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+        return edges;
+    }
     void easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh::EdgeHandle>* flipped_edges);
     int collapse_energy_change(TriMesh::EdgeHandle e) const;
     int local_energy(const std::vector<TriMesh::VertexHandle>& vs) const;
@@ -164,15 +174,9 @@ void Regularizer::after_change(const std::vector<TriMesh::VertexHandle>& seeds)
     }
     std::sort(ring2.begin(), ring2.end());
     ring2.erase(std::unique(ring2.begin(), ring2.end()), ring2.end());
+    for (auto v : ring2) ++version_[v.idx()];
     // each edge once, though both its ends may be in the ring (classify counts valences)
-    std::vector<TriMesh::EdgeHandle> edges;
-    for (auto v : ring2) {
-        ++version_[v.idx()];
-        for (auto h : m_.voh_range(v)) edges.push_back(m_.edge_handle(h));
-    }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (auto e : edges) push(e);
+    for (auto e : edges_around(ring2)) push(e);
 }
 
 void Regularizer::easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh::EdgeHandle>* flipped_edges)
@@ -299,11 +303,7 @@ bool Regularizer::split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector
 bool Regularizer::flip_search(const std::vector<TriMesh::VertexHandle>& around, int energy, int depth,
                               std::vector<TriMesh::VertexHandle>& touched)
 {
-    std::vector<TriMesh::EdgeHandle> edges;
-    for (auto v : around)
-        for (auto h : m_.voh_range(v)) edges.push_back(m_.edge_handle(h));
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    const std::vector<TriMesh::EdgeHandle> edges = edges_around(around);
     // first an easy flip anywhere here, then the deeper searches
     for (int pass = 0; pass < 2; ++pass)
         for (auto e : edges) {
@@ -335,12 +335,7 @@ bool Regularizer::flip_search(const std::vector<TriMesh::VertexHandle>& around, 
 bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, int energy,
                               std::vector<TriMesh::VertexHandle>& touched)
 {
-    std::vector<TriMesh::EdgeHandle> candidates;
-    for (auto v : near)
-        for (auto h : m_.voh_range(v)) candidates.push_back(m_.edge_handle(h));
-    std::sort(candidates.begin(), candidates.end());
-    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-    for (auto e : candidates) {
+    for (auto e : edges_around(near)) {
         if (m_.status(e).deleted() || tabu(e)) continue;
         const auto h = m_.halfedge_handle(e, 0);
         const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
