@@ -261,11 +261,74 @@ double star_min_angle(const StarMap& star, const Eigen::Vector2d& c)
     double smallest, sum;
     return star_angles(star, c, smallest, sum) ? smallest : -1.0;
 }
-}  // namespace
 
-std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds)
+// One round of improve_slivers: every vertex of a face under max_angle_rad to its best nearby
+// point, if `move` accepts it. Returns the number of moves.
+std::size_t improve_sliver_round(StageContext& ctx, double max_angle_rad, const MoveOptions& move, MoveStats& stats)
 {
     TriMesh& m = ctx.work.mesh;
+    StarMap star;
+    std::vector<TriMesh::VertexHandle> vertices;
+    std::vector<Eigen::Vector2d> candidates;
+    const std::size_t before = stats.moved;
+    for (auto f : m.faces()) {
+        const auto h = m.halfedge_handle(f);
+        const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+        const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
+        if (min_triangle_angle(m.point(a), m.point(b), m.point(c)) < max_angle_rad)
+            for (auto v : {a, b, c})
+                if (ctx.work.type(v) != VertexType::Corner) vertices.push_back(v);
+    }
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    for (auto v : vertices) {
+        if (!build_star_map(ctx.work, v, star)) continue;
+        // candidates in the map: the two smoothing targets and a few steps in every direction
+        // (along the curve for curve vertices); the best by the map's smallest angle is tried
+        candidates.clear();
+        for_each_nearby_point(star, {0.05, 0.15, 0.3}, 12,
+                              [&](const Eigen::Vector2d& c) { candidates.push_back(c); });
+        double best = star_min_angle(star, Eigen::Vector2d::Zero());
+        Eigen::Vector2d goal;
+        bool found = false;
+        for (const auto& cand : candidates) {
+            const double angle = star_min_angle(star, cand);
+            if (angle > best + 1e-3) {
+                best = angle;
+                goal = cand;
+                found = true;
+            }
+        }
+        if (!found) continue;
+        // The star's worst fidelity error (err of §4.1, admissible up to 1) may grow only up to
+        // kSliverErrorBudget: admissible moves chosen by angle alone raised triceratops'
+        // Hausdorff error from 4.7 to 7.4e-3 (seed 1); never raising it kept fandisk's min
+        // angle at 16.8 deg (3 seeds), this budget 19.8 with the same errors.
+        auto worst_error = [&] {
+            double e = 0.0;
+            for (auto f : m.vf_range(v)) e = std::max(e, ctx.ops.face_error(f));
+            return e;
+        };
+        const double allowed =
+            std::max(worst_error() * (1.0 + move.no_worse_tolerance), kSliverErrorBudget);
+        const SurfacePoint old_point = ctx.work.surface(v);
+        const Vec3 old_normal = ctx.work.surface_normal(v), old_x = m.point(v);
+        const double old_arc = ctx.work.arc(v);
+        if (move_vertex(ctx.work, ctx.map, star, goal, move, stats) == MoveRefusal::None &&
+            worst_error() > allowed) {
+            ctx.work.set_surface(v, old_point, old_normal);
+            if (ctx.work.type(v) == VertexType::Curve) ctx.work.set_curve_position(v, ctx.work.curve(v), old_arc);
+            m.point(v) = old_x;
+            --stats.moved;
+            ++stats.inadmissible;
+        }
+    }
+    return stats.moved - before;
+}
+}  // namespace
+
+std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds, double worsening_tolerance)
+{
     MoveOptions move = ctx.move;
     move.keep_min_angle = true;
     // Where the star already fails the fidelity test (an input face kept whole between vertices
@@ -276,66 +339,10 @@ std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds)
     // Hausdorff errors unchanged (within 0.07 points and 0.04e-3); fandisk, camel, elephant,
     // mushroom and the open meshes within 0.3 deg.
     move.relaxed_gap_fraction = kRelaxedGapFraction;
+    move.no_worse_tolerance = worsening_tolerance;
     MoveStats stats;
-    StarMap star;
-    std::vector<TriMesh::VertexHandle> vertices;
-    std::vector<Eigen::Vector2d> candidates;
-    for (int round = 0; round < rounds; ++round) {
-        vertices.clear();
-        for (auto f : m.faces()) {
-            const auto h = m.halfedge_handle(f);
-            const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
-            const auto c = m.to_vertex_handle(m.next_halfedge_handle(h));
-            if (min_triangle_angle(m.point(a), m.point(b), m.point(c)) < max_angle_rad)
-                for (auto v : {a, b, c})
-                    if (ctx.work.type(v) != VertexType::Corner) vertices.push_back(v);
-        }
-        std::sort(vertices.begin(), vertices.end());
-        vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-        const std::size_t before = stats.moved;
-        for (auto v : vertices) {
-            if (!build_star_map(ctx.work, v, star)) continue;
-            // candidates in the map: the two smoothing targets and a few steps in every direction
-            // (along the curve for curve vertices); the best by the map's smallest angle is tried
-            candidates.clear();
-            for_each_nearby_point(star, {0.05, 0.15, 0.3}, 12,
-                                  [&](const Eigen::Vector2d& c) { candidates.push_back(c); });
-            double best = star_min_angle(star, Eigen::Vector2d::Zero());
-            Eigen::Vector2d goal;
-            bool found = false;
-            for (const auto& cand : candidates) {
-                const double angle = star_min_angle(star, cand);
-                if (angle > best + 1e-3) {
-                    best = angle;
-                    goal = cand;
-                    found = true;
-                }
-            }
-            if (!found) continue;
-            // The star's worst fidelity error (err of §4.1, admissible up to 1) may grow only up to
-            // kSliverErrorBudget: admissible moves chosen by angle alone raised triceratops'
-            // Hausdorff error from 4.7 to 7.4e-3 (seed 1); never raising it kept fandisk's min
-            // angle at 16.8 deg (3 seeds), this budget 19.8 with the same errors.
-            auto worst_error = [&] {
-                double e = 0.0;
-                for (auto f : m.vf_range(v)) e = std::max(e, ctx.ops.face_error(f));
-                return e;
-            };
-            const double allowed = std::max(worst_error(), kSliverErrorBudget);
-            const SurfacePoint old_point = ctx.work.surface(v);
-            const Vec3 old_normal = ctx.work.surface_normal(v), old_x = m.point(v);
-            const double old_arc = ctx.work.arc(v);
-            if (move_vertex(ctx.work, ctx.map, star, goal, move, stats) == MoveRefusal::None &&
-                worst_error() > allowed) {
-                ctx.work.set_surface(v, old_point, old_normal);
-                if (ctx.work.type(v) == VertexType::Curve) ctx.work.set_curve_position(v, ctx.work.curve(v), old_arc);
-                m.point(v) = old_x;
-                --stats.moved;
-                ++stats.inadmissible;
-            }
-        }
-        if (stats.moved == before) break;
-    }
+    for (int round = 0; round < rounds; ++round)
+        if (improve_sliver_round(ctx, max_angle_rad, move, stats) == 0) break;
     ctx.moves += stats;
     return stats.moved;
 }

@@ -274,7 +274,8 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
         // Hausdorff error on the helmet (10.5e-3 against 7.4e-3): moves give admissible faces,
         // unless `no_worse` (move_vertex's second try, which checks the gap to M_O).
         admissible = is_admissible(f, options.fidelity, map.min_twice_area()) ||
-                     (old_worst > 1.0 && fidelity_error(f, options.fidelity) <= old_worst);
+                     (old_worst > 1.0 &&
+                      fidelity_error(f, options.fidelity) <= old_worst * (1.0 + options.no_worse_tolerance));
     }
     if (!admissible) {
         work.set_surface(v, old_point, old_normal);

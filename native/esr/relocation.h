@@ -73,6 +73,8 @@ struct MoveOptions {
     /// the star's gap to M_O (star_gap) stays under max(its gap before, this x mean radius).
     /// 0: no second try.
     double relaxed_gap_fraction = 0.0;
+    /// In that second try a face may end up to this fraction worse than the star's worst.
+    double no_worse_tolerance = 0.0;
 };
 
 /// Moves the star's centre towards `target` in the map (the x-axis for curve vertices, whose

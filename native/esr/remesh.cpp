@@ -49,6 +49,16 @@ constexpr int kBestAnglePasses = 5;
 // +0.6-0.8 deg but min angles 0.4-1.8 deg lower and blobby's error 7.6e-3 on seed 2; 30 deg the
 // same error; 45 and 50 deg +0.3 and +0.15 deg.
 constexpr double kBestAngleFloorRad = 40.0 * M_PI / 180.0;
+// The sliver moves' second call lets each face of a star that already fails the fidelity test
+// end up to this fraction worse than the star's worst (MoveOptions::no_worse_tolerance), its gap
+// to M_O still bounded. The helmet's worst faces were caps at input vertices of sharp rounded
+// rims (one-ring normals 90-150 deg apart) whose every move made one face a little worse (1.918
+// -> 1.938 at a step of 1 % of the star). Seeds 1-8, min angle: helmet 11.8 -> 16.7 deg (paper
+// 14.8), cow 11.9 -> 12.8, triceratops 6.1 -> 7.5, horse 9.4 -> 11.6, feline 9.3 -> 10.7;
+// Hausdorff errors and the irregular share unchanged (within 0.05e-3 and 0.05 points). 0.15
+// gave 16.5 deg on the helmet, 0.6 and 1.0 no more than 0.3. In one phase with the tolerance
+// from the start the greedy moves blocked each other (cow seed 1: 14.2 -> 12.3 deg).
+constexpr double kSliverWorseningTolerance = 0.3;
 // Stage 1 splits edges longer than this times the size field's length before decimating.
 constexpr double kLongEdgeRatio = 4.0 / 3.0;
 
@@ -257,7 +267,9 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     // and last the vertices of the faces still under 20 deg move where their smallest angle grows
     // (3 seeds: fandisk min angle 14.8 -> 19.8 deg, horse 9.0 -> 10.8, feline 4.1 -> 5.2,
     // blobby 14.1 -> 20.2; irregular share and Hausdorff error unchanged)
-    if (improve_slivers(ctx, kImproveAngleRad, 3) > 0) delaunay_flip_pass(ctx, true, kFinalRepairAngleRad);
+    // (kSliverWorseningTolerance: first strict, then loosened)
+    for (double tolerance : {0.0, kSliverWorseningTolerance})
+        if (improve_slivers(ctx, kImproveAngleRad, 3, tolerance) > 0) delaunay_flip_pass(ctx, true, kFinalRepairAngleRad);
     timer.reset();
 
     timer.emplace(progress, stats.stage_seconds, Stage::Output);

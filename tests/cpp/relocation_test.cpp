@@ -280,6 +280,36 @@ TEST(Relocation, NoWorseMovesPassWhereTheStarAlreadyFails)
     expect_on_surface(q);
 }
 
+TEST(Relocation, AWorseningToleranceLetsFailingStarsGetALittleWorse)
+{
+    // The same second try with MoveOptions::no_worse_tolerance: more moves pass than without,
+    // and none leaves a face worse than (1 + tolerance) x the star's worst before.
+    std::size_t passed[2] = {0, 0};
+    const double tolerances[2] = {0.0, 0.3};
+    for (int i = 0; i < 2; ++i) {
+        Reference r(mesh_of(bumpy_grid()));
+        MoveOptions relaxed = tight_fidelity();
+        relaxed.relaxed_gap_fraction = 1e9;
+        relaxed.no_worse_tolerance = tolerances[i];
+        LocalOps ops(*r.work, *r.map, relaxed.fidelity);
+        StarMap star;
+        MoveStats stats;
+        for (auto v : r.work->mesh.vertices()) {
+            if (!build_star_map(*r.work, v, star)) continue;
+            double before = 0.0;
+            for (auto f : r.work->mesh.vf_range(v)) before = std::max(before, ops.face_error(f));
+            if (move_vertex(*r.work, *r.map, star, Eigen::Vector2d(0.0, 0.2 * star.mean_radius), relaxed, stats) !=
+                MoveRefusal::None)
+                continue;
+            ++passed[i];
+            for (auto f : r.work->mesh.vf_range(v))
+                EXPECT_LE(ops.face_error(f), before * (1.0 + tolerances[i]) * (1.0 + 1e-9)) << "vertex " << v.idx();
+        }
+        expect_on_surface(r);
+    }
+    EXPECT_GT(passed[1], passed[0]);
+}
+
 TEST(Relocation, ThousandsOfRandomMovesStayOnTheSphere)
 {
     Reference r(mesh_of(icosphere(3)));

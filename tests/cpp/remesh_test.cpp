@@ -306,7 +306,7 @@ TEST(AreaRemeshing, ImproveSliversRaisesTheSmallestAngleOnAFlatGrid)
     };
     const double before = smallest();
     ASSERT_LT(before, 10.0 * M_PI / 180.0);
-    EXPECT_GT(improve_slivers(*p.ctx, 20.0 * M_PI / 180.0, 3), 0u);
+    EXPECT_GT(improve_slivers(*p.ctx, 20.0 * M_PI / 180.0, 3, 0.0), 0u);
     EXPECT_GT(smallest(), before + 10.0 * M_PI / 180.0);
     for (auto v : p.work->mesh.vertices()) EXPECT_NEAR(p.work->mesh.point(v)[2], 0.0, 1e-12);
 }
