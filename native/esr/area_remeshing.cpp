@@ -136,6 +136,9 @@ void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>
 }
 
 namespace {
+// A Delaunay flip must raise the smallest angle by more than this (LocalOps::flip).
+constexpr double kDelaunayMinGainRad = 1e-3;
+
 // The min_angle_tan of the smaller smallest angle of the two faces of e.
 double smallest_angle_tan_at(const TriMesh& m, TriMesh::EdgeHandle e)
 {
@@ -170,11 +173,12 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
         if (m.status(e).deleted()) continue;
         bool repair = false;
         if (keep_regularity) {
-            if (!flip_ok(m, e)) continue;
+            // the angle rule before the valences: it is cheaper and refuses most edges
+            if (!flip_ok(m, e) || !flip_raises_min_angle(m, e, kDelaunayMinGainRad)) continue;
             repair = smallest_angle_tan_at(m, e) < repair_tan;
             if (!repair && flip_valence_energy_change(ctx.work, e) > 0) continue;
         }
-        if (ctx.ops.flip(e, true, 1e-3, repair) != OpRefusal::None) continue;
+        if (ctx.ops.flip(e, true, kDelaunayMinGainRad, repair) != OpRefusal::None) continue;
         ++flips;
         // the four edges of the quad may now be flippable
         const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
@@ -238,7 +242,7 @@ std::size_t remove_slivers(StageContext& ctx, double max_angle_rad)
         std::vector<std::pair<double, TriMesh::EdgeHandle>> edges;
         for (auto h : m.fh_range(f)) edges.emplace_back(m.calc_edge_sqr_length(m.edge_handle(h)), m.edge_handle(h));
         std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
-        if (ctx.ops.flip(edges.front().second, true, 1e-3, true) == OpRefusal::None ||
+        if (ctx.ops.flip(edges.front().second, true, kDelaunayMinGainRad, true) == OpRefusal::None ||
             ctx.ops.collapse_edge(edges.back().second, true) == OpRefusal::None)
             ++done;
     }

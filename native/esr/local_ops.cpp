@@ -80,6 +80,19 @@ bool LocalOps::faces_surface(TriMesh::VertexHandle a, const Vec3& xa, TriMesh::V
 // ---------------------------------------------------------------------------------------------
 // flip
 
+bool flip_raises_min_angle(const TriMesh& m, TriMesh::EdgeHandle e, double min_gain_rad)
+{
+    const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
+    const Vec3& xa = m.point(m.from_vertex_handle(h));
+    const Vec3& xb = m.point(m.to_vertex_handle(h));
+    const Vec3& xc = m.point(m.to_vertex_handle(m.next_halfedge_handle(h)));
+    const Vec3& xd = m.point(m.to_vertex_handle(m.next_halfedge_handle(o)));
+    // compared by tan first: most flips asked for fail here (no atan2)
+    const double before = std::min(min_angle_tan(xa, xb, xc), min_angle_tan(xb, xa, xd));
+    const double after = std::min(min_angle_tan(xc, xa, xd), min_angle_tan(xd, xb, xc));
+    return after > before && fast_atan2(after, 1.0) > fast_atan2(before, 1.0) + min_gain_rad;
+}
+
 OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad, bool repair)
 {
     TriMesh& m = work_.mesh;
@@ -111,12 +124,7 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_ga
     if (!(orient2d(pd, pb, pc) > tol && orient2d(pc, pa, pd) > tol)) return refuse(OpRefusal::Geometry);
 
     // the Delaunay rule: the smallest angle must grow
-    if (require_gain) {  // compared by tan first: most flips asked for fail here (no atan2)
-        const double before = std::min(min_angle_tan(xa, xb, xc), min_angle_tan(xb, xa, xd));
-        const double after = std::min(min_angle_tan(xc, xa, xd), min_angle_tan(xd, xb, xc));
-        if (!(after > before) || !(fast_atan2(after, 1.0) > fast_atan2(before, 1.0) + min_gain_rad))
-            return refuse(OpRefusal::NoGain);
-    }
+    if (require_gain && !flip_raises_min_angle(m, e, min_gain_rad)) return refuse(OpRefusal::NoGain);
 
     // no fold-over against the faces they replace (area-weighted, so that a degenerate cap,
     // whose own normal means nothing, does not block its repair), then fidelity

@@ -28,6 +28,10 @@ struct LocalOpStats {
     OpCounts flips, splits, collapses;
 };
 
+/// The Delaunay rule of LocalOps::flip for an interior edge e: flipping it raises the smallest of
+/// the six angles of its two faces by more than min_gain_rad.
+bool flip_raises_min_angle(const TriMesh& m, TriMesh::EdgeHandle e, double min_gain_rad);
+
 class LocalOps {
 public:
     LocalOps(WorkMesh& work, SurfaceMap& map, FidelityThresholds fidelity)
