@@ -3,6 +3,7 @@
 #include "esr/area_remeshing.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <queue>
 #include <vector>
@@ -33,7 +34,7 @@ private:
     int delta(TriMesh::VertexHandle v) const
     {
         if (!counted(v)) return 0;
-        return valence(m_, v) - (m_.is_boundary(v) ? 4 : 6);
+        return valence_[v.idx()] - (m_.is_boundary(v) ? 4 : 6);
     }
     // R change when the valences of `vs` change by `dv`
     int energy_change(std::initializer_list<std::pair<TriMesh::VertexHandle, int>> changes) const
@@ -102,6 +103,61 @@ private:
         tabu_[e.idx()] = version_[m_.from_vertex_handle(h).idx()] + version_[m_.to_vertex_handle(h).idx()] + 1;
     }
 
+    // Every change of M here goes through these four, which keep valence_ exact: the valences
+    // are read millions of times per run (a tenth of its instructions when each was a walk
+    // around the vertex).
+    OpRefusal flip(TriMesh::EdgeHandle e)
+    {
+        const auto ends = flip_ends(e);
+        const OpRefusal r = ctx_.ops.flip(e, false);
+        if (r == OpRefusal::None) count_flip(ends);
+        return r;
+    }
+    void unflip(TriMesh::EdgeHandle e)  // a flip back: vertices did not move, so it is valid
+    {
+        if (!flip_ok(m_, e)) return;
+        const auto ends = flip_ends(e);
+        m_.flip(e);
+        count_flip(ends);
+    }
+    // the ends of e, then the vertices opposite it
+    std::array<TriMesh::VertexHandle, 4> flip_ends(TriMesh::EdgeHandle e) const
+    {
+        const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
+        return {m_.from_vertex_handle(h), m_.to_vertex_handle(h), m_.to_vertex_handle(m_.next_halfedge_handle(h)),
+                m_.to_vertex_handle(m_.next_halfedge_handle(o))};
+    }
+    void count_flip(const std::array<TriMesh::VertexHandle, 4>& ends)
+    {
+        --valence_[ends[0].idx()];
+        --valence_[ends[1].idx()];
+        ++valence_[ends[2].idx()];
+        ++valence_[ends[3].idx()];
+    }
+    // after a split or a collapse: v and its neighbours counted again
+    void recount_around(TriMesh::VertexHandle v)
+    {
+        if (valence_.size() < m_.n_vertices()) valence_.resize(m_.n_vertices(), 0);
+        valence_[v.idx()] = valence(m_, v);
+        for (auto w : m_.vv_range(v)) valence_[w.idx()] = valence(m_, w);
+    }
+    OpRefusal split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created)
+    {
+        const OpRefusal r = ctx_.ops.split(e, created);
+        if (r == OpRefusal::None) recount_around(*created);
+        return r;
+    }
+    // the vertex kept, invalid if refused
+    TriMesh::VertexHandle collapse(TriMesh::EdgeHandle e)
+    {
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        if (ctx_.ops.collapse_edge(e) != OpRefusal::None) return TriMesh::VertexHandle();
+        const auto kept = m_.status(a).deleted() ? b : a;
+        recount_around(kept);
+        return kept;
+    }
+
     // After an operation around `seeds`: bump versions in the 2-ring (lifting tabus), smooth the
     // 1-ring once by angles, and re-classify the edges of the 2-ring.
     void after_change(const std::vector<TriMesh::VertexHandle>& seeds);
@@ -137,6 +193,7 @@ private:
     RegularizationStats& stats_;
     std::size_t live_ = 0;
     std::size_t spent_ = 0;  // accepted operations, against the budget
+    std::vector<int> valence_;  // of every vertex, by flip, unflip, split and collapse
     std::vector<std::uint64_t> version_;
     std::vector<std::uint64_t> tabu_;
     int search_budget_ = 0;         // flips flip_search may still try
@@ -191,7 +248,7 @@ void Regularizer::easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh
         }
         for (auto e : edges) {
             if (classify(e) != EdgeKind::Easy) continue;
-            if (ctx_.ops.flip(e, false) == OpRefusal::None) {
+            if (flip(e) == OpRefusal::None) {
                 ++stats_.easy_flips;
                 flipped = true;
                 if (flipped_edges) flipped_edges->push_back(e);
@@ -221,7 +278,7 @@ int Regularizer::collapse_energy_change(TriMesh::EdgeHandle e) const
         d += (dx - 1) * (dx - 1) - dx * dx;
     }
     if (counted(a) && counted(b)) {
-        const int merged = valence(m_, a) + valence(m_, b) - 2 - faces;
+        const int merged = valence_[a.idx()] + valence_[b.idx()] - 2 - faces;
         const int dm = merged - (m_.is_boundary(a) || m_.is_boundary(b) ? 4 : 6);
         d += dm * dm;
     }
@@ -265,7 +322,7 @@ bool Regularizer::split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector
             edge_states.push_back({v, m_.to_vertex_handle(g), ctx_.work.is_feature(ge), ctx_.work.edge_curve(ge)});
         }
     TriMesh::VertexHandle created;
-    if (ctx_.ops.split(e, &created) != OpRefusal::None) return false;
+    if (split(e, &created) != OpRefusal::None) return false;
     ++live_;
     std::vector<TriMesh::EdgeHandle> flips;
     easy_flips_around(created, &flips);
@@ -276,11 +333,11 @@ bool Regularizer::split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector
         return true;
     }
     // undo: the flips in reverse, then created -> a restores the faces (a, b, c), (b, a, d)
-    for (auto it = flips.rbegin(); it != flips.rend(); ++it)
-        if (flip_ok(m_, *it)) m_.flip(*it);
+    for (auto it = flips.rbegin(); it != flips.rend(); ++it) unflip(*it);
     const auto back = find_halfedge(m_, created, a);
     if (back.is_valid() && collapse_ok(m_, back)) {
         m_.collapse(back);
+        recount_around(a);
         --live_;
         for (const EdgeState& st : edge_states) {
             const auto again = find_halfedge(m_, st.from, st.to);
@@ -311,7 +368,7 @@ bool Regularizer::flip_search(const std::vector<TriMesh::VertexHandle>& around, 
             const int d = flip_energy_change(e);
             if (pass == 0 ? energy + d >= 0 : (depth <= 1 || energy + d > 0)) continue;
             if (search_budget_-- <= 0) return false;
-            if (ctx_.ops.flip(e, false) != OpRefusal::None) continue;
+            if (flip(e) != OpRefusal::None) continue;
             const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
             const std::vector<TriMesh::VertexHandle> quad{m_.from_vertex_handle(h), m_.to_vertex_handle(h),
                                                           m_.to_vertex_handle(m_.next_halfedge_handle(h)),
@@ -321,7 +378,7 @@ bool Regularizer::flip_search(const std::vector<TriMesh::VertexHandle>& around, 
                 touched.insert(touched.end(), quad.begin(), quad.end());
                 return true;
             }
-            if (flip_ok(m_, e)) m_.flip(e);  // undo: the vertices did not move, so it is valid
+            unflip(e);
         }
     return false;
 }
@@ -341,7 +398,7 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
         const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
         switch (classify(e)) {
         case EdgeKind::Easy:
-            if (energy + flip_energy_change(e) < 0 && ctx_.ops.flip(e, false) == OpRefusal::None) {
+            if (energy + flip_energy_change(e) < 0 && flip(e) == OpRefusal::None) {
                 ++stats_.easy_flips;
                 touched.insert(touched.end(), {a, b});
                 return true;
@@ -349,10 +406,10 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
             break;
         case EdgeKind::Short: {
             if (m_.is_boundary(e) || energy + collapse_energy_change(e) >= 0) break;
-            if (ctx_.ops.collapse_edge(e) != OpRefusal::None) break;
+            const auto kept = collapse(e);
+            if (!kept.is_valid()) break;
             ++stats_.short_collapses;
             --live_;
-            const auto kept = m_.status(a).deleted() ? b : a;
             easy_flips_around(kept, nullptr);
             touched.push_back(kept);
             return true;
@@ -386,7 +443,7 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
                 const auto e = m_.edge_handle(h);
                 if (classify(e) != EdgeKind::Easy) continue;
                 const int dr = flip_energy_change(e);
-                if (ctx_.ops.flip(e, false) == OpRefusal::None) {
+                if (flip(e) == OpRefusal::None) {
                     done.push_back(e);
                     energy += dr;
                     break;  // the circulator is invalid after a flip at v
@@ -412,7 +469,7 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
             if (opposite != black) x = opposite;
         }
         if (!x.is_valid()) break;
-        if (ctx_.ops.flip(e, false) != OpRefusal::None) break;
+        if (flip(e) != OpRefusal::None) break;
         done.push_back(e);
         energy += dr;
         ++stats_.drift_flips;
@@ -446,8 +503,7 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
     if (energy < 0) return true;
     if (!done.empty() && !near.empty() && finish_walk(near, energy, touched)) return true;
     // undo in reverse order: vertices did not move, so every flip back is valid again
-    for (auto it = done.rbegin(); it != done.rend(); ++it)
-        if (flip_ok(m_, *it)) m_.flip(*it);
+    for (auto it = done.rbegin(); it != done.rend(); ++it) unflip(*it);
     touched.clear();
     return false;
 }
@@ -495,7 +551,7 @@ bool Regularizer::move_isolated(TriMesh::VertexHandle v)
     for (auto e : candidates) {
         if (!flip_possible(e)) continue;
         const int energy0 = flip_energy_change(e);
-        if (ctx_.ops.flip(e, false) != OpRefusal::None) continue;
+        if (flip(e) != OpRefusal::None) continue;
         // the new edge (s, t): for a black v one end is v, for a white v neither is
         const auto h = m_.halfedge_handle(e, 0);
         const auto s = m_.from_vertex_handle(h), t = m_.to_vertex_handle(h);
@@ -534,7 +590,7 @@ bool Regularizer::move_isolated(TriMesh::VertexHandle v)
                 }
             }
         }
-        if (flip_ok(m_, e)) m_.flip(e);  // undo
+        unflip(e);
     }
     return false;
 }
@@ -581,7 +637,7 @@ void Regularizer::drain_queue(std::size_t start_count)
         bool ok = false;
         switch (kind) {
         case EdgeKind::Easy:
-            ok = ctx_.ops.flip(e, false) == OpRefusal::None;
+            ok = flip(e) == OpRefusal::None;
             if (ok) {
                 ++stats_.easy_flips;
                 after_change({a, b});
@@ -592,7 +648,7 @@ void Regularizer::drain_queue(std::size_t start_count)
             // (keeping it only when R ends lower, as finish_walk does, cost the helmet 1.1
             // points of irregularity on seeds 9-16)
             TriMesh::VertexHandle created;
-            ok = ctx_.ops.split(e, &created) == OpRefusal::None;
+            ok = split(e, &created) == OpRefusal::None;
             if (ok) {
                 if (split_here_.size() <= static_cast<std::size_t>(created.idx())) split_here_.resize(created.idx() + 1, 0);
                 split_here_[created.idx()] = 1;
@@ -609,11 +665,11 @@ void Regularizer::drain_queue(std::size_t start_count)
             // irregular). Refusing collapses that raise R instead changed most runs and cost
             // the cow's contrast run 0.6e-3 of error (seeds 1-4); this rule changed no cow,
             // horse or feline run of seeds 1-4.
-            ok = !split_here(a) && !split_here(b) && ctx_.ops.collapse_edge(e) == OpRefusal::None;
+            const auto kept = split_here(a) || split_here(b) ? TriMesh::VertexHandle() : collapse(e);
+            ok = kept.is_valid();
             if (ok) {
                 ++stats_.short_collapses;
                 --live_;
-                const auto kept = m_.status(a).deleted() ? b : a;
                 easy_flips_around(kept, nullptr);
                 after_change({kept});
             }
@@ -636,6 +692,8 @@ void Regularizer::run()
     live_ = ctx_.work.live_vertex_count();
     const std::size_t start_count = live_;
     version_.assign(m_.n_vertices(), 0);
+    valence_.resize(m_.n_vertices());
+    for (auto v : m_.vertices()) valence_[v.idx()] = valence(m_, v);
     tabu_.assign(m_.n_edges(), 0);
     for (auto e : m_.edges()) push(e);
     drain_queue(start_count);
