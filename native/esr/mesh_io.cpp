@@ -500,12 +500,57 @@ InputMesh read_mesh(const std::string& path)
     }
 }
 
+namespace {
+// OFF written here, for the same reason it is read here: OpenMesh's stream formatting took 2.5 %
+// of the cow's remesh (CLI). std::to_chars gives the shortest text that reads back to the same
+// double. Live elements only, in handle order.
+void write_off(const TriMesh& mesh, const std::string& path)
+{
+    std::string text = "OFF\n";
+    char buf[64];
+    auto append = [&](auto value) {
+        const auto r = std::to_chars(buf, buf + sizeof buf, value);
+        text.append(buf, r.ptr);
+    };
+    std::vector<int> index(mesh.n_vertices(), -1);
+    std::size_t n_vertices = 0, n_faces = 0;
+    for (auto v : mesh.vertices()) index[v.idx()] = static_cast<int>(n_vertices++);
+    for (auto f : mesh.faces()) {
+        (void)f;
+        ++n_faces;
+    }
+    append(n_vertices);
+    text += ' ';
+    append(n_faces);
+    text += " 0\n";
+    for (auto v : mesh.vertices()) {
+        const Vec3& p = mesh.point(v);
+        for (int k = 0; k < 3; ++k) {
+            append(p[k]);
+            text += k < 2 ? ' ' : '\n';
+        }
+    }
+    for (auto f : mesh.faces()) {
+        text += '3';
+        for (auto v : mesh.fv_range(f)) {
+            text += ' ';
+            append(index[v.idx()]);
+        }
+        text += '\n';
+    }
+    std::ofstream out(path, std::ios::binary);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    if (!out) throw RemeshError("cannot write '" + path + "'");
+}
+}  // namespace
+
 void write_mesh(const TriMesh& mesh, const std::string& path)
 {
     const std::string ext = lower_extension(path);
     if (!is_supported(ext))
         throw InvalidInputError("cannot write '" + path + "': unsupported file type '" + ext +
                                 "' (use OFF, OBJ, PLY or STL)");
+    if (ext == "off") return write_off(mesh, path);
     OpenMesh::IO::Options options;
     if (!OpenMesh::IO::write_mesh(mesh, path, options, 17))
         throw RemeshError("cannot write '" + path + "'");

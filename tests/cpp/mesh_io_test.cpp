@@ -250,6 +250,23 @@ TEST(MeshIO, WriteAndReadBackEveryFormat)
     }
 }
 
+TEST(MeshIO, OffKeepsEveryDigitOfADouble)
+{
+    // OpenMesh's writer went through float (0.1 + 1e-12 came back as 0.100000001); ours does not
+    TriMesh mesh = mesh_of(icosphere(1));
+    for (auto v : mesh.vertices()) mesh.point(v) = mesh.point(v) * (1.0 / 3.0) + Vec3(1e-12, 0.1, -1e5);
+    const std::string path = scratch_dir("off_digits") + "/sphere.off";
+    write_mesh(mesh, path);
+    const InputMesh back = read_mesh(path);
+    ASSERT_EQ(back.mesh.n_vertices(), mesh.n_vertices());
+    for (auto v : mesh.vertices()) EXPECT_EQ(back.mesh.point(v), mesh.point(v)) << "vertex " << v.idx();
+    for (auto f : mesh.faces()) {
+        auto a = mesh.fv_range(f).begin();
+        auto b = back.mesh.fv_range(f).begin();
+        for (int k = 0; k < 3; ++k, ++a, ++b) EXPECT_EQ((*a).idx(), (*b).idx());
+    }
+}
+
 TEST(MeshIO, BadPathsAreInvalidInput)
 {
     EXPECT_NE(error_of([] { read_mesh("/nonexistent/x.off"); }).find("does not exist"), std::string::npos);
