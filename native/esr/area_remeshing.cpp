@@ -270,6 +270,7 @@ double star_min_angle(const StarMap& star, const Eigen::Vector2d& c)
 // point, if `move` accepts it. Returns the number of moves.
 std::size_t improve_sliver_round(StageContext& ctx, double max_angle_rad, const MoveOptions& move, MoveStats& stats)
 {
+    std::vector<std::pair<double, Eigen::Vector2d>> ranked;
     TriMesh& m = ctx.work.mesh;
     StarMap star;
     std::vector<TriMesh::VertexHandle> vertices;
@@ -288,22 +289,22 @@ std::size_t improve_sliver_round(StageContext& ctx, double max_angle_rad, const 
     for (auto v : vertices) {
         if (!build_star_map(ctx.work, v, star)) continue;
         // candidates in the map: the two smoothing targets and a few steps in every direction
-        // (along the curve for curve vertices); the best by the map's smallest angle is tried
+        // (along the curve for curve vertices), ranked by the map's smallest angle
         candidates.clear();
         for_each_nearby_point(star, {0.05, 0.15, 0.3}, 12,
                               [&](const Eigen::Vector2d& c) { candidates.push_back(c); });
-        double best = star_min_angle(star, Eigen::Vector2d::Zero());
-        Eigen::Vector2d goal;
-        bool found = false;
+        // every candidate that beats the centre, best first, until one is kept: the best alone
+        // was often refused where a shorter or sideways step passed (seeds 1-8, min angle:
+        // helmet 16.6 -> 18.2 deg over seeds 1-16, triceratops 7.5 -> 9.7, horse 11.6 -> 12.6,
+        // feline 10.7 -> 12.4, camel 6.5 -> 12.4, cow 12.8 -> 13.9; errors and irregular share
+        // unchanged)
+        const double now = star_min_angle(star, Eigen::Vector2d::Zero());
+        ranked.clear();
         for (const auto& cand : candidates) {
             const double angle = star_min_angle(star, cand);
-            if (angle > best + 1e-3) {
-                best = angle;
-                goal = cand;
-                found = true;
-            }
+            if (angle > now + 1e-3) ranked.emplace_back(angle, cand);
         }
-        if (!found) continue;
+        std::stable_sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
         // The star's worst fidelity error (err of §4.1, admissible up to 1) may grow only up to
         // kSliverErrorBudget: admissible moves chosen by angle alone raised triceratops'
         // Hausdorff error from 4.7 to 7.4e-3 (seed 1); never raising it kept fandisk's min
@@ -315,11 +316,12 @@ std::size_t improve_sliver_round(StageContext& ctx, double max_angle_rad, const 
         };
         const double allowed =
             std::max(worst_error() * (1.0 + move.no_worse_tolerance), kSliverErrorBudget);
-        const SurfacePoint old_point = ctx.work.surface(v);
-        const Vec3 old_normal = ctx.work.surface_normal(v), old_x = m.point(v);
-        const double old_arc = ctx.work.arc(v);
-        if (move_vertex(ctx.work, ctx.map, star, goal, move, stats) == MoveRefusal::None &&
-            worst_error() > allowed) {
+        for (const auto& candidate : ranked) {
+            const SurfacePoint old_point = ctx.work.surface(v);
+            const Vec3 old_normal = ctx.work.surface_normal(v), old_x = m.point(v);
+            const double old_arc = ctx.work.arc(v);
+            if (move_vertex(ctx.work, ctx.map, star, candidate.second, move, stats) != MoveRefusal::None) continue;
+            if (worst_error() <= allowed) break;
             ctx.work.set_surface(v, old_point, old_normal);
             if (ctx.work.type(v) == VertexType::Curve) ctx.work.set_curve_position(v, ctx.work.curve(v), old_arc);
             m.point(v) = old_x;

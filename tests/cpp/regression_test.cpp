@@ -165,13 +165,13 @@ const RemeshCase kRemeshCases[] = {
     // blobby_3cc 8.7 / 51.9 / 20.2 / 3.7, elephant-with-holes 35.5 / 45.7 / 9.0 / 5.8. The
     // irregular and error bounds were tightened to about 2-2.5 points and 1.5e-3 over the worst
     // of seeds 1-8 where that left room; the horse's min angle spans 6.5-12.7 deg over seeds 1-16.
-    // Session 8 (the sliver moves' worsening tolerance), default seed, min angle: cow 10.5, helmet
-    // 17.2 (14.8 before; seeds 1-8 13.7-19.7), triceratops 8.3 (7.0), horse 11.7 (8.6), feline 9.3
-    // (7.1), elephant-with-holes 9.95 (9.0); the rest unchanged. Bounds raised for the helmet,
-    // triceratops and feline.
-    {"cow", 4551, 10.0, 47.5, 7.0e-3, 8.0},        {"helmet", 2728, 8.0, 49.0, 8.0e-3, 12.0},
-    {"triceratops", 2758, 12.5, 46.0, 8e-3, 6.0},  {"fandisk", 5135, 7.0, 48.0, 3.6e-3, 16.0},
-    {"horse", 5695, 7.5, 50.5, 5.5e-3, 6.0},       {"feline", 10825, 8.5, 49.0, 4.5e-3, 6.5},
+    // Session 8 (the sliver moves' worsening tolerance and every candidate tried), default seed,
+    // min angle: cow 12.6 (10.1 before), helmet 18.8 (14.8), triceratops 11.8 (7.0), horse 12.7
+    // (8.6), feline 13.0 (7.1), elephant-with-holes 9.95 (9.0); the rest unchanged. The min-angle
+    // bounds of those five rose to about three quarters of it.
+    {"cow", 4551, 10.0, 47.5, 7.0e-3, 9.5},        {"helmet", 2728, 8.0, 49.0, 8.0e-3, 14.0},
+    {"triceratops", 2758, 12.5, 46.0, 8e-3, 8.5},  {"fandisk", 5135, 7.0, 48.0, 3.6e-3, 16.0},
+    {"horse", 5695, 7.5, 50.5, 5.5e-3, 9.5},       {"feline", 10825, 8.5, 49.0, 4.5e-3, 9.5},
     {"mushroom", 2337, 6.0, 49.0, 5.5e-3, 20.0},   {"blobby_3cc", 1820, 11.0, 49.0, 5.0e-3, 15.0},
     {"elephant-with-holes", 2798, 38.0, 43.5, 7.5e-3, 8.0},
 };
