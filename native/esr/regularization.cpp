@@ -103,9 +103,9 @@ private:
         tabu_[e.idx()] = version_[m_.from_vertex_handle(h).idx()] + version_[m_.to_vertex_handle(h).idx()] + 1;
     }
 
-    // Every change of M here goes through these four, which keep valence_ exact: the valences
-    // are read millions of times per run (a tenth of its instructions when each was a walk
-    // around the vertex).
+    // Every change of M here goes through these four (and split_long_edge's undo, which
+    // recounts), so valence_ stays exact: the valences are read millions of times per run (a
+    // tenth of its instructions when each was a walk around the vertex).
     OpRefusal flip(TriMesh::EdgeHandle e)
     {
         const auto ends = flip_ends(e);
