@@ -138,19 +138,6 @@ void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>
 namespace {
 // A Delaunay flip must raise the smallest angle by more than this (LocalOps::flip).
 constexpr double kDelaunayMinGainRad = 1e-3;
-
-// The min_angle_tan of the smaller smallest angle of the two faces of e.
-double smallest_angle_tan_at(const TriMesh& m, TriMesh::EdgeHandle e)
-{
-    double smallest = HUGE_VAL;
-    for (int i = 0; i < 2; ++i) {
-        const auto h = m.halfedge_handle(e, i);
-        if (!m.face_handle(h).is_valid()) continue;
-        smallest = std::min(smallest, min_angle_tan(m.point(m.from_vertex_handle(h)), m.point(m.to_vertex_handle(h)),
-                                                    m.point(m.to_vertex_handle(m.next_halfedge_handle(h)))));
-    }
-    return smallest;
-}
 }  // namespace
 
 std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double repair_angle_rad)
@@ -174,8 +161,9 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
         bool repair = false;
         if (keep_regularity) {
             // the angle rule before the valences: it is cheaper and refuses most edges
-            if (!flip_ok(m, e) || !flip_raises_min_angle(m, e, kDelaunayMinGainRad)) continue;
-            repair = smallest_angle_tan_at(m, e) < repair_tan;
+            double before = 0.0;  // the faces' smallest angle, as min_angle_tan
+            if (!flip_ok(m, e) || !flip_raises_min_angle(m, e, kDelaunayMinGainRad, &before)) continue;
+            repair = before < repair_tan;
             if (!repair && flip_valence_energy_change(ctx.work, e) > 0) continue;
         }
         if (ctx.ops.flip(e, true, kDelaunayMinGainRad, repair) != OpRefusal::None) continue;

@@ -80,7 +80,7 @@ bool LocalOps::faces_surface(TriMesh::VertexHandle a, const Vec3& xa, TriMesh::V
 // ---------------------------------------------------------------------------------------------
 // flip
 
-bool flip_raises_min_angle(const TriMesh& m, TriMesh::EdgeHandle e, double min_gain_rad)
+bool flip_raises_min_angle(const TriMesh& m, TriMesh::EdgeHandle e, double min_gain_rad, double* before_tan)
 {
     const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
     const Vec3& xa = m.point(m.from_vertex_handle(h));
@@ -90,6 +90,7 @@ bool flip_raises_min_angle(const TriMesh& m, TriMesh::EdgeHandle e, double min_g
     // compared by tan first: most flips asked for fail here (no atan2)
     const double before = std::min(min_angle_tan(xa, xb, xc), min_angle_tan(xb, xa, xd));
     const double after = std::min(min_angle_tan(xc, xa, xd), min_angle_tan(xd, xb, xc));
+    if (before_tan) *before_tan = before;
     return after > before && fast_atan2(after, 1.0) > fast_atan2(before, 1.0) + min_gain_rad;
 }
 

@@ -29,8 +29,10 @@ struct LocalOpStats {
 };
 
 /// The Delaunay rule of LocalOps::flip for an interior edge e: flipping it raises the smallest of
-/// the six angles of its two faces by more than min_gain_rad.
-bool flip_raises_min_angle(const TriMesh& m, TriMesh::EdgeHandle e, double min_gain_rad);
+/// the six angles of its two faces by more than min_gain_rad. `before_tan`, if given, receives
+/// the min_angle_tan of the smaller smallest angle of the two faces as they are.
+bool flip_raises_min_angle(const TriMesh& m, TriMesh::EdgeHandle e, double min_gain_rad,
+                           double* before_tan = nullptr);
 
 class LocalOps {
 public:
