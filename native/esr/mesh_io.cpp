@@ -14,7 +14,9 @@
 #include <cstdlib>
 #include <iterator>
 #include <string_view>
+#include <type_traits>
 #include <fstream>
+#include <functional>
 #include <numeric>
 #include <sstream>
 
@@ -81,6 +83,28 @@ struct DirectedEdge {
 
 }  // namespace
 
+// `items` in the order of key(item), a vertex index in [0, n_keys), equal keys in their order
+// before: a counting sort, which the validation below uses instead of comparison sorts (they
+// were half of reading the 100k-face feline). Then `less`, unless nullptr, orders each group of
+// equal keys.
+template <class T, class Key, class Less>
+void sort_by_vertex(std::vector<T>& items, std::size_t n_keys, Key key, Less less)
+{
+    std::vector<std::size_t> start(n_keys + 1, 0);
+    for (const T& x : items) ++start[static_cast<std::size_t>(key(x)) + 1];
+    for (std::size_t k = 0; k < n_keys; ++k) start[k + 1] += start[k];
+    std::vector<T> sorted(items.size());
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for (const T& x : items) sorted[next[static_cast<std::size_t>(key(x))]++] = x;
+    if constexpr (!std::is_same_v<Less, std::nullptr_t>) {
+        for (std::size_t k = 0; k < n_keys; ++k)
+            if (start[k + 1] - start[k] > 1)
+                std::sort(sorted.begin() + static_cast<std::ptrdiff_t>(start[k]),
+                          sorted.begin() + static_cast<std::ptrdiff_t>(start[k + 1]), less);
+    }
+    items.swap(sorted);
+}
+
 InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of)
 {
     const auto& V = soup.vertices;
@@ -142,7 +166,7 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
             std::sort(k.begin(), k.end());
             keyed[t] = {k, t};
         }
-        std::sort(keyed.begin(), keyed.end());
+        sort_by_vertex(keyed, V.size(), [](const auto& x) { return x.first[0]; }, std::less<>());
         ProblemList bad("faces are duplicates of an earlier face (same three vertices)");
         for (std::size_t i = 1; i < keyed.size(); ++i)
             if (keyed[i].first == keyed[i - 1].first) {
@@ -161,9 +185,10 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
             const std::int64_t a = T[t][c], b = T[t][(c + 1) % 3];
             edges.push_back({std::min(a, b), std::max(a, b), t, c, a < b});
         }
-    std::sort(edges.begin(), edges.end(), [](const DirectedEdge& x, const DirectedEdge& y) {
-        return std::tie(x.lo, x.hi, x.triangle) < std::tie(y.lo, y.hi, y.triangle);
-    });
+    sort_by_vertex(edges, V.size(), [](const DirectedEdge& x) { return x.lo; },
+                   [](const DirectedEdge& x, const DirectedEdge& y) {
+                       return std::tie(x.lo, x.hi, x.triangle) < std::tie(y.lo, y.hi, y.triangle);
+                   });
     {
         ProblemList non_manifold("edges are non-manifold (shared by more than two faces)");
         ProblemList flipped("edges have faces of inconsistent orientation (both traverse the edge "
@@ -204,7 +229,8 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
         std::vector<std::pair<std::int64_t, std::size_t>> corner_of_vertex(3 * T.size());
         for (std::size_t t = 0; t < T.size(); ++t)
             for (int c = 0; c < 3; ++c) corner_of_vertex[3 * t + c] = {T[t][c], 3 * t + c};
-        std::sort(corner_of_vertex.begin(), corner_of_vertex.end());
+        // corners in increasing order within each vertex, as a sort of the pairs would give
+        sort_by_vertex(corner_of_vertex, V.size(), [](const auto& x) { return x.first; }, nullptr);
         ProblemList bad("vertices are non-manifold (their faces form several fans that touch "
                         "only at the vertex)");
         std::vector<std::size_t> roots;
