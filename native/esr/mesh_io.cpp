@@ -81,8 +81,6 @@ struct DirectedEdge {
     bool forward;          // true when the triangle traverses it lo -> hi
 };
 
-}  // namespace
-
 // `items` in the order of key(item), a vertex index in [0, n_keys), equal keys in their order
 // before: a counting sort, which the validation below uses instead of comparison sorts (they
 // were half of reading the 100k-face feline). Then `less`, unless nullptr, orders each group of
@@ -104,6 +102,8 @@ void sort_by_vertex(std::vector<T>& items, std::size_t n_keys, Key key, Less les
     }
     items.swap(sorted);
 }
+
+}  // namespace
 
 InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of)
 {
