@@ -254,15 +254,15 @@ double star_min_angle(const StarMap& star, const Eigen::Vector2d& c)
     return star_angles(star, c, smallest, sum) ? smallest : -1.0;
 }
 
-// One round of improve_slivers: every vertex of a face under max_angle_rad to its best nearby
-// point, if `move` accepts it. Returns the number of moves.
+// One round of improve_slivers: every vertex of a face under max_angle_rad to the best nearby
+// point that `move` accepts. Returns the number of moves.
 std::size_t improve_sliver_round(StageContext& ctx, double max_angle_rad, const MoveOptions& move, MoveStats& stats)
 {
-    std::vector<std::pair<double, Eigen::Vector2d>> ranked;
     TriMesh& m = ctx.work.mesh;
     StarMap star;
     std::vector<TriMesh::VertexHandle> vertices;
     std::vector<Eigen::Vector2d> candidates;
+    std::vector<std::pair<double, Eigen::Vector2d>> ranked;
     const std::size_t before = stats.moved;
     for (auto f : m.faces()) {
         const auto h = m.halfedge_handle(f);
@@ -292,6 +292,7 @@ std::size_t improve_sliver_round(StageContext& ctx, double max_angle_rad, const 
             const double angle = star_min_angle(star, cand);
             if (angle > now + 1e-3) ranked.emplace_back(angle, cand);
         }
+        if (ranked.empty()) continue;  // nothing to try: spare the star's fidelity errors
         std::stable_sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
         // The star's worst fidelity error (err of §4.1, admissible up to 1) may grow only up to
         // kSliverErrorBudget: admissible moves chosen by angle alone raised triceratops'

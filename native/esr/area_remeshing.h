@@ -48,9 +48,9 @@ std::size_t remove_slivers(StageContext& ctx, double max_angle_rad);
 /// Moves the vertices of faces whose smallest angle is below `max_angle_rad` to a place among
 /// their smoothing targets and short steps in 12 directions (2 along a curve) that raises the
 /// smallest angle in the star map, the best first that is accepted, if the 3-D star's smallest
-/// angle does not fall (at most `rounds` rounds). Where a star already fails the fidelity test its faces may end up
-/// `worsening_tolerance` x worse than its worst (MoveOptions::no_worse_tolerance). Returns the
-/// number of moves.
+/// angle does not fall (at most `rounds` rounds). Where a star already fails the fidelity test
+/// its faces may end up `worsening_tolerance` x worse than its worst
+/// (MoveOptions::no_worse_tolerance). Returns the number of moves.
 std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds, double worsening_tolerance);
 
 /// m_step passes, angle-based and centroid in turn (angle first), each followed by a Delaunay

@@ -55,10 +55,9 @@ constexpr double kBestAngleFloorRad = 40.0 * M_PI / 180.0;
 // rims (one-ring normals 90-150 deg apart) whose every move made one face a little worse (1.918
 // -> 1.938 at a step of 1 % of the star). Seeds 1-8, min angle: helmet 11.8 -> 16.6 deg (paper
 // 14.8; seeds 9-16 13.7), cow 11.9 -> 12.8, triceratops 6.1 -> 7.5, horse 9.4 -> 11.6, feline
-// 9.3 -> 10.7;
-// Hausdorff errors and the irregular share unchanged (within 0.05e-3 and 0.05 points). 0.15
-// gave 16.5 deg on the helmet, 0.6 and 1.0 no more than 0.3. In one phase with the tolerance
-// from the start the greedy moves blocked each other (cow seed 1: 14.2 -> 12.3 deg).
+// 9.3 -> 10.7; Hausdorff errors and the irregular share unchanged (within 0.05e-3 and 0.05
+// points). 0.15 gave 16.5 deg on the helmet, 0.6 and 1.0 no more than 0.3. In one phase with
+// the tolerance from the start the greedy moves blocked each other (cow seed 1: 14.2 -> 12.3).
 constexpr double kSliverWorseningTolerance = 0.3;
 // Stage 1 splits edges longer than this times the size field's length before decimating.
 constexpr double kLongEdgeRatio = 4.0 / 3.0;
