@@ -158,8 +158,18 @@ private:
         return kept;
     }
 
-    // After an operation around `seeds`: bump versions in the 2-ring (lifting tabus), smooth the
-    // 1-ring once by angles, and re-classify the edges of the 2-ring.
+    // After an operation around `seeds`: bump versions in the 2-ring (lifting tabus) and
+    // re-classify the edges of the 2-ring. The paper (§5.2) also smooths the touched region once
+    // by angles after each operation, lest the error condition block the next ones. Here it did
+    // block some (cow: 1,240 -> 1,612 refused operations) but the queue found other ways down
+    // (R after 263 -> 258; feline 749 -> 750), and without it the stage takes half the time
+    // (cow 0.89 -> 0.60e9 instructions, feline 0.63 -> 0.38 s). Seeds 1-24, cow and helmet:
+    // irregular 7.42 -> 7.49 % and 5.78 -> 5.62 %, mean min angle +0.3 deg, Hausdorff errors
+    // within 0.07e-3; seeds 1-8 on triceratops, horse, feline, camel, elephant, mushroom:
+    // irregular and errors within the seeds' spread; over 16 seeds fandisk's error 2.64 ->
+    // 2.82e-3 and blobby_3cc's 4.03 -> 4.18e-3 (spreads 2.0-3.3 and 3.5-5.3). Session 7 measured
+    // only 0.3 % fewer instructions without it, on an earlier build; why that differed is not
+    // known.
     void after_change(const std::vector<TriMesh::VertexHandle>& seeds);
     // every edge with an end in `vs`, once each, in handle order
     std::vector<TriMesh::EdgeHandle> edges_around(const std::vector<TriMesh::VertexHandle>& vs) const
@@ -216,15 +226,6 @@ void Regularizer::after_change(const std::vector<TriMesh::VertexHandle>& seeds)
     }
     std::sort(ring1.begin(), ring1.end());
     ring1.erase(std::unique(ring1.begin(), ring1.end()), ring1.end());
-    // one angle-based smoothing iteration on the touched region (paper §5.2)
-    StarMap star;
-    MoveStats moves;
-    for (auto v : ring1) {
-        if (ctx_.work.type(v) == VertexType::Corner || !build_star_map(ctx_.work, v, star)) continue;
-        Eigen::Vector2d target;
-        if (angle_target(star, target)) move_vertex(ctx_.work, ctx_.map, star, target, ctx_.move, moves);
-    }
-    ctx_.moves += moves;
     for (auto v : ring1) {
         ring2.push_back(v);
         for (auto w : m_.vv_range(v)) ring2.push_back(w);

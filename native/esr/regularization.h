@@ -1,7 +1,7 @@
 // esr/regularization.h: stage 3, connectivity regularization (paper §5, ALGORITHM.md §14): the
 // valence "puzzle" solved with easy flips, splits of long edges, collapses of short edges and
-// walks of drifting edges, all in one priority queue, with a single angle-smoothing iteration
-// on the touched region after each operation and budgets that make it terminate.
+// walks of drifting edges, all in one priority queue, with budgets that make it terminate.
+// Unlike the paper, no smoothing after each operation (Regularizer::after_change says why).
 #pragma once
 
 #include "esr/stage_context.h"
