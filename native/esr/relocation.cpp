@@ -178,8 +178,38 @@ int containing_triangle(const StarMap& star, const Eigen::Vector2d& p, Bary& b)
 
 // One attempt of move_vertex at `goal` (inside the kernel): lift, validate, apply or leave v as
 // it was.
+// Star triangle j with the centre at xv, and the surface normals facing it.
+FaceSample star_face(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, std::size_t j, const Vec3& xv)
+{
+    const TriMesh& m = work.mesh;
+    const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
+    FaceSample f;
+    f.x[0] = xv;
+    f.x[1] = m.point(a);
+    f.x[2] = m.point(b);
+    Vec3 nf = (f.x[1] - f.x[0]) % (f.x[2] - f.x[0]);
+    const double len = nf.norm();
+    if (len > 0.0) nf /= len;
+    f.n[0] = map.normal_facing(work, star.center, nf);
+    f.n[1] = map.normal_facing(work, a, nf);
+    f.n[2] = map.normal_facing(work, b, nf);
+    return f;
+}
+
+// The star's worst fidelity error as it is, at least 1 (admissible stars count as 1).
+double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, const FidelityThresholds& t)
+{
+    double worst = 1.0;
+    const Vec3 x = work.mesh.point(star.center);
+    for (std::size_t j = 0; j < star.triangle_count(); ++j)
+        worst = std::max(worst, fidelity_error(star_face(work, map, star, j, x), t));
+    return worst;
+}
+
+// `old_worst`: star_worst_error before the move, for move_vertex's second try (faces no worse
+// than it are accepted); 1 for the first try (admissible faces only).
 MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& goal,
-                     const MoveOptions& options, bool no_worse)
+                     const MoveOptions& options, double old_worst)
 {
     TriMesh& m = work.mesh;
     const auto v = star.center;
@@ -238,25 +268,6 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     const SurfacePoint old_point = work.surface(v);
     const Vec3 old_normal = work.surface_normal(v);
     const double old_arc = work.arc(v);
-    // star triangle j with the centre at xv, and the surface normals facing it
-    auto star_face = [&](std::size_t j, const Vec3& xv) {
-        const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
-        FaceSample f;
-        f.x[0] = xv;
-        f.x[1] = m.point(a);
-        f.x[2] = m.point(b);
-        Vec3 nf = (f.x[1] - f.x[0]) % (f.x[2] - f.x[0]);
-        const double len = nf.norm();
-        if (len > 0.0) nf /= len;
-        f.n[0] = map.normal_facing(work, v, nf);
-        f.n[1] = map.normal_facing(work, a, nf);
-        f.n[2] = map.normal_facing(work, b, nf);
-        return f;
-    };
-    double old_worst = 1.0;  // the star's worst fidelity error as it is, for no_worse
-    if (no_worse)
-        for (std::size_t j = 0; j < star.triangle_count(); ++j)
-            old_worst = std::max(old_worst, fidelity_error(star_face(j, old_x), options.fidelity));
     for (std::size_t j = 0; j < star.triangle_count(); ++j) {
         const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
         const Vec3 old_n = (m.point(a) - old_x) % (m.point(b) - old_x);
@@ -269,10 +280,10 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     m.point(v) = new_x;
     bool admissible = true;
     for (std::size_t j = 0; j < star.triangle_count() && admissible; ++j) {
-        const FaceSample f = star_face(j, new_x);
+        const FaceSample f = star_face(work, map, star, j, new_x);
         // A "no worse than before" rule for every move, as collapses have, measured a worse
-        // Hausdorff error on the helmet (10.5e-3 against 7.4e-3): moves give admissible faces,
-        // unless `no_worse` (move_vertex's second try, which checks the gap to M_O).
+        // Hausdorff error on the helmet (10.5e-3 against 7.4e-3): moves give admissible faces
+        // except in move_vertex's second try (old_worst > 1), which checks the gap to M_O.
         admissible = is_admissible(f, options.fidelity, map.min_twice_area()) ||
                      (old_worst > 1.0 &&
                       fidelity_error(f, options.fidelity) <= old_worst * (1.0 + options.no_worse_tolerance));
@@ -328,23 +339,23 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
     // where the full one cannot, which is what a line search would find. Two halvings against
     // none, 3 seeds each: mean min angle +0.4 deg on cow and helmet, +0.25 on horse, -0.1 on
     // triceratops, irregular share within +-0.3 points.
-    auto attempts = [&](bool no_worse) {
+    auto attempts = [&](double old_worst) {
         MoveRefusal r = MoveRefusal::None;
         Eigen::Vector2d step = goal;
         for (int attempt = 0; attempt <= options.refused_step_halvings; ++attempt, step *= 0.5) {
-            r = try_move(work, map, star, step, options, no_worse);
+            r = try_move(work, map, star, step, options, old_worst);
             if (r != MoveRefusal::Inadmissible && r != MoveRefusal::NoGain) break;
         }
         return r;
     };
-    MoveRefusal r = attempts(false);
+    MoveRefusal r = attempts(1.0);
     if (r == MoveRefusal::Inadmissible && options.relaxed_gap_fraction > 0.0) {
         // the second try: faces no worse than the star's worst, if the gap to M_O stays small
         const double limit = std::max(star_gap(work, map, v), options.relaxed_gap_fraction * star.mean_radius);
         const SurfacePoint old_point = work.surface(v);
         const Vec3 old_normal = work.surface_normal(v), old_x = work.mesh.point(v);
         const double old_arc = work.arc(v);
-        r = attempts(true);
+        r = attempts(star_worst_error(work, map, star, options.fidelity));
         if (r == MoveRefusal::None && star_gap(work, map, v) > limit) {
             work.set_surface(v, old_point, old_normal);
             if (on_curve) work.set_curve_position(v, work.curve(v), old_arc);
