@@ -158,11 +158,14 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
         queue.pop_front();
         queued[e.idx()] = 0;
         if (m.status(e).deleted()) continue;
+        // The angle rule first: it refuses most edges and is cheaper than the topology test
+        // (flip_ok walks around a vertex) and LocalOps::flip's hinge; LocalOps::flip applies
+        // it again, so only the refusal counts change (fewer refused_no_gain).
+        double before = 0.0;  // the faces' smallest angle, as min_angle_tan
+        if (m.is_boundary(e) || !flip_raises_min_angle(m, e, kDelaunayMinGainRad, &before)) continue;
         bool repair = false;
         if (keep_regularity) {
-            // the angle rule before the valences: it is cheaper and refuses most edges
-            double before = 0.0;  // the faces' smallest angle, as min_angle_tan
-            if (!flip_ok(m, e) || !flip_raises_min_angle(m, e, kDelaunayMinGainRad, &before)) continue;
+            if (!flip_ok(m, e)) continue;
             repair = before < repair_tan;
             if (!repair && flip_valence_energy_change(ctx.work, e) > 0) continue;
         }
