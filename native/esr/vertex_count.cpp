@@ -96,11 +96,17 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
     };
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
     std::vector<std::uint32_t> stamp(m.n_edges(), 0);  // the live entry's stamp; 0: none (refused)
+    std::vector<double> live_key(m.n_edges(), 0.0);    // the live entry's key
     auto ratio = [&](TriMesh::EdgeHandle e) { return size.length_ratio(ctx.work, e); };
     std::uint32_t clock = 0;
+    // An edge whose live entry already has its key is not pushed again: the entry pops where a
+    // new one would (equal key and edge), and the heap stays a third smaller.
     auto push = [&](TriMesh::EdgeHandle e) {
+        const double key = ratio(e);
+        if (stamp[e.idx()] != 0 && live_key[e.idx()] == key) return;
         stamp[e.idx()] = ++clock;
-        queue.push({ratio(e), e.idx(), clock});
+        live_key[e.idx()] = key;
+        queue.push({key, e.idx(), clock});
     };
     for (auto e : m.edges()) push(e);
     auto live = static_cast<std::int64_t>(ctx.work.live_vertex_count());
