@@ -332,19 +332,23 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
         const auto q = m.to_vertex_handle(m.next_halfedge_handle(g));
         const Vec3 &xp = m.point(p), &xq = m.point(q);
         if (!((unit_normal(xb, xp, xq) | unit_normal(m.point(a), xp, xq)) > 0.0)) return OpRefusal::Geometry;
-        // no face may end up with three feature edges
-        const auto ep = find_halfedge(m, b, p), eq = find_halfedge(m, q, b);
-        const bool fp = work_.is_feature(m.edge_handle(g)) || (ep.is_valid() && work_.is_feature(m.edge_handle(ep)));
-        const bool fq = (eq.is_valid() && work_.is_feature(m.edge_handle(eq))) ||
-                        work_.is_feature(m.edge_handle(m.prev_halfedge_handle(g)));
-        if (fp && fq && work_.is_feature(m.edge_handle(m.next_halfedge_handle(g)))) return OpRefusal::Feature;
+        // no face may end up with three feature edges (its edge p-q first: it is rarely one, and
+        // the others need walks around b)
+        const auto ep = find_halfedge(m, b, p);
+        if (work_.is_feature(m.edge_handle(m.next_halfedge_handle(g)))) {
+            const auto eq = find_halfedge(m, q, b);
+            const bool fp = work_.is_feature(m.edge_handle(g)) || (ep.is_valid() && work_.is_feature(m.edge_handle(ep)));
+            const bool fq = (eq.is_valid() && work_.is_feature(m.edge_handle(eq))) ||
+                            work_.is_feature(m.edge_handle(m.prev_halfedge_handle(g)));
+            if (fp && fq) return OpRefusal::Feature;
+        }
         if (!face_admissible(b, xb, p, xp, q, xq) && !face_admissible(b, xb, p, xp, q, xq, worst_old_error()) &&
             !(repair && faces_surface(b, xb, p, xp, q, xq) && edge_near_surface(b, xb, p, xp, q) &&
               edge_near_surface(b, xb, q, xq, p)) &&
             !tiny())
             return OpRefusal::Inadmissible;
         // a's edge to p becomes b's: it may now bridge between two feature vertices
-        if (!find_halfedge(m, b, p).is_valid() && !work_.is_feature(m.edge_handle(g)) && !bridge_ok(b, xb, p, xp, q) &&
+        if (!ep.is_valid() && !work_.is_feature(m.edge_handle(g)) && !bridge_ok(b, xb, p, xp, q) &&
             !tiny())
             return OpRefusal::Inadmissible;
         smallest = std::min(smallest, min_triangle_angle(xb, xp, xq));
