@@ -62,7 +62,8 @@ private:
         if (m_.status(e).deleted()) return EdgeKind::None;
         const auto h = m_.halfedge_handle(e, 0);
         const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
-        if (flip_possible(e) && flip_energy_change(e) < 0) return EdgeKind::Easy;
+        // the energy first: four cached valences, where flip_possible walks around a vertex
+        if (flip_energy_change(e) < 0 && flip_possible(e)) return EdgeKind::Easy;
         const int da = delta(a), db = delta(b);
         // splits and collapses only while they keep |V| within half a percent of the target
         const double slack = 0.005 * static_cast<double>(target_);
