@@ -366,9 +366,10 @@ bool Regularizer::flip_search(const std::vector<TriMesh::VertexHandle>& around, 
     // first an easy flip anywhere here, then the deeper searches
     for (int pass = 0; pass < 2; ++pass)
         for (auto e : edges) {
-            if (m_.status(e).deleted() || tabu(e) || !flip_possible(e)) continue;
+            if (m_.status(e).deleted() || tabu(e)) continue;
             const int d = flip_energy_change(e);
             if (pass == 0 ? energy + d >= 0 : (depth <= 1 || energy + d > 0)) continue;
+            if (!flip_possible(e)) continue;
             if (search_budget_-- <= 0) return false;
             if (flip(e) != OpRefusal::None) continue;
             const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
