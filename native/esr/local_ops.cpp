@@ -146,7 +146,7 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_ga
     }
     if (!faithful || !bridge_ok(c, xc, d, xd, a)) return refuse(OpRefusal::Inadmissible);
 
-    m.flip(e);
+    flip_edge(m, e);
     return refuse(OpRefusal::None);
 }
 

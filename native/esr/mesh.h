@@ -103,4 +103,34 @@ inline bool flip_ok(const TriMesh& m, TriMesh::EdgeHandle e)
     return c != d && !joined(m, c, d);
 }
 
+/// Flips e for one with flip_ok(m, e): quad (a, b, c, d), faces (a, b, c) and (b, a, d) become
+/// (c, a, d) and (d, b, c), with the same handles as OpenMesh's flip(). Debian builds OpenMesh
+/// with assertions, so its flip() runs is_flip_ok() and handle checks every time (about 3 % of
+/// the cow's calling thread, where the caller has checked already).
+inline void flip_edge(TriMesh& m, TriMesh::EdgeHandle e)
+{
+    const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);  // h: a -> b, o: b -> a
+    const auto h1 = m.next_halfedge_handle(h), h2 = m.next_halfedge_handle(h1);  // b -> c, c -> a
+    const auto o1 = m.next_halfedge_handle(o), o2 = m.next_halfedge_handle(o1);  // a -> d, d -> b
+    const auto a = m.to_vertex_handle(o), b = m.to_vertex_handle(h);
+    const auto c = m.to_vertex_handle(h1), d = m.to_vertex_handle(o1);
+    const auto fh = m.face_handle(h), fo = m.face_handle(o);
+    // h becomes d -> c in face (d, c, a) = (c, a, d); o becomes c -> d in face (c, d, b) = (d, b, c)
+    m.set_vertex_handle(h, c);
+    m.set_vertex_handle(o, d);
+    m.set_next_halfedge_handle(h, h2);   // d -> c, c -> a
+    m.set_next_halfedge_handle(h2, o1);  // c -> a, a -> d
+    m.set_next_halfedge_handle(o1, h);   // a -> d, d -> c
+    m.set_next_halfedge_handle(o, o2);   // c -> d, d -> b
+    m.set_next_halfedge_handle(o2, h1);  // d -> b, b -> c
+    m.set_next_halfedge_handle(h1, o);   // b -> c, c -> d
+    m.set_face_handle(o1, fh);
+    m.set_face_handle(h1, fo);
+    m.set_halfedge_handle(fh, h);
+    m.set_halfedge_handle(fo, o);
+    // a and b lose the edge: an outgoing halfedge that was it moves to the next one around
+    if (m.halfedge_handle(b) == o) m.set_halfedge_handle(b, h1);
+    if (m.halfedge_handle(a) == h) m.set_halfedge_handle(a, o1);
+}
+
 }  // namespace esr

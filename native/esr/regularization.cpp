@@ -118,7 +118,7 @@ private:
     {
         if (!flip_ok(m_, e)) return;
         const auto ends = flip_ends(e);
-        m_.flip(e);
+        flip_edge(m_, e);
         count_flip(ends);
     }
     // the ends of e, then the vertices opposite it

@@ -53,6 +53,41 @@ TEST(Topology, ValenceAndFlipOkAgreeWithOpenMesh)
     }
 }
 
+TEST(Topology, FlipEdgeLeavesTheConnectivityOpenMeshFlipLeaves)
+{
+    // every flippable edge of a grid (boundary and corner vertices), a fan and a sphere, once
+    // each, flipped on two copies by OpenMesh and by flip_edge; then every handle compared
+    int flips = 0;
+    for (const TriMesh& start : {mesh_of(grid(5, 4)), mesh_of(fan(7)), mesh_of(icosphere(1))}) {
+        TriMesh theirs = start, ours = start;
+        for (auto e : start.edges()) {
+            if (!flip_ok(theirs, e)) continue;
+            // every other flip with both ends' outgoing halfedges on e (interior ends may point
+            // anywhere), so that the flip must move them
+            const auto h = theirs.halfedge_handle(e, 0), o = theirs.halfedge_handle(e, 1);
+            const auto a = theirs.from_vertex_handle(h), b = theirs.to_vertex_handle(h);
+            if (flips % 2 == 0 && !theirs.is_boundary(a) && !theirs.is_boundary(b))
+                for (TriMesh* m : {&theirs, &ours}) {
+                    m->set_halfedge_handle(a, h);
+                    m->set_halfedge_handle(b, o);
+                }
+            theirs.flip(e);
+            flip_edge(ours, e);
+            ++flips;
+            for (auto h : theirs.halfedges()) {
+                ASSERT_EQ(ours.to_vertex_handle(h), theirs.to_vertex_handle(h)) << "halfedge " << h.idx();
+                ASSERT_EQ(ours.next_halfedge_handle(h), theirs.next_halfedge_handle(h)) << "halfedge " << h.idx();
+                ASSERT_EQ(ours.prev_halfedge_handle(h), theirs.prev_halfedge_handle(h)) << "halfedge " << h.idx();
+                ASSERT_EQ(ours.face_handle(h), theirs.face_handle(h)) << "halfedge " << h.idx();
+            }
+            for (auto f : theirs.faces()) ASSERT_EQ(ours.halfedge_handle(f), theirs.halfedge_handle(f));
+            for (auto v : theirs.vertices()) ASSERT_EQ(ours.halfedge_handle(v), theirs.halfedge_handle(v));
+        }
+        for (auto v : ours.vertices()) EXPECT_EQ(valence(ours, v), static_cast<int>(ours.valence(v)));
+    }
+    EXPECT_GT(flips, 30);
+}
+
 TEST(Topology, CollapseOkAgreesWithOpenMeshWhileCollapsing)
 {
     // collapse a sphere and a grid down, edge after edge, checking every halfedge on the way:
