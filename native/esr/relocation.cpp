@@ -82,11 +82,11 @@ bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star
     theta.clear();
     const Vec3& x = m.point(v);
     auto h = start;
-    const std::size_t n_out = valence(m, v);
-    for (std::size_t step = 0; step < n_out; ++step) {
+    // once around (bounded as valence() is, though a valid mesh always comes back to start)
+    for (std::size_t step = 0; step == 0 || (h != start && step < m.n_halfedges()); ++step) {
         star.ring.push_back(m.to_vertex_handle(h));
         star.radius.push_back((m.point(m.to_vertex_handle(h)) - x).norm());
-        if (work.is_feature(m.edge_handle(h)) && type == VertexType::Curve) {
+        if (type == VertexType::Curve && work.is_feature(m.edge_handle(h))) {
             if (star.curve_forward < 0) star.curve_forward = static_cast<int>(star.ring.size() - 1);
             else star.curve_backward = static_cast<int>(star.ring.size() - 1);
         }
