@@ -1,7 +1,5 @@
 #include "esr/regularization.h"
 
-#include "esr/area_remeshing.h"
-
 #include <algorithm>
 #include <array>
 #include <cmath>

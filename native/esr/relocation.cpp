@@ -176,8 +176,6 @@ int containing_triangle(const StarMap& star, const Eigen::Vector2d& p, Bary& b)
     return j;
 }
 
-// One attempt of move_vertex at `goal` (inside the kernel): lift, validate, apply or leave v as
-// it was.
 // Star triangle j with the centre at xv, and the surface normals facing it.
 FaceSample star_face(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, std::size_t j, const Vec3& xv)
 {
@@ -206,8 +204,9 @@ double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarM
     return worst;
 }
 
-// `old_worst`: star_worst_error before the move, for move_vertex's second try (faces no worse
-// than it are accepted); 1 for the first try (admissible faces only).
+// One attempt of move_vertex at `goal` (inside the kernel): lift, validate, apply or leave v as
+// it was. `old_worst`: star_worst_error before the move, for move_vertex's second try (faces no
+// worse than it are accepted); 1 for the first try (admissible faces only).
 MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& goal,
                      const MoveOptions& options, double old_worst)
 {

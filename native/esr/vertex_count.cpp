@@ -99,8 +99,8 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
     std::vector<double> live_key(m.n_edges(), 0.0);    // the live entry's key
     auto ratio = [&](TriMesh::EdgeHandle e) { return size.length_ratio(ctx.work, e); };
     std::uint32_t clock = 0;
-    // An edge whose live entry already has its key is not pushed again: the entry pops where a
-    // new one would (equal key and edge), and the heap stays a third smaller.
+    // An edge whose live entry already has its key is not pushed again: that entry pops where a
+    // new one would (equal key and edge), so only the push and the stale pop are saved.
     auto push = [&](TriMesh::EdgeHandle e) {
         const double key = ratio(e);
         if (stamp[e.idx()] != 0 && live_key[e.idx()] == key) return;
