@@ -95,6 +95,63 @@ TEST(Parameterization, RandomPatchesOnAMeshWithBoundaryAreDisks)
     check_random_patches(mesh_of(grid(12, 9)), 300, 6, 3);
 }
 
+// Every interior vertex of a flattening is the mean-value average of its neighbours (Floater
+// 2003), to 1e-10 of the unit disk: the solver's answer, checked on small and large patches
+// (a dense solve for the small ones was tried, README "Patch solver").
+TEST(Parameterization, InteriorVerticesAreTheirMeanValueAverage)
+{
+    const TriMesh mesh = mesh_of(icosphere(5));
+    PatchBuilder builder(mesh);
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> face(0, static_cast<int>(mesh.n_faces()) - 1);
+    int small = 0, large = 0;
+    for (int k = 0; k < 60; ++k) {
+        // the other two faces up to 0.05, 0.2 or 0.4 away (0-3, ~60 and ~300 interior vertices)
+        TriMesh::FaceHandle f[3];
+        f[0] = TriMesh::FaceHandle(face(rng));
+        const double reach = k % 3 == 0 ? 0.05 : (k % 3 == 1 ? 0.2 : 0.4);
+        const Vec3 c0 = mesh.calc_face_centroid(f[0]);
+        for (int i = 1; i < 3; ++i)
+            do f[i] = TriMesh::FaceHandle(face(rng));
+            while ((mesh.calc_face_centroid(f[i]) - c0).norm() > reach);
+        Patch p;
+        PatchFailure why;
+        ASSERT_TRUE(builder.build(f[0], f[1], f[2], p, why)) << to_string(why);
+        ASSERT_FALSE(p.used_tutte_fallback);
+        std::map<int, int> local;  // original vertex -> index in the patch
+        for (std::size_t i = 0; i < p.vertices.size(); ++i) local[p.vertices[i].idx()] = static_cast<int>(i);
+        int interior = 0;
+        double worst = 0.0;
+        for (std::size_t i = 0; i < p.vertices.size(); ++i) {
+            if (p.uv[i].norm() > 1.0 - 1e-9) continue;  // on the boundary circle
+            ++interior;
+            const auto v = p.vertices[i];
+            const Vec3& x = mesh.point(v);
+            Eigen::Vector2d sum(0.0, 0.0);
+            double total = 0.0;
+            for (auto h : mesh.voh_range(v)) {
+                // tan(alpha / 2) of the angles at v on both sides of the edge (v, w)
+                auto half_tan = [&](const Vec3& a, const Vec3& b) {
+                    return (a % b).norm() / (a.norm() * b.norm() + (a | b));
+                };
+                const auto w = mesh.to_vertex_handle(h);
+                const Vec3 e = mesh.point(w) - x;
+                const Vec3 next = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))) - x;
+                const Vec3 prev = mesh.point(mesh.from_vertex_handle(mesh.prev_halfedge_handle(mesh.opposite_halfedge_handle(h)))) - x;
+                const double weight = (half_tan(e, next) + half_tan(prev, e)) / e.norm();
+                ASSERT_TRUE(local.count(w.idx())) << "an interior vertex's neighbour is not in the patch";
+                sum += weight * p.uv[local[w.idx()]];
+                total += weight;
+            }
+            worst = std::max(worst, (sum / total - p.uv[i]).norm());
+        }
+        EXPECT_LT(worst, 1e-10) << "patch with " << interior << " interior vertices";
+        (interior <= 64 ? small : large) += interior > 3;
+    }
+    EXPECT_GT(small, 10);
+    EXPECT_GT(large, 10);
+}
+
 TEST(Parameterization, SingleFacePatchIsATriangleOnTheCircle)
 {
     const TriMesh m = mesh_of(icosphere(1));
