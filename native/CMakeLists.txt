@@ -2,6 +2,7 @@
 add_library(esr_core STATIC
   esr/options.cpp
   esr/mesh_io.cpp
+  esr/mesh_formats.cpp
   esr/triangle_tree.cpp
   esr/metrics.cpp
   esr/record.cpp

@@ -1,6 +1,7 @@
 #include "esr/mesh_io.h"
 
 #include "esr/errors.h"
+#include "esr/mesh_formats.h"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -9,11 +10,9 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <iterator>
-#include <string_view>
 #include <type_traits>
 #include <fstream>
 #include <functional>
@@ -349,128 +348,6 @@ bool is_supported(const std::string& ext)
     return ext == "off" || ext == "obj" || ext == "ply" || ext == "stl";
 }
 
-// OpenMesh's OFF reader parses coordinates as float, which costs input precision, and turns
-// a "nan" into an unreadable line. OFF is simple enough to read exactly here: the whole file
-// in one buffer, tokens cut by hand and converted by std::from_chars (stream extraction and
-// std::stod took about 0.3 s for the feline's 100k faces, a tenth of its remesh).
-class OffTokens {
-public:
-    explicit OffTokens(std::string text) : text_(std::move(text)) {}
-
-    /// The next token, skipping white space and '#' comments to the end of their line.
-    bool next(std::string_view& tok)
-    {
-        const std::size_t n = text_.size();
-        while (pos_ < n) {
-            const char c = text_[pos_];
-            if (c == '#') {
-                while (pos_ < n && text_[pos_] != '\n') ++pos_;
-            } else if (std::isspace(static_cast<unsigned char>(c))) {
-                ++pos_;
-            } else {
-                break;
-            }
-        }
-        if (pos_ >= n) return false;
-        const std::size_t begin = pos_;
-        while (pos_ < n && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
-        tok = std::string_view(text_).substr(begin, pos_ - begin);
-        return true;
-    }
-    /// Skips what is left of the current line (per-vertex colours, normals, face colours).
-    void skip_line()
-    {
-        while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
-    }
-
-private:
-    std::string text_;
-    std::size_t pos_ = 0;
-};
-
-bool off_double(std::string_view s, double& out)
-{
-    if (!s.empty() && s[0] == '+') s.remove_prefix(1);
-    if (s.empty()) return false;
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-    if (ec == std::errc::result_out_of_range) {
-        // overflow becomes +-inf (reported as non-finite later), underflow 0: what strtod says
-        out = std::strtod(std::string(s).c_str(), nullptr);
-        return true;
-    }
-    return ec == std::errc() && end == s.data() + s.size();
-}
-
-bool off_int(std::string_view s, std::int64_t& out)
-{
-    if (!s.empty() && s[0] == '+') s.remove_prefix(1);
-    if (s.empty()) return false;
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-    return ec == std::errc() && end == s.data() + s.size();
-}
-
-bool read_off_exact(std::istream& in, TriangleSoup& soup, std::vector<std::int64_t>& source_face_of,
-                    std::size_t& polygons_triangulated, std::string& error)
-{
-    std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    if (in.bad()) return error = "reading failed", false;
-    OffTokens tokens(std::move(text));
-    std::string_view tok;
-    if (!tokens.next(tok)) return error = "the file is empty", false;
-    std::int64_t nv = 0, nf = 0, ne = 0;
-    std::string_view counts[3];
-    if (tok == "OFF") {
-        if (!tokens.next(counts[0])) return error = "no vertex count after OFF", false;
-    } else if (tok.size() > 3 && tok.substr(0, 3) == "OFF" && std::isdigit(static_cast<unsigned char>(tok[3]))) {
-        counts[0] = tok.substr(3);  // "OFF8 12 0" written without a space
-    } else if (tok.find("OFF") != std::string_view::npos) {
-        return error = "OFF variant '" + std::string(tok) + "' is not supported (only plain ASCII OFF)", false;
-    } else {
-        counts[0] = tok;  // header line omitted, as some writers do
-    }
-    if (!tokens.next(counts[1]) || !tokens.next(counts[2]) || !off_int(counts[0], nv) || !off_int(counts[1], nf) ||
-        !off_int(counts[2], ne) || nv < 0 || nf < 0)
-        return error = "the OFF header must give vertex, face and edge counts", false;
-    constexpr std::int64_t kMaxElements = std::int64_t(1) << 31;
-    if (nv >= kMaxElements || nf >= kMaxElements)
-        return error = "the OFF header asks for more than 2^31 vertices or faces", false;
-
-    soup.vertices.resize(static_cast<std::size_t>(nv));
-    for (std::int64_t i = 0; i < nv; ++i) {
-        for (int k = 0; k < 3; ++k) {
-            if (!tokens.next(tok)) return error = "the file ends inside vertex " + std::to_string(i), false;
-            if (!off_double(tok, soup.vertices[i][k]))
-                return error = "vertex " + std::to_string(i) + " has an unreadable coordinate '" + std::string(tok) +
-                               "'",
-                       false;
-        }
-        tokens.skip_line();
-    }
-    soup.triangles.reserve(static_cast<std::size_t>(nf));
-    source_face_of.reserve(static_cast<std::size_t>(nf));
-    std::vector<std::int64_t> polygon;
-    for (std::int64_t f = 0; f < nf; ++f) {
-        std::int64_t corners = 0;
-        if (!tokens.next(tok)) return error = "the file ends before face " + std::to_string(f), false;
-        if (!off_int(tok, corners) || corners < 3 || corners > 100000)
-            return error = "face " + std::to_string(f) + " has a bad corner count '" + std::string(tok) + "'", false;
-        polygon.resize(static_cast<std::size_t>(corners));
-        for (auto& idx : polygon) {
-            if (!tokens.next(tok)) return error = "the file ends inside face " + std::to_string(f), false;
-            if (!off_int(tok, idx))
-                return error = "face " + std::to_string(f) + " has an unreadable index '" + std::string(tok) + "'",
-                       false;
-        }
-        tokens.skip_line();  // optional face colour
-        if (corners > 3) ++polygons_triangulated;
-        for (std::int64_t k = 1; k + 1 < corners; ++k) {
-            soup.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
-            source_face_of.push_back(f);
-        }
-    }
-    return true;
-}
-
 }  // namespace
 
 InputMesh read_mesh(const std::string& path)
@@ -482,38 +359,44 @@ InputMesh read_mesh(const std::string& path)
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InvalidInputError("cannot read '" + path + "': the file does not exist or is not readable");
 
-    TriangleSoup soup;
-    std::vector<std::int64_t> source_face_of;
-    std::size_t polygons_triangulated = 0;
-    if (ext == "off") {
-        std::string error;
-        if (!read_off_exact(probe, soup, source_face_of, polygons_triangulated, error))
-            throw InvalidInputError("cannot read '" + path + "': " + error);
-    } else {
+    FileMesh file;
+    if (ext == "stl") {
         PolyMesh scratch;
         RecordingImporter importer(scratch);
         OpenMesh::IO::Options io_options;
         if (!OpenMesh::IO::IOManager().read(path, importer, io_options))
             throw InvalidInputError("cannot read '" + path + "': OpenMesh could not parse it as " + ext);
-        soup.vertices.resize(scratch.n_vertices());
+        file.soup.vertices.resize(scratch.n_vertices());
         for (auto v : scratch.vertices()) {
             const auto& p = scratch.point(v);
-            soup.vertices[v.idx()] = {p[0], p[1], p[2]};
+            file.soup.vertices[v.idx()] = {p[0], p[1], p[2]};
         }
         importer.offsets.push_back(importer.indices_flat.size());
+        std::vector<std::int64_t> polygon;
         for (std::size_t f = 0; f + 1 < importer.offsets.size(); ++f) {
             const std::size_t begin = importer.offsets[f], end = importer.offsets[f + 1];
             if (end - begin < 3)
                 throw InvalidInputError("'" + path + "': face " + std::to_string(f) + " has only " +
                                         std::to_string(end - begin) + " corners");
-            if (end - begin > 3) ++polygons_triangulated;
+            if (end - begin > 3) ++file.polygons_triangulated;
             for (std::size_t k = begin + 1; k + 1 < end; ++k) {
-                soup.triangles.push_back(
+                file.soup.triangles.push_back(
                     {importer.indices_flat[begin], importer.indices_flat[k], importer.indices_flat[k + 1]});
-                source_face_of.push_back(static_cast<std::int64_t>(f));
+                file.source_face_of.push_back(static_cast<std::int64_t>(f));
             }
         }
+    } else {
+        const std::string bytes{std::istreambuf_iterator<char>(probe), std::istreambuf_iterator<char>()};
+        if (probe.bad()) throw InvalidInputError("cannot read '" + path + "': reading failed");
+        std::string error;
+        const bool ok = ext == "off"   ? read_off(bytes, file, error)
+                        : ext == "obj" ? read_obj(bytes, file, error)
+                                       : read_ply(bytes, file, error);
+        if (!ok) throw InvalidInputError("cannot read '" + path + "': " + error);
     }
+    const TriangleSoup& soup = file.soup;
+    const std::vector<std::int64_t>& source_face_of = file.source_face_of;
+    const std::size_t polygons_triangulated = file.polygons_triangulated;
     try {
         InputMesh result = build_mesh(soup, source_face_of);
         result.report.polygons_triangulated = polygons_triangulated;
@@ -526,57 +409,19 @@ InputMesh read_mesh(const std::string& path)
     }
 }
 
-namespace {
-// OFF written here, for the same reason it is read here: OpenMesh's stream formatting took 2.5 %
-// of the cow's remesh (CLI). std::to_chars gives the shortest text that reads back to the same
-// double. Live elements only, in handle order.
-void write_off(const TriMesh& mesh, const std::string& path)
-{
-    std::string text = "OFF\n";
-    char buf[64];
-    auto append = [&](auto value) {
-        const auto r = std::to_chars(buf, buf + sizeof buf, value);
-        text.append(buf, r.ptr);
-    };
-    std::vector<int> index(mesh.n_vertices(), -1);
-    std::size_t n_vertices = 0, n_faces = 0;
-    for (auto v : mesh.vertices()) index[v.idx()] = static_cast<int>(n_vertices++);
-    for (auto f : mesh.faces()) {
-        (void)f;
-        ++n_faces;
-    }
-    append(n_vertices);
-    text += ' ';
-    append(n_faces);
-    text += " 0\n";
-    for (auto v : mesh.vertices()) {
-        const Vec3& p = mesh.point(v);
-        for (int k = 0; k < 3; ++k) {
-            append(p[k]);
-            text += k < 2 ? ' ' : '\n';
-        }
-    }
-    for (auto f : mesh.faces()) {
-        text += '3';
-        for (auto v : mesh.fv_range(f)) {
-            text += ' ';
-            append(index[v.idx()]);
-        }
-        text += '\n';
-    }
-    std::ofstream out(path, std::ios::binary);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out) throw RemeshError("cannot write '" + path + "'");
-}
-}  // namespace
-
 void write_mesh(const TriMesh& mesh, const std::string& path)
 {
     const std::string ext = lower_extension(path);
     if (!is_supported(ext))
         throw InvalidInputError("cannot write '" + path + "': unsupported file type '" + ext +
                                 "' (use OFF, OBJ, PLY or STL)");
-    if (ext == "off") return write_off(mesh, path);
+    if (ext != "stl") {
+        const std::string text = ext == "off" ? off_text(mesh) : (ext == "obj" ? obj_text(mesh) : ply_text(mesh));
+        std::ofstream out(path, std::ios::binary);
+        out.write(text.data(), static_cast<std::streamsize>(text.size()));
+        if (!out) throw RemeshError("cannot write '" + path + "'");
+        return;
+    }
     OpenMesh::IO::Options options;
     if (!OpenMesh::IO::write_mesh(mesh, path, options, 17))
         throw RemeshError("cannot write '" + path + "'");

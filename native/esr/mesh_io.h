@@ -36,13 +36,13 @@ struct InputMesh {
 /// is the input face that triangle t came from, so messages name the caller's face.
 InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of = {});
 
-/// Reads OFF, OBJ, PLY or STL through OpenMesh's readers, triangulates polygons and builds the
-/// mesh as build_mesh does. Throws InvalidInputError for a missing or unreadable file, an
+/// Reads OFF, OBJ, PLY (ours, in double precision: mesh_formats.h) or STL (OpenMesh's reader),
+/// triangulates polygons and builds the mesh as build_mesh does. Throws InvalidInputError for a missing or unreadable file, an
 /// unsupported extension or bad contents.
 InputMesh read_mesh(const std::string& path);
 
-/// Writes `mesh` in the format given by the extension of `path` (OFF, OBJ, PLY, STL), in full
-/// double precision. Throws RemeshError when the file cannot be written.
+/// Writes `mesh` in the format given by the extension of `path`: OFF, OBJ and PLY (ASCII) in
+/// full double precision, STL by OpenMesh (binary STL stores float). Throws RemeshError when the file cannot be written.
 void write_mesh(const TriMesh& mesh, const std::string& path);
 
 }  // namespace esr

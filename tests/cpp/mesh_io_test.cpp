@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 using namespace esr;
@@ -250,21 +253,135 @@ TEST(MeshIO, WriteAndReadBackEveryFormat)
     }
 }
 
-TEST(MeshIO, OffKeepsEveryDigitOfADouble)
+TEST(MeshIO, OffObjAndPlyKeepEveryDigitOfADouble)
 {
-    // OpenMesh's writer went through float (0.1 + 1e-12 came back as 0.100000001); ours does not
+    // OpenMesh's readers and writers went through float (0.1 + 1e-12 came back as 0.100000001);
+    // ours do not
     TriMesh mesh = mesh_of(icosphere(1));
     for (auto v : mesh.vertices()) mesh.point(v) = mesh.point(v) * (1.0 / 3.0) + Vec3(1e-12, 0.1, -1e5);
-    const std::string path = scratch_dir("off_digits") + "/sphere.off";
-    write_mesh(mesh, path);
-    const InputMesh back = read_mesh(path);
-    ASSERT_EQ(back.mesh.n_vertices(), mesh.n_vertices());
-    for (auto v : mesh.vertices()) EXPECT_EQ(back.mesh.point(v), mesh.point(v)) << "vertex " << v.idx();
-    for (auto f : mesh.faces()) {
-        auto a = mesh.fv_range(f).begin();
-        auto b = back.mesh.fv_range(f).begin();
-        for (int k = 0; k < 3; ++k, ++a, ++b) EXPECT_EQ((*a).idx(), (*b).idx());
+    const std::string dir = scratch_dir("digits");
+    for (const char* ext : {"off", "obj", "ply"}) {
+        SCOPED_TRACE(ext);
+        const std::string path = dir + "/sphere." + ext;
+        write_mesh(mesh, path);
+        const InputMesh back = read_mesh(path);
+        ASSERT_EQ(back.mesh.n_vertices(), mesh.n_vertices());
+        for (auto v : mesh.vertices()) EXPECT_EQ(back.mesh.point(v), mesh.point(v)) << "vertex " << v.idx();
+        for (auto f : mesh.faces()) {
+            auto a = mesh.fv_range(f).begin();
+            auto b = back.mesh.fv_range(f).begin();
+            for (int k = 0; k < 3; ++k, ++a, ++b) EXPECT_EQ((*a).idx(), (*b).idx());
+        }
     }
+}
+
+TEST(MeshIO, ObjCornerFormsNegativeIndicesAndOtherStatements)
+{
+    // v/vt/vn corners, negative indices, texture and normal lines, groups, a w coordinate,
+    // CRLF line ends, a comment after a value and a statement continued over two lines
+    const std::string dir = scratch_dir("obj_forms");
+    const InputMesh m = read_mesh(write_text(dir + "/t.obj",
+                                             "# a tetrahedron\r\nmtllib x.mtl\r\no tet\r\n"
+                                             "v 0.1234567890123456789 0 0 1\r\nv 1 0 0 # x\r\nv 0 1 0\r\nv 0 0 1\r\n"
+                                             "vt 0 0\r\nvn 0 0 1\r\ns off\r\nusemtl m\r\n"
+                                             "f 1/1/1 3/1/1 2/1/1\r\nf 1//1 2//1 4//1\r\nf -4 -1 \\\r\n -2\r\nf 2/1 3/1 4/1\r\n"));
+    EXPECT_EQ(m.mesh.n_vertices(), 4u);
+    EXPECT_EQ(m.mesh.n_faces(), 4u);
+    EXPECT_EQ(m.mesh.point(TriMesh::VertexHandle(0))[0], std::stod("0.1234567890123456789"));
+    EXPECT_TRUE(m.report.warnings.empty());
+}
+
+TEST(MeshIO, ObjErrorsNameTheLine)
+{
+    const std::string dir = scratch_dir("obj_errors");
+    auto error = [&](const std::string& name, const std::string& text) {
+        return error_of([&] { read_mesh(write_text(dir + "/" + name, text)); });
+    };
+    const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    EXPECT_NE(error("zero.obj", v + "f 0 1 2\n").find("line 4: face 0 has an unreadable corner '0'"), std::string::npos);
+    EXPECT_NE(error("two.obj", v + "f 1 2\n").find("line 4: face 0 has only 2 corners"), std::string::npos);
+    EXPECT_NE(error("coord.obj", "v 0 0 x\n").find("line 1: vertex 0 has an unreadable coordinate 'x'"), std::string::npos);
+    EXPECT_NE(error("short.obj", "v 0 0\n").find("vertex 0 has fewer than three coordinates"), std::string::npos);
+    EXPECT_NE(error("range.obj", v + "f 1 2 9\n").find("face 0"), std::string::npos);  // by build_mesh
+    EXPECT_NE(error("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n").find("vertex 1"), std::string::npos);
+}
+
+namespace {
+// PLY binary bodies, written byte by byte in either order
+template <class T>
+void put(std::string& s, T value, bool big_endian)
+{
+    char b[sizeof(T)];
+    std::memcpy(b, &value, sizeof(T));
+    if (big_endian) std::reverse(b, b + sizeof(T));
+    s.append(b, sizeof(T));
+}
+}  // namespace
+
+TEST(MeshIO, PlyAsciiAndBinaryWithOtherPropertiesAndElements)
+{
+    const std::string dir = scratch_dir("ply_forms");
+    const double x0 = 0.1234567890123456789;
+    // ASCII: a normal and a colour per vertex, an element before the faces, a face flag
+    const InputMesh a = read_mesh(write_text(
+        dir + "/a.ply",
+        "ply\r\nformat ascii 1.0\r\ncomment hi\r\nelement vertex 4\r\nproperty float nx\r\nproperty double x\r\n"
+        "property double y\r\nproperty double z\r\nproperty uchar red\r\nelement edge 1\r\nproperty int vertex1\r\n"
+        "property int vertex2\r\nelement face 2\r\nproperty list uchar int vertex_indices\r\nproperty int flags\r\n"
+        "end_header\r\n9 0.1234567890123456789 0 0 255\r\n9 1 0 0 0\r\n9 1 1 0 0\r\n9 0 1 0 0\r\n0 1\r\n"
+        "3 0 1 2 7\r\n3 0 2 3 7\r\n"));
+    EXPECT_EQ(a.mesh.n_faces(), 2u);
+    EXPECT_EQ(a.mesh.point(TriMesh::VertexHandle(0))[0], x0);
+    EXPECT_EQ(a.mesh.point(TriMesh::VertexHandle(2)), Vec3(1, 1, 0));
+    // binary, both byte orders: double or float coordinates, a quad with a ushort count and uint indices
+    for (bool big : {false, true}) {
+        SCOPED_TRACE(big ? "big endian" : "little endian");
+        std::string s = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                        " 1.0\nelement vertex 4\nproperty double x\nproperty double y\nproperty float z\n"
+                        "element face 1\nproperty uchar flags\nproperty list ushort uint vertex_index\nend_header\n";
+        const double xy[4][2] = {{x0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        for (const auto& p : xy) {
+            put(s, p[0], big);
+            put(s, p[1], big);
+            put(s, 0.5f, big);
+        }
+        put(s, std::uint8_t(1), big);
+        put(s, std::uint16_t(4), big);
+        for (std::uint32_t i : {0u, 1u, 2u, 3u}) put(s, i, big);
+        const InputMesh b = read_mesh(write_text(dir + (big ? "/big.ply" : "/little.ply"), s));
+        EXPECT_EQ(b.mesh.n_faces(), 2u);
+        EXPECT_EQ(b.report.polygons_triangulated, 1u);
+        EXPECT_EQ(b.mesh.point(TriMesh::VertexHandle(0)), Vec3(x0, 0, 0.5));
+        // cut inside the face
+        const std::string e = error_of([&] { read_mesh(write_text(dir + "/cut.ply", s.substr(0, s.size() - 2))); });
+        EXPECT_NE(e.find("the file ends inside or has a bad value in face 0"), std::string::npos) << e;
+    }
+}
+
+TEST(MeshIO, PlyHeaderErrorsAreNamed)
+{
+    const std::string dir = scratch_dir("ply_errors");
+    auto error = [&](const std::string& name, const std::string& text) {
+        return error_of([&] { read_mesh(write_text(dir + "/" + name, text)); });
+    };
+    const std::string vertex = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+    const std::string face = "element face 1\nproperty list uchar int vertex_indices\n";
+    EXPECT_NE(error("a.ply", "solid x\n").find("not a PLY file"), std::string::npos);
+    EXPECT_NE(error("b.ply", "ply\nformat ascii 1.0\n" + vertex + face).find("no end_header"), std::string::npos);
+    EXPECT_NE(error("c.ply", "ply\nformat binary_middle_endian 1.0\n").find("unsupported PLY format"), std::string::npos);
+    EXPECT_NE(error("d.ply", "ply\nformat ascii 1.0\n" + vertex + "end_header\n0 0 0\n1 0 0\n0 1 0\n")
+                  .find("no face element"),
+              std::string::npos);
+    EXPECT_NE(error("e.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n" + face +
+                                 "end_header\n")
+                  .find("no property z"),
+              std::string::npos);
+    EXPECT_NE(error("f.ply", "ply\nformat ascii 1.0\n" + vertex + "property quad w\n" + face + "end_header\n")
+                  .find("bad PLY property"),
+              std::string::npos);
+    EXPECT_NE(error("g.ply", "ply\nformat ascii 1.0\n" + vertex + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n")
+                  .find("face 0 has only 2 corners"),
+              std::string::npos);
 }
 
 TEST(MeshIO, BadPathsAreInvalidInput)
