@@ -1,6 +1,7 @@
 #include "esr/vertex_count.h"
 
 #include "esr/area_remeshing.h"
+#include "esr/random.h"
 
 #include <algorithm>
 #include <queue>
@@ -8,6 +9,29 @@
 #include <vector>
 
 namespace esr {
+
+namespace {
+
+// Stage 1's orders are picked by the seed too. Its keys are edge lengths at the input's
+// vertices and its refinement went in face order, so every seed made the same close calls
+// where it refines or decimates (which vertex stays at a horn tip, say) and the means over
+// seeds did not sample them (README, session 10). The decimation's and the long splits' keys
+// are multiplied by 1 +- kOrderJitter / 2 per edge, a reordering among near-equal keys only;
+// the refinement starts at a face the seed picks and goes on in face order (in an order
+// shuffled by the seed the cow's error rose 5.45 -> 6.25e-3 over seeds 1-8: neighbouring
+// splits in turn matter). Seeds 1-8 against the fixed orders: irregular share and mean min
+// angle within 0.25 points / degrees on all ten models, errors cow 5.45 -> 5.35, helmet 6.55 ->
+// 6.32, camel 3.70 -> 3.42, triceratops 5.40 -> 6.11, fandisk 2.77 -> 3.01, feline 3.09 ->
+// 3.24, elephant 5.70 -> 5.93e-3, min angle helmet 19.6 -> 16.6 deg, feline 12.0 -> 13.1.
+constexpr double kOrderJitter = 0.02;
+
+double order_jitter(std::uint64_t seed, int element)
+{
+    const std::uint64_t h = mix64(seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(element) + 0x51ED27ull);
+    return 1.0 + kOrderJitter * (unit_interval(h) - 0.5);
+}
+
+}  // namespace
 
 SizeField::SizeField(const TriMesh& original, const Density& density, std::int64_t target)
     : original_(original), density_(density)
@@ -45,6 +69,11 @@ void refine_violating_regions(StageContext& ctx, VertexCountStats& stats)
         for (auto f : m.faces())
             if (!ctx.ops.face_is_admissible(f)) bad.emplace_back(f, ctx.ops.face_error(f));
         if (bad.empty()) break;
+        // from a face the seed picks, then on in face order: in face order from the first
+        // face every seed refined alike
+        const auto start = static_cast<std::size_t>(
+            unit_interval(mix64(ctx.options.random_seed * 0x9E3779B97F4A7C15ull + 0xF00Dull + round)) * bad.size());
+        std::rotate(bad.begin(), bad.begin() + std::min(start, bad.size()), bad.end());
         std::size_t applied = 0;
         for (const auto& [f, err] : bad) {
             if (stats.refinement_splits >= cap) break;
@@ -97,7 +126,9 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
     std::vector<std::uint32_t> stamp(m.n_edges(), 0);  // the live entry's stamp; 0: none (refused)
     std::vector<double> live_key(m.n_edges(), 0.0);    // the live entry's key
-    auto ratio = [&](TriMesh::EdgeHandle e) { return size.length_ratio(ctx.work, e); };
+    auto ratio = [&](TriMesh::EdgeHandle e) {
+        return size.length_ratio(ctx.work, e) * order_jitter(ctx.options.random_seed, e.idx());
+    };
     std::uint32_t clock = 0;
     // An edge whose live entry already has its key is not pushed again: that entry pops where a
     // new one would (equal key and edge), so only the push and the stale pop are saved.
@@ -143,20 +174,21 @@ void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio
 {
     TriMesh& m = ctx.work.mesh;
     auto ratio = [&](TriMesh::EdgeHandle e) { return size.length_ratio(ctx.work, e); };
+    auto key = [&](TriMesh::EdgeHandle e, double r) { return r * order_jitter(ctx.options.random_seed, e.idx()); };
     // longest first; an entry is stale when its edge changed (was split)
     std::priority_queue<std::pair<double, int>> queue;
     for (auto e : m.edges()) {
         const double r = ratio(e);
-        if (r > max_ratio) queue.push({r, e.idx()});
+        if (r > max_ratio) queue.push({key(e, r), e.idx()});
     }
     const std::size_t max_splits = 4 * m.n_vertices() + 1000;
     std::vector<TriMesh::EdgeHandle> around;
     for (std::size_t pops = 0; !queue.empty() && pops < 8 * max_splits && stats.long_splits < max_splits; ++pops) {
         if ((pops & 8191) == 0) ctx.progress.poll(ctx.stage);
-        const auto [key, idx] = queue.top();
+        const auto [top_key, idx] = queue.top();
         queue.pop();
         const TriMesh::EdgeHandle e(idx);
-        if (m.status(e).deleted() || ratio(e) != key) continue;
+        if (m.status(e).deleted() || key(e, ratio(e)) != top_key) continue;
         TriMesh::VertexHandle created;
         if (ctx.ops.split(e, &created) != OpRefusal::None) continue;
         ++stats.long_splits;
@@ -164,7 +196,7 @@ void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio
         for (auto g : m.voh_range(created)) around.push_back(m.edge_handle(g));
         for (auto x : around) {
             const double r = ratio(x);
-            if (r > max_ratio) queue.push({r, x.idx()});
+            if (r > max_ratio) queue.push({key(x, r), x.idx()});
         }
     }
 }

@@ -286,23 +286,25 @@ TEST(RemeshModels, ContrastOneAdaptsTheCowToCurvature)
 
 // Session 6 asserted a lower error with contrast 1 (5.41 against 6.02e-3, seeds 1-4). Session 7
 // made the uniform run's worst places, the cow's cone tips, corners: over seeds 1-16 both are
-// now 5.5e-3 (contrast 5.45, uniform 5.49), so only "no higher" is asserted, with the spread
-// of four seeds.
+// now 5.5e-3 (contrast 5.45, uniform 5.49), so only "no higher" is asserted. Session 10 let the
+// seed pick stage 1's refinement order too, and four seeds became too few: seeds 1-4 gave 5.79
+// against 5.09e-3, seeds 1-16 5.35 against 5.45 (per seed 4.4-6.4 and 4.6-6.7).
 TEST(RemeshModels, ContrastOneDoesNotRaiseTheCowsError)
 {
     REQUIRE_MODEL("cow");
     const TriMesh original = read_mesh(model_path("cow")).mesh;
     double uniform_error = 0.0, adaptive_error = 0.0;
-    for (int seed = 1; seed <= 4; ++seed) {
+    constexpr int kSeeds = 16;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
         RemeshOptions uniform;
         uniform.target_vertex_count = 4551;
         uniform.random_seed = static_cast<std::uint64_t>(seed);
         RemeshOptions adaptive = uniform;
         adaptive.density_contrast = 1.0;
-        uniform_error += surface_distance(original, remesh(original, uniform).mesh).hausdorff / 4.0;
-        adaptive_error += surface_distance(original, remesh(original, adaptive).mesh).hausdorff / 4.0;
+        uniform_error += surface_distance(original, remesh(original, uniform).mesh).hausdorff / kSeeds;
+        adaptive_error += surface_distance(original, remesh(original, adaptive).mesh).hausdorff / kSeeds;
     }
-    std::printf("cow Hausdorff, mean of seeds 1-4: contrast 1 %.2fe-3, uniform %.2fe-3\n", 1e3 * adaptive_error,
+    std::printf("cow Hausdorff, mean of seeds 1-16: contrast 1 %.2fe-3, uniform %.2fe-3\n", 1e3 * adaptive_error,
                 1e3 * uniform_error);
     EXPECT_LT(adaptive_error, 1.05 * uniform_error);
 }
