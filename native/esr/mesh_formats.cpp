@@ -220,6 +220,12 @@ bool read_off(const std::string& bytes, FileMesh& out, std::string& error)
         return fail(error, "the OFF header must give vertex, face and edge counts");
     if (nv >= kMaxElements || nf >= kMaxElements)
         return fail(error, "the OFF header asks for more than 2^31 vertices or faces");
+    // every vertex and face takes a few characters at least: a header that asks for far more
+    // than the file can hold is refused before anything is allocated for it (a truncated file
+    // is found below, where it ends)
+    if (nv + nf > static_cast<std::int64_t>(bytes.size()))
+        return fail(error, "the OFF header asks for " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                               " faces, more than the file holds");
 
     out.soup.vertices.resize(static_cast<std::size_t>(nv));
     for (std::int64_t i = 0; i < nv; ++i) {
@@ -278,17 +284,17 @@ bool read_obj(const std::string& bytes, FileMesh& out, std::string& error)
         Tokens tokens(line, false);
         std::string_view keyword, tok;
         const bool statement = tokens.next(keyword);
-        const std::string where = "line " + std::to_string(line_number);
+        auto where = [&] { return "line " + std::to_string(line_number); };
         if (statement && keyword == "v") {
             if (static_cast<std::int64_t>(out.soup.vertices.size()) >= kMaxElements)
                 return fail(error, "more than 2^31 vertices");
             std::array<double, 3> p{};
             for (int k = 0; k < 3; ++k) {
                 if (!tokens.next(tok))
-                    return fail(error, where + ": vertex " + std::to_string(out.soup.vertices.size()) +
+                    return fail(error, where() + ": vertex " + std::to_string(out.soup.vertices.size()) +
                                            " has fewer than three coordinates");
                 if (!parse_double(tok, p[k]))
-                    return fail(error, where + ": vertex " + std::to_string(out.soup.vertices.size()) +
+                    return fail(error, where() + ": vertex " + std::to_string(out.soup.vertices.size()) +
                                            " has an unreadable coordinate '" + std::string(tok) + "'");
             }
             out.soup.vertices.push_back(p);  // a w or a colour after them is ignored
@@ -298,15 +304,15 @@ bool read_obj(const std::string& bytes, FileMesh& out, std::string& error)
                 std::int64_t index = 0;
                 const std::string_view first = tok.substr(0, tok.find('/'));  // v of v/vt/vn
                 if (!parse_int(first, index) || index == 0)
-                    return fail(error, where + ": face " + std::to_string(faces) + " has an unreadable corner '" +
+                    return fail(error, where() + ": face " + std::to_string(faces) + " has an unreadable corner '" +
                                            std::string(tok) + "' (OBJ indices start at 1)");
                 // negative indices count back from the last vertex read so far
                 polygon.push_back(index > 0 ? index - 1 : static_cast<std::int64_t>(out.soup.vertices.size()) + index);
                 if (static_cast<std::int64_t>(polygon.size()) > kMaxCorners)
-                    return fail(error, where + ": face " + std::to_string(faces) + " has too many corners");
+                    return fail(error, where() + ": face " + std::to_string(faces) + " has too many corners");
             }
             if (polygon.size() < 3)
-                return fail(error, where + ": face " + std::to_string(faces) + " has only " +
+                return fail(error, where() + ": face " + std::to_string(faces) + " has only " +
                                        std::to_string(polygon.size()) + " corners");
             if (faces >= kMaxElements) return fail(error, "more than 2^31 faces");
             add_polygon(out, polygon, faces++);
@@ -399,6 +405,21 @@ bool read_ply(const std::string& bytes, FileMesh& out, std::string& error)
     }
     if (!have_vertices) return fail(error, "the PLY file has no vertex element");
     if (!have_faces) return fail(error, "the PLY file has no face element");
+
+    // Every item takes at least 2 characters per property in ASCII (a digit and a separator),
+    // its properties' sizes in binary: a header that asks for more than the file holds is
+    // refused before anything is allocated for it.
+    {
+        double least = 0.0;
+        for (const PlyElement& e : elements) {
+            double item = 0.0;
+            for (const PlyProperty& p : e.properties)
+                item += format == PlyBody::Format::Ascii ? 2.0 : static_cast<double>(ply_size(p.list ? p.count_type : p.type));
+            least += item * static_cast<double>(e.count);
+        }
+        if (least > static_cast<double>(bytes.size() - std::min(pos, bytes.size())))
+            return fail(error, "the PLY header asks for more elements than the file holds");
+    }
 
     // the body, element by element in header order
     PlyBody body(std::string_view(bytes).substr(std::min(pos, bytes.size())), format);

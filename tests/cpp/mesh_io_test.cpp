@@ -382,6 +382,12 @@ TEST(MeshIO, PlyHeaderErrorsAreNamed)
     EXPECT_NE(error("g.ply", "ply\nformat ascii 1.0\n" + vertex + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n")
                   .find("face 0 has only 2 corners"),
               std::string::npos);
+    // counts far beyond the file's size are refused before anything is allocated
+    EXPECT_NE(error("h.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float x\n"
+                             "property float y\nproperty float z\n" + face + "end_header\n")
+                  .find("more elements than the file holds"),
+              std::string::npos);
+    EXPECT_NE(error("i.off", "OFF\n2000000000 1 0\n0 0 0\n").find("more than the file holds"), std::string::npos);
 }
 
 TEST(MeshIO, BadPathsAreInvalidInput)
