@@ -70,7 +70,6 @@ public:
     {
         while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
     }
-    std::size_t position() const { return pos_; }
 
 private:
     std::string_view text_;
@@ -162,7 +161,7 @@ public:
         unsigned char b[8];
         std::memcpy(b, body_.data() + pos_, n);
         pos_ += n;
-        const bool little_host = [] {
+        static const bool little_host = [] {
             const std::uint16_t one = 1;
             unsigned char first;
             std::memcpy(&first, &one, 1);
