@@ -372,7 +372,6 @@ InputMesh read_mesh(const std::string& path)
             file.soup.vertices[v.idx()] = {p[0], p[1], p[2]};
         }
         importer.offsets.push_back(importer.indices_flat.size());
-        std::vector<std::int64_t> polygon;
         for (std::size_t f = 0; f + 1 < importer.offsets.size(); ++f) {
             const std::size_t begin = importer.offsets[f], end = importer.offsets[f + 1];
             if (end - begin < 3)
