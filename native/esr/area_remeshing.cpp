@@ -15,12 +15,6 @@ namespace esr {
 
 namespace {
 
-// A number in [0, 1) from (seed, salt), reproducible everywhere.
-double unit_hash(std::uint64_t seed, std::uint64_t salt)
-{
-    return unit_interval(mix64(seed * 0x9E3779B97F4A7C15ull + salt + 0x632BE59BD9B4E019ull));
-}
-
 // One relocation of v towards its area-based, angle-based or centroid target, lifted through
 // `map`. `star` and `mu` are the caller's scratch space.
 void relocate_vertex(StageContext& ctx, SurfaceMap& map, TriMesh::VertexHandle v, RelocationMode mode,
@@ -86,7 +80,7 @@ MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOpti
     // spans 6.4-7.0 % over five starting points), so only this makes seeds sample it.
     for (std::size_t lane = 0; lane < n_lanes; ++lane) {
         auto& list = split.lanes[lane];
-        const auto start = static_cast<std::size_t>(unit_hash(ctx.options.random_seed, lane) * list.size());
+        const auto start = static_cast<std::size_t>(unit_hash(ctx.options.random_seed, lane + 0x632BE59BD9B4E019ull) * list.size());
         std::rotate(list.begin(), list.begin() + std::min(start, list.size()), list.end());
     }
     ctx.progress.poll(ctx.stage);

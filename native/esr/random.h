@@ -20,4 +20,11 @@ inline std::uint64_t splitmix64(std::uint64_t& state) { return mix64(state += 0x
 /// The top 53 bits of z as a number in [0, 1).
 inline double unit_interval(std::uint64_t z) { return static_cast<double>(z >> 11) * 0x1.0p-53; }
 
+/// A number in [0, 1) from (seed, salt), the same everywhere: one choice of a run, such as
+/// where a pass starts; each kind of choice adds its own constant to its salt.
+inline double unit_hash(std::uint64_t seed, std::uint64_t salt)
+{
+    return unit_interval(mix64(seed * 0x9E3779B97F4A7C15ull + salt));
+}
+
 }  // namespace esr

@@ -27,8 +27,7 @@ constexpr double kOrderJitter = 0.02;
 
 double order_jitter(std::uint64_t seed, int element)
 {
-    const std::uint64_t h = mix64(seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(element) + 0x51ED27ull);
-    return 1.0 + kOrderJitter * (unit_interval(h) - 0.5);
+    return 1.0 + kOrderJitter * (unit_hash(seed, static_cast<std::uint64_t>(element) + 0x51ED27ull) - 0.5);
 }
 
 }  // namespace
@@ -72,7 +71,7 @@ void refine_violating_regions(StageContext& ctx, VertexCountStats& stats)
         // from a face the seed picks, then on in face order: in face order from the first
         // face every seed refined alike
         const auto start = static_cast<std::size_t>(
-            unit_interval(mix64(ctx.options.random_seed * 0x9E3779B97F4A7C15ull + 0xF00Dull + round)) * bad.size());
+            unit_hash(ctx.options.random_seed, 0xF00Dull + static_cast<std::uint64_t>(round)) * bad.size());
         std::rotate(bad.begin(), bad.begin() + std::min(start, bad.size()), bad.end());
         std::size_t applied = 0;
         for (const auto& [f, err] : bad) {
