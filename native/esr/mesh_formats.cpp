@@ -77,16 +77,6 @@ private:
     std::size_t pos_ = 0;
 };
 
-// Fans `polygon` (file face `face`) into triangles.
-void add_polygon(FileMesh& out, const std::vector<std::int64_t>& polygon, std::int64_t face)
-{
-    if (polygon.size() > 3) ++out.polygons_triangulated;
-    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
-        out.soup.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
-        out.source_face_of.push_back(face);
-    }
-}
-
 bool fail(std::string& error, std::string message)
 {
     error = std::move(message);
@@ -197,6 +187,15 @@ private:
 };
 
 }  // namespace
+
+void add_polygon(FileMesh& out, const std::vector<std::int64_t>& polygon, std::int64_t face)
+{
+    if (polygon.size() > 3) ++out.polygons_triangulated;
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
+        out.soup.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
+        out.source_face_of.push_back(face);
+    }
+}
 
 bool read_off(const std::string& bytes, FileMesh& out, std::string& error)
 {

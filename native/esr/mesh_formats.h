@@ -21,6 +21,9 @@ struct FileMesh {
     std::size_t polygons_triangulated = 0;     // faces with more than three corners
 };
 
+/// Fans `polygon` (the file's face `face`) into triangles.
+void add_polygon(FileMesh& out, const std::vector<std::int64_t>& polygon, std::int64_t face);
+
 /// Parse the whole file `bytes`; false with `error` set (naming the element and the reason,
 /// e.g. "the file ends inside face 12") when it cannot be read. Indices are not range-checked
 /// here: build_mesh names the faces with bad ones.

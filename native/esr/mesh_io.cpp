@@ -372,17 +372,15 @@ InputMesh read_mesh(const std::string& path)
             file.soup.vertices[v.idx()] = {p[0], p[1], p[2]};
         }
         importer.offsets.push_back(importer.indices_flat.size());
+        std::vector<std::int64_t> polygon;
         for (std::size_t f = 0; f + 1 < importer.offsets.size(); ++f) {
-            const std::size_t begin = importer.offsets[f], end = importer.offsets[f + 1];
+            const auto begin = importer.indices_flat.begin() + static_cast<std::ptrdiff_t>(importer.offsets[f]);
+            const auto end = importer.indices_flat.begin() + static_cast<std::ptrdiff_t>(importer.offsets[f + 1]);
             if (end - begin < 3)
                 throw InvalidInputError("'" + path + "': face " + std::to_string(f) + " has only " +
                                         std::to_string(end - begin) + " corners");
-            if (end - begin > 3) ++file.polygons_triangulated;
-            for (std::size_t k = begin + 1; k + 1 < end; ++k) {
-                file.soup.triangles.push_back(
-                    {importer.indices_flat[begin], importer.indices_flat[k], importer.indices_flat[k + 1]});
-                file.source_face_of.push_back(static_cast<std::int64_t>(f));
-            }
+            polygon.assign(begin, end);
+            add_polygon(file, polygon, static_cast<std::int64_t>(f));
         }
     } else {
         const std::string bytes{std::istreambuf_iterator<char>(probe), std::istreambuf_iterator<char>()};
