@@ -307,8 +307,16 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
             }
             entries.resize(keep);
         }
+        // Rows come in order and a row names each column once, so inserting into reserved
+        // columns builds what setFromTriplets would (rows sorted within each column, the same
+        // values, so the solve is bit for bit the same) without its transposed copy: feline
+        // 2.34 -> 2.30 s (five alternating runs), where building patches is a quarter of the run.
         Eigen::SparseMatrix<double> A(n_interior, n_interior);
-        A.setFromTriplets(entries.begin(), entries.end());
+        column_sizes_.setZero(n_interior);
+        for (const auto& e : entries) ++column_sizes_[e.col()];
+        A.reserve(column_sizes_);
+        for (const auto& e : entries) A.insert(e.row(), e.col()) = e.value();
+        A.makeCompressed();
         // The rows are convex combinations (an M-matrix with unit diagonal): BiCGSTAB with a
         // diagonal preconditioner converges in a few dozen iterations on patches of this size,
         // far cheaper than a sparse LU's ordering. LU is the fallback when it does not.

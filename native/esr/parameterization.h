@@ -85,6 +85,7 @@ private:
     std::vector<TriMesh::HalfedgeHandle> spokes_;  // one vertex's outgoing halfedges
     std::vector<double> half_tan_;                 // tan(alpha / 2) in the face of each
     std::vector<Eigen::Triplet<double>> entries_;
+    Eigen::VectorXi column_sizes_;                 // entries per column of the patch matrix
 };
 
 /// Where a point of the patch plane lies: a local face and barycentric coordinates in it.
