@@ -509,17 +509,24 @@ void append_body(std::string& text, const TriMesh& mesh, const std::vector<int>&
     }
 }
 
+// A header naming the vertex and face counts: before, nv, between, nf, after.
+std::string counts_header(const char* before, std::size_t nv, const char* between, std::size_t nf, const char* after)
+{
+    std::string text = before;
+    append_number(text, nv);
+    text += between;
+    append_number(text, nf);
+    text += after;
+    return text;
+}
+
 }  // namespace
 
 std::string off_text(const TriMesh& mesh)
 {
     std::size_t nv, nf;
     const std::vector<int> index = live_index(mesh, nv, nf);
-    std::string text = "OFF\n";
-    append_number(text, nv);
-    text += ' ';
-    append_number(text, nf);
-    text += " 0\n";
+    std::string text = counts_header("OFF\n", nv, " ", nf, " 0\n");
     append_body(text, mesh, index, "", "3", 0);
     return text;
 }
@@ -528,11 +535,7 @@ std::string obj_text(const TriMesh& mesh)
 {
     std::size_t nv, nf;
     const std::vector<int> index = live_index(mesh, nv, nf);
-    std::string text = "# written by esr-remesh: ";
-    append_number(text, nv);
-    text += " vertices, ";
-    append_number(text, nf);
-    text += " triangles\n";
+    std::string text = counts_header("# written by esr-remesh: ", nv, " vertices, ", nf, " triangles\n");
     append_body(text, mesh, index, "v ", "f", 1);
     return text;
 }
@@ -541,11 +544,9 @@ std::string ply_text(const TriMesh& mesh)
 {
     std::size_t nv, nf;
     const std::vector<int> index = live_index(mesh, nv, nf);
-    std::string text = "ply\nformat ascii 1.0\ncomment written by esr-remesh\nelement vertex ";
-    append_number(text, nv);
-    text += "\nproperty double x\nproperty double y\nproperty double z\nelement face ";
-    append_number(text, nf);
-    text += "\nproperty list uchar int vertex_indices\nend_header\n";
+    std::string text = counts_header("ply\nformat ascii 1.0\ncomment written by esr-remesh\nelement vertex ", nv,
+                                     "\nproperty double x\nproperty double y\nproperty double z\nelement face ", nf,
+                                     "\nproperty list uchar int vertex_indices\nend_header\n");
     append_body(text, mesh, index, "", "3", 0);
     return text;
 }
