@@ -16,6 +16,7 @@ struct RegularizationStats {
     std::size_t drift_walks = 0, drift_flips = 0, drift_failures = 0;
     std::size_t isolated_moves = 0;  // paper §5.3 moves of isolated irregular vertices kept
     std::size_t searched_flips = 0;  // flips kept by the search at the end of walks (flip_search)
+    std::size_t corner_collapses = 0;  // ring edges of overfull corner fans collapsed (thin_corner_fans)
     std::size_t refused = 0;   // operations the geometric or fidelity checks refused
     std::size_t pops = 0;      // queue entries processed
     std::int64_t energy_before = 0, energy_after = 0;  // R = sum (d - d_opt)^2 over non-corners

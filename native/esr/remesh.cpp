@@ -113,6 +113,7 @@ void accumulate(RegularizationStats& total, const RegularizationStats& pass, boo
     total.drift_failures += pass.drift_failures;
     total.isolated_moves += pass.isolated_moves;
     total.searched_flips += pass.searched_flips;
+    total.corner_collapses += pass.corner_collapses;
     total.refused += pass.refused;
     total.pops += pass.pops;
     if (first) total.energy_before = pass.energy_before;
@@ -331,6 +332,7 @@ Record remesh_stats_record(const RemeshStats& s)
     rg.set("drift_failures", s.regularization.drift_failures);
     rg.set("isolated_moves", s.regularization.isolated_moves);
     rg.set("searched_flips", s.regularization.searched_flips);
+    rg.set("corner_collapses", s.regularization.corner_collapses);
     rg.set("refused", s.regularization.refused);
     rg.set("energy_before", s.regularization.energy_before);
     rg.set("energy_after", s.regularization.energy_after);

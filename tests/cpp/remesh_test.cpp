@@ -1,6 +1,7 @@
 // End to end on meshes built in code (ALGORITHM.md §20): topology kept, counts reached,
 // features kept, good triangles, determinism, cancellation.
 #include "esr/area_remeshing.h"
+#include "esr/features.h"
 #include "esr/metrics.h"
 #include "esr/regularization.h"
 #include "esr/remesh.h"
@@ -23,6 +24,35 @@ RemeshOptions with_target(std::int64_t n)
     RemeshOptions o;
     o.target_vertex_count = n;
     return o;
+}
+
+// A closed sharp cone: apex (vertex 0) at height 1, `rings` rings of 16 vertices down to radius
+// 0.4 at height 0, and a base centre. Apex angles about 8.9 deg (sum 142 deg): a cone-tip corner
+// with 16 faces, where 142 / 24 deg allows 5.
+TriangleSoup ringed_cone(int rings)
+{
+    TriangleSoup s;
+    const int n = 16;
+    s.vertices.push_back({0, 0, 1});
+    for (int r = 1; r <= rings; ++r) {
+        const double t = static_cast<double>(r) / rings, shift = r % 2 ? 0.0 : M_PI / n;
+        for (int k = 0; k < n; ++k)
+            s.vertices.push_back({0.4 * t * std::cos(2 * M_PI * k / n + shift), 0.4 * t * std::sin(2 * M_PI * k / n + shift), 1 - t});
+    }
+    const int base = static_cast<int>(s.vertices.size());
+    s.vertices.push_back({0, 0, 0});
+    auto ring = [&](int r, int k) { return 1 + (r - 1) * n + (k % n + n) % n; };
+    for (int k = 0; k < n; ++k) s.triangles.push_back({0, ring(1, k), ring(1, k + 1)});
+    for (int r = 1; r < rings; ++r)
+        for (int k = 0; k < n; ++k) {
+            // ring r + 1 is turned half a step ahead of ring r when r is odd, behind when even
+            const int a = ring(r, k), b = ring(r, k + 1);
+            const int c = r % 2 ? ring(r + 1, k) : ring(r + 1, k + 1), d = r % 2 ? ring(r + 1, k - 1) : ring(r + 1, k);
+            s.triangles.push_back({a, c, b});
+            s.triangles.push_back({a, d, c});
+        }
+    for (int k = 0; k < n; ++k) s.triangles.push_back({base, ring(rings, k + 1), ring(rings, k)});
+    return s;
 }
 
 void expect_same_topology(const TriMesh& a, const TriMesh& b)
@@ -218,6 +248,26 @@ TEST(Regularization, MovingIsolatedVerticesLowersTheEnergyBelowThePuzzlesEnd)
     EXPECT_GE(stats.isolated_moves, 1u);
     EXPECT_LE(stats.energy_after, stats.energy_at_queue_end - static_cast<std::int64_t>(stats.isolated_moves));
     EXPECT_EQ(stats.energy_after, valence_energy(*p.work));
+}
+
+TEST(Regularization, ThinsTheFanOfAConeTip)
+{
+    // the tip is a corner (not in R) with 16 faces of 8.9 deg: collapses of its ring edges take
+    // faces away towards 142 / 24 deg = 5. On this coarse cone (16 vertices a ring) they stop at
+    // 7, where merging more of ring 1 would put new edges too far from the surface.
+    Pipeline p(mesh_of(ringed_cone(4)));
+    const TriMesh::VertexHandle tip(0);
+    ASSERT_EQ(p.work->type(tip), VertexType::Corner);
+    ASSERT_EQ(valence(p.work->mesh, tip), 16);
+    RegularizationStats stats;
+    regularize_connectivity(*p.ctx, static_cast<std::int64_t>(p.work->live_vertex_count()), stats);
+    const TriMesh& m = p.work->mesh;
+    EXPECT_LE(valence(m, tip), 8);
+    EXPECT_GE(stats.corner_collapses, 8u);
+    double smallest = M_PI;
+    for (auto h : m.vih_range(tip)) smallest = std::min(smallest, corner_angle(m, h));
+    EXPECT_GT(smallest, 1.5 * 8.9 * M_PI / 180);
+    EXPECT_TRUE(m.is_valid_handle(tip) && !m.status(tip).deleted());
 }
 
 TEST(Regularization, FeatureEdgesKeepTheirCurvesOnACube)
