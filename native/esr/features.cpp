@@ -3,8 +3,12 @@
 #include "esr/angles.h"
 #include "esr/errors.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace esr {
 
@@ -198,6 +202,55 @@ std::size_t drop_wedges(const TriMesh& m, std::vector<char>& feature, const std:
 
 }  // namespace
 
+namespace {
+
+// Cone tips closer than `spacing` to a corner kept before them (the other corners first, then
+// the tips by falling deficit) become smooth again: two fixed vertices a fraction of a result
+// edge apart make every face on their edge a needle (the feline's claws have tips 0.12 and 0.24
+// result edges apart: faces of 11-14 deg on every seed). Returns the number demoted.
+std::size_t thin_cone_tips(const TriMesh& m, std::vector<std::pair<double, TriMesh::VertexHandle>> tips,
+                           double spacing, std::vector<VertexType>& type)
+{
+    if (!(spacing > 0.0) || tips.empty()) return 0;
+    // a grid of cells `spacing` wide: a kept corner within `spacing` is in one of 27 cells
+    auto cell = [&](const Vec3& x) {
+        return std::array<long long, 3>{static_cast<long long>(std::floor(x[0] / spacing)),
+                                        static_cast<long long>(std::floor(x[1] / spacing)),
+                                        static_cast<long long>(std::floor(x[2] / spacing))};
+    };
+    std::map<std::array<long long, 3>, std::vector<TriMesh::VertexHandle>> kept;
+    std::vector<char> is_tip(m.n_vertices(), 0);
+    for (const auto& t : tips) is_tip[t.second.idx()] = 1;
+    for (auto v : m.vertices())
+        if (type[v.idx()] == VertexType::Corner && !is_tip[v.idx()]) kept[cell(m.point(v))].push_back(v);
+    std::sort(tips.begin(), tips.end(), [](const auto& a, const auto& b) {
+        return a.first > b.first || (a.first == b.first && a.second.idx() < b.second.idx());
+    });
+    std::size_t demoted = 0;
+    for (const auto& [deficit, v] : tips) {
+        const Vec3& x = m.point(v);
+        const auto c = cell(x);
+        bool near = false;
+        for (long long dx = -1; dx <= 1 && !near; ++dx)
+            for (long long dy = -1; dy <= 1 && !near; ++dy)
+                for (long long dz = -1; dz <= 1 && !near; ++dz) {
+                    const auto it = kept.find({c[0] + dx, c[1] + dy, c[2] + dz});
+                    if (it == kept.end()) continue;
+                    for (auto w : it->second)
+                        if ((m.point(w) - x).norm() < spacing) near = true;
+                }
+        if (near) {
+            type[v.idx()] = VertexType::Smooth;
+            ++demoted;
+        } else {
+            kept[c].push_back(v);
+        }
+    }
+    return demoted;
+}
+
+}  // namespace
+
 Features detect_features(const TriMesh& m, const FeatureOptions& options,
                          const std::vector<std::pair<int, int>>& marked_edges)
 {
@@ -239,6 +292,7 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
     for (char f : out.is_feature_edge) out.feature_edge_count += f != 0;
 
     // vertex classes
+    std::vector<std::pair<double, TriMesh::VertexHandle>> cone_tips;  // (deficit, vertex)
     for (auto v : m.vertices()) {
         const int n_feature = count_feature_edges(m, out.is_feature_edge, v);
         VertexType type = VertexType::Smooth;
@@ -258,14 +312,19 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
             if (m.is_boundary(v) && valence(m, v) == 2) type = VertexType::Corner;
         } else if (n_feature != 0) {
             type = VertexType::Corner;
-        } else if (options.cone_deficit_rad > 0.0 && !m.is_boundary(v) &&
-                   angle_deficit(m, v) > options.cone_deficit_rad) {
-            type = VertexType::Corner;  // the tip of a cone
+        } else if (options.cone_deficit_rad > 0.0 && !m.is_boundary(v)) {
+            const double deficit = angle_deficit(m, v);
+            if (deficit > options.cone_deficit_rad) {
+                type = VertexType::Corner;  // the tip of a cone
+                cone_tips.emplace_back(deficit, v);
+            }
         }
         out.vertex_type[v.idx()] = type;
         out.corner_count += type == VertexType::Corner;
         out.curve_vertex_count += type == VertexType::Curve;
     }
+
+    out.corner_count -= thin_cone_tips(m, cone_tips, options.min_cone_tip_spacing, out.vertex_type);
 
     // sector normals
     for (auto v : m.vertices()) sector_normals(m, out.is_feature_edge, fn, v, out.corner_normal);

@@ -67,6 +67,9 @@ struct FeatureOptions {
     /// (60, 75 and 120 deg measured less well, README). A smooth tip sampled finely has no such
     /// vertex. 0: none.
     double cone_deficit_rad = 1.5707963267948966;
+    /// Cone tips closer than this to another corner (the sharper tip kept) stay smooth (remesh()
+    /// sets it from the target edge length). 0 keeps every tip.
+    double min_cone_tip_spacing = 0.0;
     /// When false, a boundary vertex is a corner only where the boundary meets a crease or
     /// has a single face: the turning-angle rule is not applied along boundaries.
     bool boundary_corners = true;

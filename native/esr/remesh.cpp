@@ -69,6 +69,12 @@ constexpr double kLongEdgeRatio = 4.0 / 3.0;
 // 3-edge loops ran round single faces); triceratops 5.3 -> 5.8 deg, 11.8 -> 11.6 %; horse error 3.85 -> 3.56e-3; cow,
 // camel, fandisk unchanged. Open chains alone left the feline at 7.4 deg and 8.5 %.
 constexpr double kMinIsolatedCreaseEdges = 2.0;
+// Cone tips closer than this many result edges to another corner are not kept
+// (FeatureOptions::min_cone_tip_spacing). Seeds 1-8, feline (two pairs of claw tips 0.12 and
+// 0.24 edges apart): min angle 13.1 -> 14.2 deg, error 3.24 -> 3.11e-3, mean min angle +0.06;
+// at 1 edge (two more pairs 0.66 and 0.83 apart) its error rose to 3.54e-3. Cow, camel,
+// triceratops, elephant and horse unchanged.
+constexpr double kConeTipSpacingEdges = 0.5;
 
 // Bytes of memory one output vertex needs, measured generously (mesh, properties, queues).
 constexpr double kBytesPerVertex = 2048.0;
@@ -152,7 +158,11 @@ FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& orig
     for (auto face : original.faces()) area += original.calc_face_area(face);
     const double n = static_cast<double>(options.target_vertex_count > 0 ? options.target_vertex_count
                                                                          : static_cast<std::int64_t>(original.n_vertices()));
-    if (n > 0.0) f.min_isolated_crease_length = kMinIsolatedCreaseEdges * std::sqrt(2.0 * area / (std::sqrt(3.0) * n));
+    if (n > 0.0) {
+        const double edge = std::sqrt(2.0 * area / (std::sqrt(3.0) * n));
+        f.min_isolated_crease_length = kMinIsolatedCreaseEdges * edge;
+        f.min_cone_tip_spacing = kConeTipSpacingEdges * edge;
+    }
     return f;
 }
 

@@ -195,6 +195,30 @@ TriangleSoup closed_cone(double radius)
 }
 }  // namespace
 
+TEST(Features, OfTwoConeTipsCloseTogetherOnlyTheSharperStays)
+{
+    // two sharp cones side by side, their apexes (0 and 18) 0.1 apart, the second a little
+    // blunter: with a spacing of 0.2 only the first stays a corner, with 0.05 both do
+    TriangleSoup s = closed_cone(0.4);
+    TriangleSoup t = closed_cone(0.45);
+    const int offset = static_cast<int>(s.vertices.size());
+    for (auto p : t.vertices) s.vertices.push_back({p[0] + 0.1, p[1], p[2]});
+    for (auto f : t.triangles) s.triangles.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+    const TriMesh m = mesh_of(s);
+    ASSERT_GT(angle_deficit(m, TriMesh::VertexHandle(0)), angle_deficit(m, TriMesh::VertexHandle(offset)));
+    FeatureOptions o;
+    o.min_cone_tip_spacing = 0.05;
+    Features f = detect_features(m, o);
+    EXPECT_EQ(f.type(TriMesh::VertexHandle(0)), VertexType::Corner);
+    EXPECT_EQ(f.type(TriMesh::VertexHandle(offset)), VertexType::Corner);
+    const std::size_t both = f.corner_count;
+    o.min_cone_tip_spacing = 0.2;
+    f = detect_features(m, o);
+    EXPECT_EQ(f.type(TriMesh::VertexHandle(0)), VertexType::Corner);
+    EXPECT_EQ(f.type(TriMesh::VertexHandle(offset)), VertexType::Smooth);
+    EXPECT_EQ(f.corner_count, both - 1);
+}
+
 TEST(Features, TheTipOfASharpConeIsACorner)
 {
     // radius 0.4 at height 1: apex face angles about 8.9 deg, deficit about 218 deg
