@@ -208,7 +208,6 @@ private:
                     std::vector<TriMesh::VertexHandle>& touched, int energy0 = 0, std::size_t step_limit = 0);
     bool isolated(TriMesh::VertexHandle v) const;
     bool move_isolated(TriMesh::VertexHandle v);
-    std::size_t thin_corner_fans();
     std::size_t move_isolated_vertices();
     void drain_queue(std::size_t start_count);
 
@@ -612,55 +611,6 @@ bool Regularizer::move_isolated(TriMesh::VertexHandle v)
     return false;
 }
 
-// Corners are not in R (their valence follows their angles), and stages 1-2 leave some with far
-// more faces than their angles hold: the cow's cone tips (angle sums of about 100 deg) came with
-// 10-12 faces and ended with up to 9, faces of 9-13 deg that were the run's smallest angle on
-// five of eight seeds. Flips cannot take such faces away (a spoke flip makes the ring vertex's
-// two angles one face's), a collapse of a ring edge can: here the shortest first, judged by
-// distance as the sliver repairs are (the tips' faces fail the corner-normal test), until the
-// corner has at most corner_face_cap faces or no collapse passes. Seeds 1-16, cow: min angle
-// 13.0 -> 14.5 deg (worst seed 9.2 -> 12.2), irregular 7.54 -> 7.42 %, mean min angle 50.35 ->
-// 50.36 deg, error 5.46 -> 5.63e-3 (its largest distances far from the tips; seeds 1-8 5.35 ->
-// 5.37); camel min angle 12.2 -> 12.4 deg; seeds 1-8 of the nine other models within 0.02.
-std::size_t Regularizer::thin_corner_fans()
-{
-    std::size_t removed = 0;
-    std::vector<std::pair<double, TriMesh::EdgeHandle>> ring;
-    const std::size_t n = m_.n_vertices();
-    for (std::size_t i = 0; i < n; ++i) {
-        const TriMesh::VertexHandle c(static_cast<int>(i));
-        if (m_.status(c).deleted() || counted(c)) continue;
-        const int cap = corner_face_cap(m_, c);
-        // each pass takes one face away, so the valence bounds the passes
-        for (int pass = valence_[c.idx()]; pass > 0; --pass) {
-            if (valence_[c.idx()] - (m_.is_boundary(c) ? 1 : 0) <= cap) break;
-            ring.clear();
-            for (auto h : m_.voh_range(c)) {
-                if (!m_.face_handle(h).is_valid()) continue;
-                const auto g = m_.next_halfedge_handle(h);  // the edge of face(h) opposite c
-                const auto e = m_.edge_handle(g);
-                if (ctx_.work.is_feature(e) || !counted(m_.from_vertex_handle(g)) || !counted(m_.to_vertex_handle(g)))
-                    continue;
-                ring.emplace_back(m_.calc_edge_sqr_length(e), e);
-            }
-            std::sort(ring.begin(), ring.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-            bool collapsed = false;
-            for (const auto& entry : ring) {
-                const auto h = m_.halfedge_handle(entry.second, 0);
-                const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
-                if (ctx_.ops.collapse_edge(entry.second, true) != OpRefusal::None) continue;
-                recount_around(m_.status(a).deleted() ? b : a);
-                --live_;
-                collapsed = true;
-                break;
-            }
-            if (!collapsed) break;
-            ++removed;
-        }
-    }
-    return removed;
-}
-
 std::size_t Regularizer::move_isolated_vertices()
 {
     std::size_t moved = 0;
@@ -757,11 +707,12 @@ void Regularizer::run()
 {
     live_ = ctx_.work.live_vertex_count();
     const std::size_t start_count = live_;
+    stats_.corner_collapses += thin_corner_fans(ctx_);
+    live_ -= stats_.corner_collapses;
     version_.assign(m_.n_vertices(), 0);
     valence_.resize(m_.n_vertices());
     for (auto v : m_.vertices()) valence_[v.idx()] = valence(m_, v);
     tabu_.assign(m_.n_edges(), 0);
-    stats_.corner_collapses += thin_corner_fans();
     for (auto e : m_.edges()) push(e);
     drain_queue(start_count);
     // When the queue is empty only isolated irregular vertices are left (paper §5.1); moving
@@ -774,6 +725,53 @@ void Regularizer::run()
 }
 
 }  // namespace
+
+// Corners are not in R (their valence follows their angles), and stages 1-2 leave some with far
+// more faces than their angles hold: the cow's cone tips (angle sums of about 100 deg) came with
+// 10-12 faces and ended with up to 9, faces of 9-13 deg that were the run's smallest angle on
+// five of eight seeds. Flips cannot take such faces away (a spoke flip makes the ring vertex's
+// two angles one face's), a collapse of a ring edge can: here the shortest first, judged by
+// distance as the sliver repairs are (the tips' faces fail the corner-normal test), until the
+// corner has at most corner_face_cap faces or no collapse passes. Seeds 1-16, cow: min angle
+// 13.0 -> 14.5 deg (worst seed 9.2 -> 12.2), irregular 7.54 -> 7.42 %, mean min angle 50.35 ->
+// 50.36 deg, error 5.46 -> 5.63e-3 (its largest distances far from the tips; seeds 1-8 5.35 ->
+// 5.37); camel min angle 12.2 -> 12.4 deg; seeds 1-8 of the nine other models within 0.02.
+std::size_t thin_corner_fans(StageContext& ctx)
+{
+    TriMesh& m = ctx.work.mesh;
+    std::size_t removed = 0;
+    std::vector<std::pair<double, TriMesh::EdgeHandle>> ring;
+    const std::size_t n = m.n_vertices();
+    for (std::size_t i = 0; i < n; ++i) {
+        const TriMesh::VertexHandle c(static_cast<int>(i));
+        if (m.status(c).deleted() || ctx.work.type(c) != VertexType::Corner) continue;
+        const int cap = corner_face_cap(m, c);
+        // each pass takes one face away, so the valence bounds the passes
+        for (int pass = valence(m, c); pass > 0; --pass) {
+            if (valence(m, c) - (m.is_boundary(c) ? 1 : 0) <= cap) break;
+            ring.clear();
+            for (auto h : m.voh_range(c)) {
+                if (!m.face_handle(h).is_valid()) continue;
+                const auto g = m.next_halfedge_handle(h);  // the edge of face(h) opposite c
+                const auto e = m.edge_handle(g);
+                if (ctx.work.is_feature(e) || ctx.work.type(m.from_vertex_handle(g)) == VertexType::Corner ||
+                    ctx.work.type(m.to_vertex_handle(g)) == VertexType::Corner)
+                    continue;
+                ring.emplace_back(m.calc_edge_sqr_length(e), e);
+            }
+            std::sort(ring.begin(), ring.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+            bool collapsed = false;
+            for (const auto& entry : ring)
+                if (ctx.ops.collapse_edge(entry.second, true) == OpRefusal::None) {
+                    collapsed = true;
+                    break;
+                }
+            if (!collapsed) break;
+            ++removed;
+        }
+    }
+    return removed;
+}
 
 int flip_valence_energy_change(const WorkMesh& work, TriMesh::EdgeHandle e)
 {

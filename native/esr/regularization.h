@@ -30,6 +30,10 @@ std::int64_t valence_energy(const WorkMesh& work);
 /// Change of R when edge e is flipped (a, b lose one, the opposite vertices gain one).
 int flip_valence_energy_change(const WorkMesh& work, TriMesh::EdgeHandle e);
 
+/// Collapses ring edges of corners with more faces than their angle sum allows (one face per
+/// 24 deg; the puzzle leaves corners out of R); returns the number of collapses.
+std::size_t thin_corner_fans(StageContext& ctx);
+
 /// `target_vertex_count` breaks the tie between long and short edges (short first above it).
 void regularize_connectivity(StageContext& ctx, std::int64_t target_vertex_count, RegularizationStats& stats);
 
