@@ -206,7 +206,7 @@ double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarM
 
 // One attempt of move_vertex at `goal` (inside the kernel): lift, validate, apply or leave v as
 // it was. `old_worst`: star_worst_error before the move, for move_vertex's second try (faces no
-// worse than it are accepted); 1 for the first try (admissible faces only).
+// worse than it, times 1 + no_worse_tolerance, are accepted); 0 for the first try (admissible faces only).
 MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& goal,
                      const MoveOptions& options, double old_worst)
 {
@@ -282,10 +282,15 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
         const FaceSample f = star_face(work, map, star, j, new_x);
         // A "no worse than before" rule for every move, as collapses have, measured a worse
         // Hausdorff error on the helmet (10.5e-3 against 7.4e-3): moves give admissible faces
-        // except in move_vertex's second try (old_worst > 1), which checks the gap to M_O.
+        // except in move_vertex's second try (old_worst > 0), which checks the gap to M_O, for
+        // stars that fail the test already (old_worst > 1) or, with a worsening tolerance, for
+        // any star: the camel's and feline's thin parts had stars just admissible (worst 0.998)
+        // whose every move made one face a little worse than 1, so no tolerance ever applied
+        // there. Seeds 1-16: min angle camel 12.4 -> 14.9 deg, feline 13.7 -> 15.6 (seeds
+        // 1-8 14.2 -> 16.6), errors camel 3.37 -> 3.55e-3 (one seed 5.9), feline 3.26 -> 3.22.
+        const bool relaxed = old_worst > 1.0 || (old_worst > 0.0 && options.no_worse_tolerance > 0.0);
         admissible = is_admissible(f, options.fidelity, map.min_twice_area()) ||
-                     (old_worst > 1.0 &&
-                      fidelity_error(f, options.fidelity) <= old_worst * (1.0 + options.no_worse_tolerance));
+                     (relaxed && fidelity_error(f, options.fidelity) <= old_worst * (1.0 + options.no_worse_tolerance));
     }
     if (!admissible) {
         work.set_surface(v, old_point, old_normal);
@@ -347,7 +352,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         }
         return r;
     };
-    MoveRefusal r = attempts(1.0);
+    MoveRefusal r = attempts(0.0);  // admissible faces only
     if (r == MoveRefusal::Inadmissible && options.relaxed_gap_fraction > 0.0) {
         // the second try: faces no worse than the star's worst, if the gap to M_O stays small
         const double limit = std::max(star_gap(work, map, v), options.relaxed_gap_fraction * star.mean_radius);

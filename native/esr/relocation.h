@@ -73,7 +73,8 @@ struct MoveOptions {
     /// the star's gap to M_O (star_gap) stays under max(its gap before, this x mean radius).
     /// 0: no second try.
     double relaxed_gap_fraction = 0.0;
-    /// In that second try a face may end up to this fraction worse than the star's worst.
+    /// In that second try a face may end up to this fraction worse than the star's worst (than 1
+    /// for a star whose faces are all admissible; 0: no worse, and admissible stars stay so).
     double no_worse_tolerance = 0.0;
 };
 

@@ -283,7 +283,8 @@ TEST(Relocation, NoWorseMovesPassWhereTheStarAlreadyFails)
 TEST(Relocation, AWorseningToleranceLetsFailingStarsGetALittleWorse)
 {
     // The same second try with MoveOptions::no_worse_tolerance: more moves pass than without,
-    // and none leaves a face worse than (1 + tolerance) x the star's worst before.
+    // and none leaves a face worse than (1 + tolerance) x the star's worst before (or than 1 +
+    // tolerance where the star was admissible).
     std::size_t passed[2] = {0, 0};
     const double tolerances[2] = {0.0, 0.3};
     for (int i = 0; i < 2; ++i) {
@@ -302,12 +303,47 @@ TEST(Relocation, AWorseningToleranceLetsFailingStarsGetALittleWorse)
                 MoveRefusal::None)
                 continue;
             ++passed[i];
-            for (auto f : r.work->mesh.vf_range(v))
-                EXPECT_LE(ops.face_error(f), before * (1.0 + tolerances[i]) * (1.0 + 1e-9)) << "vertex " << v.idx();
+            double after = 0.0;
+            for (auto f : r.work->mesh.vf_range(v)) after = std::max(after, ops.face_error(f));
+            EXPECT_LE(after, std::max(before, 1.0) * (1.0 + tolerances[i]) * (1.0 + 1e-9)) << "vertex " << v.idx();
         }
         expect_on_surface(r);
     }
     EXPECT_GT(passed[1], passed[0]);
+}
+
+TEST(Relocation, AWorseningToleranceLetsAdmissibleStarsGetALittleWorse)
+{
+    // At looser thresholds most of the bumpy grid's stars are admissible, and a long step across
+    // the ridges makes one of their faces a little inadmissible: without a tolerance no such
+    // move passes, with one some do (the thin parts of camel and feline), each within 1 + it.
+    std::size_t worsened[2] = {0, 0};
+    const double tolerances[2] = {0.0, 0.3};
+    for (int i = 0; i < 2; ++i) {
+        Reference r(mesh_of(bumpy_grid()));
+        MoveOptions relaxed;
+        relaxed.fidelity = FidelityThresholds::from_angles(0.4, 0.6);
+        relaxed.relaxed_gap_fraction = 1e9;
+        relaxed.no_worse_tolerance = tolerances[i];
+        LocalOps ops(*r.work, *r.map, relaxed.fidelity);
+        StarMap star;
+        MoveStats stats;
+        for (auto v : r.work->mesh.vertices()) {
+            if (!build_star_map(*r.work, v, star)) continue;
+            double before = 0.0;
+            for (auto f : r.work->mesh.vf_range(v)) before = std::max(before, ops.face_error(f));
+            if (move_vertex(*r.work, *r.map, star, Eigen::Vector2d(0.6 * star.mean_radius, 0.0), relaxed, stats) !=
+                MoveRefusal::None)
+                continue;
+            double after = 0.0;
+            for (auto f : r.work->mesh.vf_range(v)) after = std::max(after, ops.face_error(f));
+            EXPECT_LE(after, std::max(before, 1.0) * (1.0 + tolerances[i]) * (1.0 + 1e-9)) << "vertex " << v.idx();
+            if (before <= 1.0 && after > 1.0) ++worsened[i];
+        }
+        expect_on_surface(r);
+    }
+    EXPECT_EQ(worsened[0], 0u);
+    EXPECT_GT(worsened[1], 0u);
 }
 
 TEST(Relocation, ThousandsOfRandomMovesStayOnTheSphere)
