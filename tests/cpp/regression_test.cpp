@@ -178,8 +178,9 @@ const RemeshCase kRemeshCases[] = {
     // cow 7.2 / 50.2 / 10.1 / 4.9, helmet 5.4 / 52.5 / 20.9 / 6.1, triceratops 10.1 / 49.7 /
     // 10.9 / 5.4, fandisk 5.2 / 51.4 / 20.3 / 3.5, horse 5.2 / 53.3 / 12.7 / 4.4, feline 6.7 /
     // 51.9 / 10.7 / 3.5; bounds unchanged (fandisk's error over seeds 1-8: 2.7-3.3).
-    // Session 12 (overfull corner fans thinned, no two cone tips within half an edge), default
-    // seed: cow 7.8 / 50.0 / 12.8 / 5.3, feline 6.4 / 52.0 / 13.8 / 3.4; bounds unchanged.
+    // Session 12 (overfull corner fans thinned, no two cone tips within half an edge, the sliver
+    // tolerance for admissible stars), default seed: cow 7.8 / 50.0 / 12.8 / 5.3, feline 6.4 /
+    // 52.0 / 14.0 / 3.4; bounds unchanged.
     {"cow", 4551, 10.0, 47.5, 7.0e-3, 9.5},        {"helmet", 2728, 8.0, 49.0, 8.0e-3, 11.0},
     {"triceratops", 2758, 12.5, 46.0, 8e-3, 8.5},  {"fandisk", 5135, 7.0, 48.0, 3.6e-3, 16.0},
     {"horse", 5695, 7.5, 50.5, 5.5e-3, 9.5},       {"feline", 10825, 8.5, 49.0, 4.5e-3, 9.5},
