@@ -200,10 +200,6 @@ std::size_t drop_wedges(const TriMesh& m, std::vector<char>& feature, const std:
     return dropped;
 }
 
-}  // namespace
-
-namespace {
-
 // Cone tips closer than `spacing` to a corner kept before them (the other corners first, then
 // the tips by falling deficit) become smooth again: two fixed vertices a fraction of a result
 // edge apart make every face on their edge a needle (the feline's claws have tips 0.12 and 0.24

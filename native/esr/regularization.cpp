@@ -707,8 +707,9 @@ void Regularizer::run()
 {
     live_ = ctx_.work.live_vertex_count();
     const std::size_t start_count = live_;
-    stats_.corner_collapses += thin_corner_fans(ctx_);
-    live_ -= stats_.corner_collapses;
+    const std::size_t thinned = thin_corner_fans(ctx_);
+    stats_.corner_collapses += thinned;
+    live_ -= thinned;
     version_.assign(m_.n_vertices(), 0);
     valence_.resize(m_.n_vertices());
     for (auto v : m_.vertices()) valence_[v.idx()] = valence(m_, v);

@@ -206,7 +206,8 @@ double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarM
 
 // One attempt of move_vertex at `goal` (inside the kernel): lift, validate, apply or leave v as
 // it was. `old_worst`: star_worst_error before the move, for move_vertex's second try (faces no
-// worse than it, times 1 + no_worse_tolerance, are accepted); 0 for the first try (admissible faces only).
+// worse than it times 1 + no_worse_tolerance are accepted); 0 for the first try (admissible
+// faces only).
 MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& goal,
                      const MoveOptions& options, double old_worst)
 {
