@@ -38,44 +38,8 @@ PatchBuilder::PatchBuilder(const TriMesh& original, PatchOptions options)
       vertex_uses_(original.n_vertices(), 0),
       local_vertex_(original.n_vertices(), -1),
       seen_(original.n_faces(), 0),
-      deferred_(original.n_faces(), 0),
-      spoke_weight_(original.n_halfedges(), 0.0),
-      spoke_weight_known_(original.n_vertices(), 0)
+      deferred_(original.n_faces(), 0)
 {
-}
-
-// Floater's mean-value weight of every spoke h of v (unnormalised): (tan(a/2) + tan(b/2)) / |h|
-// with a, b the angles at v of the two faces beside h. A vertex's weights depend on M_O alone,
-// so they are computed once, the first time v is an interior vertex of a patch (the feline
-// builds 11,900 patches, each vertex inside about seven of them).
-void PatchBuilder::cache_mean_value_weights(TriMesh::VertexHandle v)
-{
-    if (spoke_weight_known_[v.idx()]) return;
-    spoke_weight_known_[v.idx()] = 1;
-    auto half_tan = [](const Vec3& a, const Vec3& b) {
-        const double denom = a.norm() * b.norm() + (a | b);
-        const double t = denom > 0.0 ? (a % b).norm() / denom : 1e8;
-        return std::min(t, 1e8);
-    };
-    const Vec3& x = m_.point(v);
-    // tan(alpha / 2) of v's angle in each face around it, once per face: the weight of edge h
-    // uses face(h) and face(opposite(h)), the face of next(opposite(h))
-    spokes_.clear();
-    half_tan_.clear();
-    for (auto h : m_.voh_range(v)) {
-        spokes_.push_back(h);
-        half_tan_.push_back(half_tan(m_.point(m_.to_vertex_handle(h)) - x,
-                                     m_.point(m_.to_vertex_handle(m_.next_halfedge_handle(h))) - x));
-    }
-    auto tan_in_face_of = [&](TriMesh::HalfedgeHandle g) {
-        return half_tan_[std::find(spokes_.begin(), spokes_.end(), g) - spokes_.begin()];
-    };
-    for (std::size_t j = 0; j < spokes_.size(); ++j) {
-        const auto h = spokes_[j];
-        const double len = (m_.point(m_.to_vertex_handle(h)) - x).norm();
-        const double t = half_tan_[j] + tan_in_face_of(m_.next_halfedge_handle(m_.opposite_halfedge_handle(h)));
-        spoke_weight_[h.idx()] = len > 0.0 ? std::min(t / len, 1e8) : 1e8;
-    }
 }
 
 void PatchBuilder::reset()
@@ -286,6 +250,11 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
     int n_interior = 0;
     for (int i = 0; i < nv; ++i)
         if (!on_boundary[i]) interior_index[i] = n_interior++;
+    auto half_tan = [](const Vec3& a, const Vec3& b) {
+        const double denom = a.norm() * b.norm() + (a | b);
+        const double t = denom > 0.0 ? (a % b).norm() / denom : 1e8;
+        return std::min(t, 1e8);
+    };
     auto solve = [&](bool mean_value) -> bool {
         if (n_interior == 0) return true;
         auto& entries = entries_;
@@ -295,13 +264,33 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
             if (on_boundary[i]) continue;
             const int row = interior_index[i];
             const auto vi = out.vertices[i];
-            if (mean_value) cache_mean_value_weights(vi);
+            const Vec3& xi = m_.point(vi);
+            // tan(alpha / 2) of vi's angle in each face around it, once per face: the weight of
+            // edge h uses face(h) and face(opposite(h)), the face of next(opposite(h))
+            spokes_.clear();
+            half_tan_.clear();
+            for (auto h : m_.voh_range(vi)) {
+                spokes_.push_back(h);
+                half_tan_.push_back(mean_value ? half_tan(m_.point(m_.to_vertex_handle(h)) - xi,
+                                                          m_.point(m_.to_vertex_handle(m_.next_halfedge_handle(h))) - xi)
+                                               : 0.0);
+            }
+            auto tan_in_face_of = [&](TriMesh::HalfedgeHandle g) {
+                return half_tan_[std::find(spokes_.begin(), spokes_.end(), g) - spokes_.begin()];
+            };
             double sum = 0.0;
             const std::size_t first = entries.size();
             entries.emplace_back(row, row, 1.0);
-            for (auto h : m_.voh_range(vi)) {
-                const double w = mean_value ? spoke_weight_[h.idx()] : 1.0;
-                entries.emplace_back(row, local_vertex(m_.to_vertex_handle(h)), w);  // normalised below
+            for (std::size_t j = 0; j < spokes_.size(); ++j) {
+                const auto h = spokes_[j];
+                const auto vj = m_.to_vertex_handle(h);
+                double w = 1.0;
+                if (mean_value) {
+                    const double len = (m_.point(vj) - xi).norm();
+                    const double t = half_tan_[j] + tan_in_face_of(m_.next_halfedge_handle(m_.opposite_halfedge_handle(h)));
+                    w = len > 0.0 ? std::min(t / len, 1e8) : 1e8;
+                }
+                entries.emplace_back(row, local_vertex(vj), w);  // normalised below
                 sum += w;
             }
             if (!(sum > 0.0)) return false;

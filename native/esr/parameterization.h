@@ -65,7 +65,6 @@ private:
     void remove(TriMesh::FaceHandle g);
     void trim_ears(const std::array<TriMesh::FaceHandle, 3>& keep);
     bool flatten(Patch& out, PatchFailure& failure);
-    void cache_mean_value_weights(TriMesh::VertexHandle v);
     void reset();
 
     const TriMesh& m_;
@@ -85,8 +84,6 @@ private:
     std::vector<int> interior_index_;
     std::vector<TriMesh::HalfedgeHandle> spokes_;  // one vertex's outgoing halfedges
     std::vector<double> half_tan_;                 // tan(alpha / 2) in the face of each
-    std::vector<double> spoke_weight_;             // original halfedge -> mean-value weight
-    std::vector<char> spoke_weight_known_;         // original vertex -> its spokes' weights cached
     std::vector<Eigen::Triplet<double>> entries_;
     Eigen::VectorXi column_sizes_;                 // entries per column of the patch matrix
 };
