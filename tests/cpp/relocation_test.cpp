@@ -85,6 +85,14 @@ MoveOptions tight_fidelity()
     return o;
 }
 
+// The largest fidelity error of the faces around v.
+double star_face_error(const LocalOps& ops, const TriMesh& m, TriMesh::VertexHandle v)
+{
+    double e = 0.0;
+    for (auto f : m.vf_range(v)) e = std::max(e, ops.face_error(f));
+    return e;
+}
+
 }  // namespace
 
 TEST(StarMap, KeepsLengthsAndScalesAnglesToTwoPi)
@@ -240,11 +248,7 @@ TEST(Relocation, NoWorseMovesPassWhereTheStarAlreadyFails)
     MoveOptions relaxed = tight;
     relaxed.relaxed_gap_fraction = 1e9;
     LocalOps ops(*r.work, *r.map, tight.fidelity);
-    auto worst_error = [&](TriMesh::VertexHandle v) {
-        double e = 0.0;
-        for (auto f : r.work->mesh.vf_range(v)) e = std::max(e, ops.face_error(f));
-        return e;
-    };
+    auto worst_error = [&](TriMesh::VertexHandle v) { return star_face_error(ops, r.work->mesh, v); };
     StarMap star;
     MoveStats strict_stats, relaxed_stats;
     std::size_t passed = 0;
@@ -297,14 +301,12 @@ TEST(Relocation, AWorseningToleranceLetsFailingStarsGetALittleWorse)
         MoveStats stats;
         for (auto v : r.work->mesh.vertices()) {
             if (!build_star_map(*r.work, v, star)) continue;
-            double before = 0.0;
-            for (auto f : r.work->mesh.vf_range(v)) before = std::max(before, ops.face_error(f));
+            const double before = star_face_error(ops, r.work->mesh, v);
             if (move_vertex(*r.work, *r.map, star, Eigen::Vector2d(0.0, 0.2 * star.mean_radius), relaxed, stats) !=
                 MoveRefusal::None)
                 continue;
             ++passed[i];
-            double after = 0.0;
-            for (auto f : r.work->mesh.vf_range(v)) after = std::max(after, ops.face_error(f));
+            const double after = star_face_error(ops, r.work->mesh, v);
             EXPECT_LE(after, std::max(before, 1.0) * (1.0 + tolerances[i]) * (1.0 + 1e-9)) << "vertex " << v.idx();
         }
         expect_on_surface(r);
@@ -330,13 +332,11 @@ TEST(Relocation, AWorseningToleranceLetsAdmissibleStarsGetALittleWorse)
         MoveStats stats;
         for (auto v : r.work->mesh.vertices()) {
             if (!build_star_map(*r.work, v, star)) continue;
-            double before = 0.0;
-            for (auto f : r.work->mesh.vf_range(v)) before = std::max(before, ops.face_error(f));
+            const double before = star_face_error(ops, r.work->mesh, v);
             if (move_vertex(*r.work, *r.map, star, Eigen::Vector2d(0.6 * star.mean_radius, 0.0), relaxed, stats) !=
                 MoveRefusal::None)
                 continue;
-            double after = 0.0;
-            for (auto f : r.work->mesh.vf_range(v)) after = std::max(after, ops.face_error(f));
+            const double after = star_face_error(ops, r.work->mesh, v);
             EXPECT_LE(after, std::max(before, 1.0) * (1.0 + tolerances[i]) * (1.0 + 1e-9)) << "vertex " << v.idx();
             if (before <= 1.0 && after > 1.0) ++worsened[i];
         }
