@@ -31,13 +31,15 @@ double corner_angle(const TriMesh& mesh, TriMesh::HalfedgeHandle h)
     return angle_between(a, b);
 }
 
-double angle_deficit(const TriMesh& mesh, TriMesh::VertexHandle v)
+double angle_sum(const TriMesh& mesh, TriMesh::VertexHandle v)
 {
     double total = 0.0;
     for (auto h : mesh.vih_range(v))
         if (mesh.face_handle(h).is_valid()) total += corner_angle(mesh, h);
-    return 2.0 * M_PI - total;
+    return total;
 }
+
+double angle_deficit(const TriMesh& mesh, TriMesh::VertexHandle v) { return 2.0 * M_PI - angle_sum(mesh, v); }
 
 namespace {
 

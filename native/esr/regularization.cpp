@@ -26,10 +26,7 @@ constexpr double kCornerFanAngleRad = 24.0 * M_PI / 180.0;
 
 int corner_face_cap(const TriMesh& m, TriMesh::VertexHandle v)
 {
-    double total = 0.0;
-    for (auto h : m.vih_range(v))
-        if (m.face_handle(h).is_valid()) total += corner_angle(m, h);
-    return std::max(m.is_boundary(v) ? 1 : 3, static_cast<int>(std::floor(total / kCornerFanAngleRad)));
+    return std::max(m.is_boundary(v) ? 1 : 3, static_cast<int>(std::floor(angle_sum(m, v) / kCornerFanAngleRad)));
 }
 
 class Regularizer {
