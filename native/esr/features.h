@@ -87,9 +87,9 @@ Vec3 face_normal(const TriMesh& mesh, TriMesh::FaceHandle f);
 
 /// The interior angle of face(h) at to_vertex(h), in radians.
 double corner_angle(const TriMesh& mesh, TriMesh::HalfedgeHandle h);
-/// 2 pi minus the sum of v's face angles: the discrete Gaussian curvature at an interior v.
 /// Sum of the face angles at v.
 double angle_sum(const TriMesh& mesh, TriMesh::VertexHandle v);
+/// 2 pi minus the sum of v's face angles: the discrete Gaussian curvature at an interior v.
 double angle_deficit(const TriMesh& mesh, TriMesh::VertexHandle v);
 
 }  // namespace esr
