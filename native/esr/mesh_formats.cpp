@@ -16,7 +16,9 @@ namespace {
 constexpr std::int64_t kMaxElements = std::int64_t(1) << 31;  // vertices or faces in one file
 constexpr std::int64_t kMaxCorners = 100000;                  // of one polygon
 
-bool is_space(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
+// What std::isspace says in the C locale, without its call per character (a tenth of parsing) and
+// whatever locale the host (Blender) has set.
+bool is_space(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
 
 bool parse_double(std::string_view s, double& out)
 {

@@ -13,7 +13,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <iterator>
-#include <type_traits>
 #include <fstream>
 #include <functional>
 #include <numeric>
@@ -73,34 +72,35 @@ private:
     std::vector<std::size_t> parent_;
 };
 
-struct DirectedEdge {
-    std::int64_t lo, hi;   // undirected key, lo < hi
-    std::size_t triangle;  // triangle that has it
-    int corner;            // the edge runs from corner `corner` to corner `corner + 1`
-    bool forward;          // true when the triangle traverses it lo -> hi
-};
+// Items 0 .. count-1 grouped by key(item), a vertex index in [0, n_keys): the items of vertex k
+// are ids[start[k] .. start[k + 1]), in increasing order (a counting sort). The validation below
+// sorts such indices and reads the rest from the triangles. With 32-byte records and sorted
+// copies of them it touched about 600 MB for a 1.6-million-face input: build_mesh took 2.8 s
+// there, now 1.75 (0.8 of it OpenMesh's add_face); the 100k-face feline 0.17 -> 0.07 s.
+struct VertexBuckets {
+    std::vector<std::size_t> start;
+    std::vector<std::size_t> ids;
 
-// `items` in the order of key(item), a vertex index in [0, n_keys), equal keys in their order
-// before: a counting sort, which the validation below uses instead of comparison sorts (they
-// were half of reading the 100k-face feline). Then `less`, unless nullptr, orders each group of
-// equal keys.
-template <class T, class Key, class Less>
-void sort_by_vertex(std::vector<T>& items, std::size_t n_keys, Key key, Less less)
-{
-    std::vector<std::size_t> start(n_keys + 1, 0);
-    for (const T& x : items) ++start[static_cast<std::size_t>(key(x)) + 1];
-    for (std::size_t k = 0; k < n_keys; ++k) start[k + 1] += start[k];
-    std::vector<T> sorted(items.size());
-    std::vector<std::size_t> next(start.begin(), start.end() - 1);
-    for (const T& x : items) sorted[next[static_cast<std::size_t>(key(x))]++] = x;
-    if constexpr (!std::is_same_v<Less, std::nullptr_t>) {
-        for (std::size_t k = 0; k < n_keys; ++k)
-            if (start[k + 1] - start[k] > 1)
-                std::sort(sorted.begin() + static_cast<std::ptrdiff_t>(start[k]),
-                          sorted.begin() + static_cast<std::ptrdiff_t>(start[k + 1]), less);
+    template <class Key>
+    VertexBuckets(std::size_t count, std::size_t n_keys, Key key) : start(n_keys + 1, 0), ids(count)
+    {
+        for (std::size_t i = 0; i < count; ++i) ++start[key(i) + 1];
+        for (std::size_t k = 0; k < n_keys; ++k) start[k + 1] += start[k];
+        std::vector<std::size_t> next(start.begin(), start.end() - 1);
+        for (std::size_t i = 0; i < count; ++i) ids[next[key(i)]++] = i;
     }
-    items.swap(sorted);
-}
+
+    /// Orders each vertex's items by `less` (they share the key, so the whole order is then
+    /// by key, then by `less`).
+    template <class Less>
+    void sort_groups(Less less)
+    {
+        for (std::size_t k = 0; k + 1 < start.size(); ++k)
+            if (start[k + 1] - start[k] > 1)
+                std::sort(ids.begin() + static_cast<std::ptrdiff_t>(start[k]),
+                          ids.begin() + static_cast<std::ptrdiff_t>(start[k + 1]), less);
+    }
+};
 
 }  // namespace
 
@@ -158,53 +158,56 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
     }
 
     // duplicate faces: the same three vertices in any order
+    auto sorted_corners = [&](std::size_t t) {
+        auto k = T[t];
+        std::sort(k.begin(), k.end());
+        return k;
+    };
     {
-        std::vector<std::pair<std::array<std::int64_t, 3>, std::size_t>> keyed(T.size());
-        for (std::size_t t = 0; t < T.size(); ++t) {
-            auto k = T[t];
-            std::sort(k.begin(), k.end());
-            keyed[t] = {k, t};
-        }
-        sort_by_vertex(keyed, V.size(), [](const auto& x) { return x.first[0]; }, std::less<>());
+        VertexBuckets faces(T.size(), V.size(), [&](std::size_t t) {
+            return static_cast<std::size_t>(std::min({T[t][0], T[t][1], T[t][2]}));
+        });
+        faces.sort_groups([&](std::size_t x, std::size_t y) {
+            return std::make_pair(sorted_corners(x), x) < std::make_pair(sorted_corners(y), y);
+        });
         ProblemList bad("faces are duplicates of an earlier face (same three vertices)");
-        for (std::size_t i = 1; i < keyed.size(); ++i)
-            if (keyed[i].first == keyed[i - 1].first) {
-                const std::size_t first = keyed[i - 1].second, again = keyed[i].second;
+        for (std::size_t i = 1; i < faces.ids.size(); ++i) {
+            const std::size_t first = faces.ids[i - 1], again = faces.ids[i];
+            if (sorted_corners(again) == sorted_corners(first))
                 bad.add(describe_face(source(again), T[again]) + " repeats " +
                         describe_face(source(first), T[first]));
-            }
+        }
         bad.throw_if_any();
     }
 
-    // edges: at most two faces each, traversed in opposite directions
-    std::vector<DirectedEdge> edges;
-    edges.reserve(3 * T.size());
-    for (std::size_t t = 0; t < T.size(); ++t)
-        for (int c = 0; c < 3; ++c) {
-            const std::int64_t a = T[t][c], b = T[t][(c + 1) % 3];
-            edges.push_back({std::min(a, b), std::max(a, b), t, c, a < b});
-        }
-    sort_by_vertex(edges, V.size(), [](const DirectedEdge& x) { return x.lo; },
-                   [](const DirectedEdge& x, const DirectedEdge& y) {
-                       return std::tie(x.lo, x.hi, x.triangle) < std::tie(y.lo, y.hi, y.triangle);
-                   });
+    // edges: at most two faces each, traversed in opposite directions. Edge h = 3t + c runs
+    // from corner c of triangle t to corner c + 1.
+    auto from = [&](std::size_t h) { return T[h / 3][h % 3]; };
+    auto to = [&](std::size_t h) { return T[h / 3][(h % 3 + 1) % 3]; };
+    auto lo = [&](std::size_t h) { return std::min(from(h), to(h)); };
+    auto hi = [&](std::size_t h) { return std::max(from(h), to(h)); };
+    VertexBuckets edges(3 * T.size(), V.size(), [&](std::size_t h) { return static_cast<std::size_t>(lo(h)); });
+    edges.sort_groups([&](std::size_t x, std::size_t y) { return std::make_pair(hi(x), x) < std::make_pair(hi(y), y); });
+    const std::vector<std::size_t>& sorted_edges = edges.ids;  // by (lo, hi, triangle)
+    auto same_edge = [&](std::size_t x, std::size_t y) { return lo(x) == lo(y) && hi(x) == hi(y); };
     {
         ProblemList non_manifold("edges are non-manifold (shared by more than two faces)");
         ProblemList flipped("edges have faces of inconsistent orientation (both traverse the edge "
                             "in the same direction; the face order must agree across every edge)");
-        for (std::size_t i = 0; i < edges.size();) {
+        for (std::size_t i = 0; i < sorted_edges.size();) {
             std::size_t j = i;
-            while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) ++j;
+            while (j < sorted_edges.size() && same_edge(sorted_edges[j], sorted_edges[i])) ++j;
             const std::size_t uses = j - i;
             auto where = [&] {  // only for a problem: a stream for each of the feline's 150k edges took 0.08 s
                 std::ostringstream s;
-                s << "edge (" << edges[i].lo << ", " << edges[i].hi << ") in faces";
-                for (std::size_t k = i; k < j && k < i + 4; ++k) s << " " << source(edges[k].triangle);
+                s << "edge (" << lo(sorted_edges[i]) << ", " << hi(sorted_edges[i]) << ") in faces";
+                for (std::size_t k = i; k < j && k < i + 4; ++k) s << " " << source(sorted_edges[k] / 3);
                 if (uses > 4) s << " ...";
                 return s.str();
             };
+            auto forward = [&](std::size_t h) { return from(h) < to(h); };
             if (uses > 2) non_manifold.add(where());
-            else if (uses == 2 && edges[i].forward == edges[i + 1].forward) flipped.add(where());
+            else if (uses == 2 && forward(sorted_edges[i]) == forward(sorted_edges[i + 1])) flipped.add(where());
             i = j;
         }
         non_manifold.throw_if_any();
@@ -215,35 +218,26 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
     // interior edge belong to the same fan at both of its ends.
     {
         DisjointSets fans(3 * T.size());
-        for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
-            const DirectedEdge& x = edges[i];
-            const DirectedEdge& y = edges[i + 1];
-            if (x.lo != y.lo || x.hi != y.hi) continue;
-            // x runs from corner x.corner to x.corner+1 of its triangle; y the other way round.
-            fans.unite(3 * x.triangle + x.corner, 3 * y.triangle + (y.corner + 1) % 3);
-            fans.unite(3 * x.triangle + (x.corner + 1) % 3, 3 * y.triangle + y.corner);
+        for (std::size_t i = 0; i + 1 < sorted_edges.size(); ++i) {
+            const std::size_t x = sorted_edges[i], y = sorted_edges[i + 1];
+            if (!same_edge(x, y)) continue;
+            // x runs from corner x % 3 to the next corner of its triangle; y the other way round.
+            const std::size_t tx = x - x % 3, ty = y - y % 3;
+            fans.unite(x, ty + (y % 3 + 1) % 3);
+            fans.unite(tx + (x % 3 + 1) % 3, y);
         }
-        std::vector<std::size_t> first_root(V.size(), SIZE_MAX);
-        std::vector<std::uint32_t> fan_count(V.size(), 0);
-        std::vector<std::pair<std::int64_t, std::size_t>> corner_of_vertex(3 * T.size());
-        for (std::size_t t = 0; t < T.size(); ++t)
-            for (int c = 0; c < 3; ++c) corner_of_vertex[3 * t + c] = {T[t][c], 3 * t + c};
-        // corners in increasing order within each vertex, as a sort of the pairs would give
-        sort_by_vertex(corner_of_vertex, V.size(), [](const auto& x) { return x.first; }, nullptr);
+        // corner h = 3t + c is corner c of triangle t; a vertex's corners in increasing order
+        const VertexBuckets corners(3 * T.size(), V.size(), [&](std::size_t h) { return static_cast<std::size_t>(from(h)); });
         ProblemList bad("vertices are non-manifold (their faces form several fans that touch "
                         "only at the vertex)");
         std::vector<std::size_t> roots;
-        for (std::size_t i = 0; i < corner_of_vertex.size();) {
-            std::size_t j = i;
+        for (std::size_t v = 0; v < V.size(); ++v) {
             roots.clear();
-            while (j < corner_of_vertex.size() && corner_of_vertex[j].first == corner_of_vertex[i].first)
-                roots.push_back(fans.find(corner_of_vertex[j++].second));
+            for (std::size_t i = corners.start[v]; i < corners.start[v + 1]; ++i) roots.push_back(fans.find(corners.ids[i]));
             std::sort(roots.begin(), roots.end());
             const auto distinct = std::unique(roots.begin(), roots.end()) - roots.begin();
             if (distinct > 1)
-                bad.add("vertex " + std::to_string(corner_of_vertex[i].first) + " joins " +
-                        std::to_string(distinct) + " fans");
-            i = j;
+                bad.add("vertex " + std::to_string(v) + " joins " + std::to_string(distinct) + " fans");
         }
         bad.throw_if_any();
     }
@@ -343,6 +337,25 @@ std::string lower_extension(const std::string& path)
     return ext;
 }
 
+// The whole file, read at once when its size is known (a character iterator took 0.8 s for the
+// 78 MB of a 1.6-million-face OFF, one read 0.4 s), else as a stream (a pipe).
+std::string file_bytes(std::ifstream& in)
+{
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    in.seekg(0, std::ios::beg);
+    if (size < 0 || !in) {
+        in.clear();
+        in.seekg(0, std::ios::beg);
+        in.clear();
+        return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    }
+    std::string bytes(static_cast<std::size_t>(size), '\0');
+    in.read(bytes.data(), size);
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+    return bytes;
+}
+
 bool is_supported(const std::string& ext)
 {
     return ext == "off" || ext == "obj" || ext == "ply" || ext == "stl";
@@ -383,7 +396,7 @@ InputMesh read_mesh(const std::string& path)
             add_polygon(file, polygon, static_cast<std::int64_t>(f));
         }
     } else {
-        const std::string bytes{std::istreambuf_iterator<char>(probe), std::istreambuf_iterator<char>()};
+        const std::string bytes = file_bytes(probe);
         if (probe.bad()) throw InvalidInputError("cannot read '" + path + "': reading failed");
         std::string error;
         const bool ok = ext == "off"   ? read_off(bytes, file, error)
