@@ -27,6 +27,7 @@ DEFAULT_MODELS_DIR = REPO_ROOT.parent / "shared" / "models"
 DEFAULT_ESR = REPO_ROOT / "build" / "bin" / "esr-remesh"
 BENCH_BUILD_DIR = REPO_ROOT / "build-bench"
 DEFAULT_CGAL = BENCH_BUILD_DIR / "esr-cgal-remesh"
+PAPER_MODEL_SECONDS = 1.0  # the bar: each paper model in under 1 s (whole process)
 
 # (model, target vertex count); None = the input's own vertex count.
 # The first six are the paper's Table 1 targets.
@@ -433,7 +434,8 @@ def bar_checks(row):
         checks += [("irr<=paper", ours["irregular_percent"] <= paper["irregular_percent"]),
                    ("min>=paper", ours["min_angle_deg"] >= paper["min_angle_deg"]),
                    ("mean>=paper", ours["mean_min_angle_deg"] >= paper["mean_min_angle_deg"]),
-                   ("H<=paper", ours["hausdorff_1e3"] <= paper["hausdorff_1e3"])]
+                   ("H<=paper", ours["hausdorff_1e3"] <= paper["hausdorff_1e3"]),
+                   ("time<1s", ours["seconds"] < PAPER_MODEL_SECONDS)]
     if have(ours) and have(cgal):
         checks += [("irr<=CGAL/2", ours["irregular_percent"] <= 0.5 * cgal["irregular_percent"]),
                    ("mean>=CGAL", ours["mean_min_angle_deg"] >= cgal["mean_min_angle_deg"]),
