@@ -16,6 +16,7 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -24,6 +25,20 @@ namespace py = pybind11;
 namespace {
 
 // Checks an array's dtype and shape and copies it, naming the argument in the error.
+// uint64 indices past int64's range would wrap to negative ones in the int64 copy, and the
+// message would name -1 instead of what the caller passed.
+void reject_huge_unsigned(const py::array& a, const std::string& name)
+{
+    if (a.dtype().kind() != 'u' || a.itemsize() < 8 || a.size() == 0) return;
+    const auto u = py::array_t<std::uint64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+    if (!u) return;
+    const std::uint64_t* data = u.data();
+    for (py::ssize_t i = 0; i < u.size(); ++i)
+        if (data[i] > static_cast<std::uint64_t>(INT64_MAX))
+            throw esr::InvalidInputError(name + " holds the index " + std::to_string(data[i]) + " (flat position " +
+                                         std::to_string(i) + "), beyond any vertex");
+}
+
 esr::TriangleSoup soup_from_arrays(const py::array& vertices, const py::array& faces,
                                    const char* vertices_name, const char* faces_name)
 {
@@ -42,6 +57,7 @@ esr::TriangleSoup soup_from_arrays(const py::array& vertices, const py::array& f
     if (fkind != 'i' && fkind != 'u')
         throw esr::InvalidInputError(std::string(faces_name) + " must hold integers, got dtype " +
                                      std::string(py::str(faces.dtype())));
+    reject_huge_unsigned(faces, faces_name);
 
     const auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(vertices);
     const auto f = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(faces);
@@ -248,6 +264,7 @@ PYBIND11_MODULE(esr_native, m)
                         throw esr::InvalidInputError("feature_edges must be an integer array of shape (k, 2), got " +
                                                      std::string(py::str(fe.attr("shape"))) + " " +
                                                      std::string(py::str(fe.dtype())));
+                    reject_huge_unsigned(fe, "feature_edges");
                     const auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(fe);
                     const auto r = a.unchecked<2>();
                     for (py::ssize_t i = 0; i < r.shape(0); ++i) marked.emplace_back(r(i, 0), r(i, 1));

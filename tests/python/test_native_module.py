@@ -75,6 +75,18 @@ def test_shapes_and_dtypes_are_checked(native):
         native.mesh_stats(v, f, other_vertices=v)
 
 
+def test_uint64_indices_past_int64_are_named_as_given(native):
+    # cast to int64 they would wrap to -1 and the message would name an index nobody passed
+    v, f = tetrahedron()
+    huge = np.uint64(2**64 - 1)
+    with pytest.raises(ValueError, match="faces holds the index 18446744073709551615"):
+        native.validate_mesh(v, np.vstack([f.astype(np.uint64), np.array([[huge, 1, 2]], dtype=np.uint64)]))
+    with pytest.raises(ValueError, match="feature_edges holds the index 18446744073709551615"):
+        native.remesh(v, f, feature_edges=np.array([[0, huge]], dtype=np.uint64))
+    with pytest.raises(ValueError, match=r"feature edge \(0, 9\) refers to a vertex out of range"):
+        native.remesh(v, f, feature_edges=np.array([[0, 9]], dtype=np.uint64))
+
+
 def test_isolated_vertices_are_dropped_with_a_warning(native):
     v, f = tetrahedron()
     report = native.validate_mesh(np.vstack([v, [[9, 9, 9]]]), f)
