@@ -5,9 +5,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <deque>
 #include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -57,7 +60,7 @@ MoveStats relocate_list(StageContext& ctx, const std::vector<TriMesh::VertexHand
     std::vector<double> mu;
     std::size_t visited = 0;
     for (auto v : vertices) {
-        if ((++visited & 4095) == 0) ctx.progress.poll(ctx.stage);
+        if ((++visited & 63) == 0) ctx.progress.poll(ctx.stage);
         relocate_vertex(ctx, ctx.map, v, mode, options, stats, star, mu);
     }
     ctx.moves += stats;
@@ -96,7 +99,7 @@ MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOpti
             std::size_t visited = 0;
             for (auto v : split.lanes[lane]) {
                 if (stop.load(std::memory_order_relaxed)) break;
-                if (calling_thread && (++visited & 1023) == 0) ctx.progress.poll(ctx.stage);
+                if (calling_thread && (++visited & 63) == 0) ctx.progress.poll(ctx.stage);
                 relocate_vertex(ctx, *maps[lane], v, mode, options, stats[lane], star, mu);
             }
         } catch (...) {
@@ -105,9 +108,34 @@ MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOpti
         }
     };
     if (ctx.use_threads && std::thread::hardware_concurrency() > 1 && n_lanes > 1) {
+        std::mutex done_mutex;
+        std::condition_variable done;
+        std::size_t running = n_lanes - 1;
         std::vector<std::thread> workers;
-        for (std::size_t lane = 1; lane < n_lanes; ++lane) workers.emplace_back(run_lane, lane, false);
+        for (std::size_t lane = 1; lane < n_lanes; ++lane)
+            workers.emplace_back([&, lane] {
+                run_lane(lane, false);
+                const std::lock_guard<std::mutex> lock(done_mutex);
+                --running;
+                done.notify_one();
+            });
         run_lane(0, true);
+        // The caller goes on polling while the other lanes finish (on a million faces a lane
+        // ran a second or two longer than the other): a cancel request stops them and is
+        // rethrown below as a lane's failure would be.
+        {
+            std::unique_lock<std::mutex> lock(done_mutex);
+            while (!done.wait_for(lock, std::chrono::milliseconds(50), [&] { return running == 0; })) {
+                lock.unlock();
+                try {
+                    ctx.progress.poll(ctx.stage);
+                } catch (...) {
+                    if (!failures[0]) failures[0] = std::current_exception();  // lane 0 has ended
+                    stop = true;
+                }
+                lock.lock();
+            }
+        }
         for (auto& w : workers) w.join();
     } else {
         for (std::size_t lane = 0; lane < n_lanes; ++lane) run_lane(lane, true);
@@ -170,6 +198,7 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
     const std::size_t budget = 20 * m.n_edges();
     std::size_t flips = 0, steps = 0;
     while (!queue.empty() && steps++ < budget) {
+        if ((steps & 4095) == 0) ctx.progress.poll(ctx.stage);  // a pass over a million faces takes a second
         const auto e = queue.front();
         queue.pop_front();
         queued[e.idx()] = 0;

@@ -250,8 +250,9 @@ std::size_t thin_cone_tips(const TriMesh& m, std::vector<std::pair<double, TriMe
 }  // namespace
 
 Features detect_features(const TriMesh& m, const FeatureOptions& options,
-                         const std::vector<std::pair<int, int>>& marked_edges)
+                         const std::vector<std::pair<int, int>>& marked_edges, Progress* progress)
 {
+    Poller poll(progress);
     Features out;
     out.is_feature_edge.assign(m.n_edges(), 0);
     out.vertex_type.assign(m.n_vertices(), VertexType::Smooth);
@@ -259,10 +260,14 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
     out.corner_normal.assign(m.n_halfedges(), Vec3(0.0));
 
     std::vector<Vec3> fn(m.n_faces());
-    for (auto f : m.faces()) fn[f.idx()] = face_normal(m, f);
+    for (auto f : m.faces()) {
+        poll();
+        fn[f.idx()] = face_normal(m, f);
+    }
 
     // feature edges: boundary, dihedral angle, marked
     for (auto e : m.edges()) {
+        poll();
         if (m.is_boundary(e)) {
             out.is_feature_edge[e.idx()] = 1;
             continue;
@@ -271,7 +276,9 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
         const auto f1 = m.face_handle(m.halfedge_handle(e, 1));
         if (angle_between(fn[f0.idx()], fn[f1.idx()]) > options.feature_angle_rad) out.is_feature_edge[e.idx()] = 1;
     }
+    poll.now();
     drop_noise_chains(m, out.is_feature_edge, options.max_noise_chain_edges);
+    poll.now();
     drop_short_isolated_creases(m, out.is_feature_edge, options.min_isolated_crease_length);
     // creases meeting at tiny angles (folds of organic inputs: cow 2.8 deg, triceratops 2.0)
     if (drop_wedges(m, out.is_feature_edge, fn, options.min_wedge_angle_rad) > 0)
@@ -291,7 +298,9 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
 
     // vertex classes
     std::vector<std::pair<double, TriMesh::VertexHandle>> cone_tips;  // (deficit, vertex)
+    poll.now();
     for (auto v : m.vertices()) {
+        poll();
         const int n_feature = count_feature_edges(m, out.is_feature_edge, v);
         VertexType type = VertexType::Smooth;
         if (n_feature == 2) {
@@ -325,7 +334,10 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
     out.corner_count -= thin_cone_tips(m, cone_tips, options.min_cone_tip_spacing, out.vertex_type);
 
     // sector normals
-    for (auto v : m.vertices()) sector_normals(m, out.is_feature_edge, fn, v, out.corner_normal);
+    for (auto v : m.vertices()) {
+        poll();
+        sector_normals(m, out.is_feature_edge, fn, v, out.corner_normal);
+    }
 
     // feature curves: chains from a corner to a corner, then closed loops
     auto walk = [&](TriMesh::HalfedgeHandle h) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "esr/mesh.h"
+#include "esr/progress.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -78,9 +79,10 @@ struct FeatureOptions {
 /// Finds the features of `original`: edges whose face normals differ by more than the feature
 /// angle (less short dangling chains and short isolated creases), every edge in `marked_edges`
 /// (pairs of vertex indices, e.g. Blender's sharp edges), and every boundary edge. Throws
-/// InvalidInputError when a marked pair is not an edge.
+/// InvalidInputError when a marked pair is not an edge. `progress`, when given, is polled for
+/// cancellation as it goes.
 Features detect_features(const TriMesh& original, const FeatureOptions& options,
-                         const std::vector<std::pair<int, int>>& marked_edges = {});
+                         const std::vector<std::pair<int, int>>& marked_edges = {}, Progress* progress = nullptr);
 
 /// Unit normal of a face from its corners (zero vector for a degenerate face).
 Vec3 face_normal(const TriMesh& mesh, TriMesh::FaceHandle f);

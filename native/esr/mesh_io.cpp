@@ -104,8 +104,9 @@ struct VertexBuckets {
 
 }  // namespace
 
-InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of)
+InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of, Progress* progress)
 {
+    Poller poll(progress);
     const auto& V = soup.vertices;
     const auto& T = soup.triangles;
     const std::int64_t n = static_cast<std::int64_t>(V.size());
@@ -125,6 +126,7 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
     {
         ProblemList bad("vertices have a non-finite coordinate (NaN or infinity)");
         for (std::size_t i = 0; i < V.size(); ++i) {
+            poll();
             const auto& p = V[i];
             if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
                 std::ostringstream s;
@@ -138,7 +140,7 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
     // indices
     {
         ProblemList bad("faces refer to a vertex index out of range [0, " + std::to_string(n) + ")");
-        for (std::size_t t = 0; t < T.size(); ++t)
+        for (std::size_t t = 0; t < T.size(); ++t, poll())
             for (std::int64_t i : T[t])
                 if (i < 0 || i >= n) {
                     bad.add(describe_face(source(t), T[t]) + " has index " + std::to_string(i));
@@ -151,6 +153,7 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
     {
         ProblemList bad("faces are degenerate (a vertex index repeats)");
         for (std::size_t t = 0; t < T.size(); ++t) {
+            poll();
             const auto& f = T[t];
             if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) bad.add(describe_face(source(t), f));
         }
@@ -167,11 +170,14 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
         VertexBuckets faces(T.size(), V.size(), [&](std::size_t t) {
             return static_cast<std::size_t>(std::min({T[t][0], T[t][1], T[t][2]}));
         });
+        poll.now();
         faces.sort_groups([&](std::size_t x, std::size_t y) {
             return std::make_pair(sorted_corners(x), x) < std::make_pair(sorted_corners(y), y);
         });
         ProblemList bad("faces are duplicates of an earlier face (same three vertices)");
+        poll.now();
         for (std::size_t i = 1; i < faces.ids.size(); ++i) {
+            poll();
             const std::size_t first = faces.ids[i - 1], again = faces.ids[i];
             if (sorted_corners(again) == sorted_corners(first))
                 bad.add(describe_face(source(again), T[again]) + " repeats " +
@@ -187,14 +193,16 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
     auto lo = [&](std::size_t h) { return std::min(from(h), to(h)); };
     auto hi = [&](std::size_t h) { return std::max(from(h), to(h)); };
     VertexBuckets edges(3 * T.size(), V.size(), [&](std::size_t h) { return static_cast<std::size_t>(lo(h)); });
+    poll.now();
     edges.sort_groups([&](std::size_t x, std::size_t y) { return std::make_pair(hi(x), x) < std::make_pair(hi(y), y); });
     const std::vector<std::size_t>& sorted_edges = edges.ids;  // by (lo, hi, triangle)
     auto same_edge = [&](std::size_t x, std::size_t y) { return lo(x) == lo(y) && hi(x) == hi(y); };
+    poll.now();
     {
         ProblemList non_manifold("edges are non-manifold (shared by more than two faces)");
         ProblemList flipped("edges have faces of inconsistent orientation (both traverse the edge "
                             "in the same direction; the face order must agree across every edge)");
-        for (std::size_t i = 0; i < sorted_edges.size();) {
+        for (std::size_t i = 0; i < sorted_edges.size(); poll()) {
             std::size_t j = i;
             while (j < sorted_edges.size() && same_edge(sorted_edges[j], sorted_edges[i])) ++j;
             const std::size_t uses = j - i;
@@ -219,6 +227,7 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
     {
         DisjointSets fans(3 * T.size());
         for (std::size_t i = 0; i + 1 < sorted_edges.size(); ++i) {
+            poll();
             const std::size_t x = sorted_edges[i], y = sorted_edges[i + 1];
             if (!same_edge(x, y)) continue;
             // x runs from corner x % 3 to the next corner of its triangle; y the other way round.
@@ -228,10 +237,12 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
         }
         // corner h = 3t + c is corner c of triangle t; a vertex's corners in increasing order
         const VertexBuckets corners(3 * T.size(), V.size(), [&](std::size_t h) { return static_cast<std::size_t>(from(h)); });
+        poll.now();
         ProblemList bad("vertices are non-manifold (their faces form several fans that touch "
                         "only at the vertex)");
         std::vector<std::size_t> roots;
         for (std::size_t v = 0; v < V.size(); ++v) {
+            poll();
             roots.clear();
             for (std::size_t i = corners.start[v]; i < corners.start[v + 1]; ++i) roots.push_back(fans.find(corners.ids[i]));
             std::sort(roots.begin(), roots.end());
@@ -277,6 +288,7 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
         diag2 = (hi - lo).sqrnorm();
     }
     for (std::size_t t = 0; t < T.size(); ++t) {
+        poll();
         const TriMesh::VertexHandle a(static_cast<int>(new_index[T[t][0]]));
         const TriMesh::VertexHandle b(static_cast<int>(new_index[T[t][1]]));
         const TriMesh::VertexHandle c(static_cast<int>(new_index[T[t][2]]));

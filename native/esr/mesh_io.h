@@ -3,6 +3,7 @@
 #pragma once
 
 #include "esr/mesh.h"
+#include "esr/progress.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -33,8 +34,10 @@ struct InputMesh {
 /// empty input, non-finite coordinates, out-of-range or negative indices, degenerate faces (an
 /// index repeats), duplicate faces, non-manifold edges, inconsistent orientation, non-manifold
 /// vertices. Isolated vertices are dropped with a warning. `source_face_of[t]`, when given,
-/// is the input face that triangle t came from, so messages name the caller's face.
-InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of = {});
+/// is the input face that triangle t came from, so messages name the caller's face. `progress`,
+/// when given, is polled as it goes (Cancelled stops it; a million faces take seconds).
+InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of = {},
+                     Progress* progress = nullptr);
 
 /// Reads OFF, OBJ, PLY (ours, in double precision: mesh_formats.h) or STL (OpenMesh's reader),
 /// triangulates polygons and builds the mesh as build_mesh does. Throws InvalidInputError for a missing or unreadable file, an

@@ -169,10 +169,12 @@ Topology measure_topology(const TriMesh& mesh)
     return t;
 }
 
-MeshQuality measure_quality(const TriMesh& mesh)
+MeshQuality measure_quality(const TriMesh& mesh, Progress* progress)
 {
+    Poller poll(progress);
     MeshQuality q;
     for (auto v : mesh.vertices()) {
+        poll();
         const std::size_t n = valence(mesh, v);
         const bool boundary = mesh.is_boundary(v);
         ++q.vertex_count;
@@ -192,6 +194,7 @@ MeshQuality measure_quality(const TriMesh& mesh)
     double min_angle = std::numeric_limits<double>::infinity(), max_angle = 0.0, sum_min = 0.0;
     std::size_t below_30 = 0;
     for (auto f : mesh.faces()) {
+        poll();
         auto fv = mesh.cfv_iter(f);
         const Vec3& a = mesh.point(*fv++);
         const Vec3& b = mesh.point(*fv++);
@@ -213,6 +216,7 @@ MeshQuality measure_quality(const TriMesh& mesh)
         q.percent_min_angle_below_30 = 100.0 * static_cast<double>(below_30) / static_cast<double>(q.face_count);
     }
     q.bbox_diagonal = bbox_diagonal(mesh);
+    poll.now();
     q.topology = measure_topology(mesh);
     return q;
 }

@@ -4,6 +4,7 @@
 
 #include "esr/angles.h"
 #include "esr/mesh.h"
+#include "esr/progress.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -39,8 +40,9 @@ struct MeshQuality {
     Topology topology;
 };
 
-/// Measures the live elements of `mesh` (deleted ones are skipped).
-MeshQuality measure_quality(const TriMesh& mesh);
+/// Measures the live elements of `mesh` (deleted ones are skipped). `progress`, when given, is
+/// polled for cancellation as it goes.
+MeshQuality measure_quality(const TriMesh& mesh, Progress* progress = nullptr);
 
 /// Length of the diagonal of the axis-aligned bounding box of the live vertices (0 if none).
 double bbox_diagonal(const TriMesh& mesh);

@@ -30,15 +30,23 @@ Bary clamp_bary(const Bary& b)
     return {c[0] / s, c[1] / s, c[2] / s};
 }
 
-PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions& options) : patches_(m.n_faces())
+PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions& options, Progress* progress)
 {
+    Poller poll(progress);
+    // Filled face by face, not value-initialized first: 408 bytes a face, 650 MB for 1.6 million
+    // faces, whose first touch (page faults, about 2 s there) then falls in the polled loop.
+    patches_.reserve(m.n_faces());
     const double diagonal = bbox_diagonal(m);
     // Straight edges once per edge, face normals once per face (each face used to compute both
     // for each of its six control points: the feline's preparation 0.26 -> 0.23 s).
     std::vector<Vec3> face_normals(m.n_faces());
-    for (auto f : m.faces()) face_normals[f.idx()] = face_normal(m, f);
+    for (auto f : m.faces()) {
+        poll();
+        face_normals[f.idx()] = face_normal(m, f);
+    }
     std::vector<char> straight_edge(m.n_edges(), 1);
     for (auto e : m.edges()) {
+        poll();
         // a sharp edge that is not a crease (below the feature angle, or a pruned fold): the
         // cubic edge curve would bulge far off the mesh, so keep it straight too
         const auto f0 = m.face_handle(m.halfedge_handle(e, 0)), f1 = m.face_handle(m.halfedge_handle(e, 1));
@@ -46,6 +54,7 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions
         straight_edge[e.idx()] = angle_between(face_normals[f0.idx()], face_normals[f1.idx()]) > kMaxCurvedEdgeAngle;
     }
     for (auto f : m.faces()) {
+        poll();
         const auto h = face_corners(m, f);
         Vec3 P[3], N[3];
         for (int i = 0; i < 3; ++i) {
@@ -75,6 +84,7 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions
             const double len = n.norm();
             return len > 0.0 ? n / len : Vec3(0.0);
         };
+        if (patches_.size() <= static_cast<std::size_t>(f.idx())) patches_.resize(f.idx() + 1);
         Patch& p = patches_[f.idx()];
         p.b[0] = P[0];
         p.b[1] = P[1];
@@ -96,6 +106,7 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions
         p.n[5] = edge_normal(2, 0);  // n101
         p.flat = face_normals[f.idx()];
     }
+    patches_.resize(m.n_faces());  // deleted faces the loop skipped at the end, if any
 }
 
 Vec3 PnSurface::point(TriMesh::FaceHandle f, const Bary& bary) const

@@ -4,6 +4,7 @@
 
 #include "esr/features.h"
 #include "esr/mesh.h"
+#include "esr/progress.h"
 
 #include <array>
 #include <vector>
@@ -33,7 +34,9 @@ public:
     /// Builds the patches from the corner (sector) normals of `features`. Feature and boundary
     /// edges get straight control points, so both faces of a crease meet on the original edge
     /// (no PN crack, ALGORITHM.md §19) and a point on a feature edge is the same for either face.
-    PnSurface(const TriMesh& original, const Features& features, const PnOptions& options = {});
+    /// `progress`, when given, is polled for cancellation as it goes.
+    PnSurface(const TriMesh& original, const Features& features, const PnOptions& options = {},
+              Progress* progress = nullptr);
 
     Vec3 point(TriMesh::FaceHandle f, const Bary& b) const;
     /// Unit normal of the quadratic normal patch; the flat face normal when it degenerates.

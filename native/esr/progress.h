@@ -44,4 +44,31 @@ public:
     }
 };
 
+/// Polls for cancellation from long loops outside the passes (reading and preparing a large
+/// input: 1.6 million faces took up to 6 s between two polls before): call it once per item, it
+/// asks every `period` calls (an item may take a millisecond there); `now()` asks at once. A
+/// null progress makes it a no-op.
+class Poller {
+public:
+    explicit Poller(Progress* progress, Stage stage = Stage::Preparation, unsigned period = 256)
+        : progress_(progress), stage_(stage), period_(period)
+    {
+    }
+    void operator()()
+    {
+        if (progress_ && ++count_ >= period_) now();
+    }
+    void now()
+    {
+        count_ = 0;
+        if (progress_) progress_->poll(stage_);
+    }
+
+private:
+    Progress* progress_;
+    Stage stage_;
+    unsigned period_;
+    unsigned count_ = 0;
+};
+
 }  // namespace esr

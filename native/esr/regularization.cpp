@@ -613,6 +613,7 @@ std::size_t Regularizer::move_isolated_vertices()
     std::size_t moved = 0;
     const std::size_t n = m_.n_vertices();
     for (std::size_t i = 0; i < n; ++i) {
+        if ((i & 63) == 0) ctx_.progress.poll(Stage::Regularization);
         const TriMesh::VertexHandle v(static_cast<int>(i));
         if (m_.status(v).deleted() || std::abs(delta(v)) != 1 || !isolated(v)) continue;
         if (move_isolated(v)) ++moved;
@@ -634,6 +635,7 @@ void Regularizer::drain_queue(std::size_t start_count)
             break;
         }
         if ((stats_.pops & 1023) == 0) ctx_.progress.checkpoint(Stage::Regularization, std::min(1.0, double(spent_) / budget));
+        else if ((stats_.pops & 63) == 0) ctx_.progress.poll(Stage::Regularization);
         const auto [prio, idx] = queue_.top();
         queue_.pop();
         const TriMesh::EdgeHandle e(idx);

@@ -185,22 +185,25 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     // preparation: features, PN surface, density, tracking
     std::optional<StageTimer> timer;
     timer.emplace(progress, stats.stage_seconds, Stage::Preparation);
-    stats.quality_before = measure_quality(original);
-    const Features features = detect_features(original, feature_options(options, original), marked_edges);
+    stats.quality_before = measure_quality(original, &progress);
+    progress.poll(Stage::Preparation);
+    const Features features = detect_features(original, feature_options(options, original), marked_edges, &progress);
     stats.feature_edges = features.feature_edge_count;
     stats.corners = features.corner_count;
     stats.curves = features.curves.size();
-    const PnSurface pn(original, features);
+    const PnSurface pn(original, features, {}, &progress);
     DensityOptions density_options;
     density_options.curvature_alpha = options.curvature_alpha;
     density_options.contrast = options.density_contrast;
     density_options.smoothing_iterations = options.density_smoothing_iterations;
     density_options.painted_density_ratio = options.painted_density_ratio;
     const Density density(original, features, density_options, density_weights);
+    progress.poll(Stage::Preparation);
     // T = tau x the result's face count (paper §4.4)
     const auto lifetime = static_cast<std::size_t>(options.patch_lifetime_factor * 2.0 * static_cast<double>(target)) + 1;
     SurfaceMap map(original, features, pn, lifetime, options.random_seed);
-    WorkMesh work(original, features, pn);
+    progress.poll(Stage::Preparation);
+    WorkMesh work(original, features, pn, &progress);
     const FidelityThresholds fidelity =
         FidelityThresholds::from_angles(options.smoothness_angle_rad, options.distance_angle_rad);
     LocalOps ops(work, map, fidelity);

@@ -57,16 +57,24 @@ void refine_violating_regions(StageContext& ctx, VertexCountStats& stats)
 {
     TriMesh& m = ctx.work.mesh;
     const std::size_t cap = ctx.work.live_vertex_count() / 2;
+    // these scans take seconds on a million faces, and a split there up to a few milliseconds
+    Poller poll(&ctx.progress, ctx.stage);
+    Poller poll_split(&ctx.progress, ctx.stage, 16);
     auto count_inadmissible = [&] {
         std::size_t n = 0;
-        for (auto f : m.faces()) n += !ctx.ops.face_is_admissible(f);
+        for (auto f : m.faces()) {
+            poll();
+            n += !ctx.ops.face_is_admissible(f);
+        }
         return n;
     };
     stats.inadmissible_faces_before = count_inadmissible();
     for (int round = 0; round < 3 && stats.refinement_splits < cap; ++round) {
         std::vector<std::pair<TriMesh::FaceHandle, double>> bad;
-        for (auto f : m.faces())
+        for (auto f : m.faces()) {
+            poll();
             if (!ctx.ops.face_is_admissible(f)) bad.emplace_back(f, ctx.ops.face_error(f));
+        }
         if (bad.empty()) break;
         // from a face the seed picks, then on in face order: in face order from the first
         // face every seed refined alike
@@ -75,6 +83,7 @@ void refine_violating_regions(StageContext& ctx, VertexCountStats& stats)
         std::rotate(bad.begin(), bad.begin() + std::min(start, bad.size()), bad.end());
         std::size_t applied = 0;
         for (const auto& [f, err] : bad) {
+            poll_split();
             if (stats.refinement_splits >= cap) break;
             if (m.status(f).deleted()) continue;
             // the longest non-feature edge of the face
@@ -138,12 +147,16 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
         live_key[e.idx()] = key;
         queue.push({key, e.idx(), clock});
     };
-    for (auto e : m.edges()) push(e);
+    Poller poll(&ctx.progress, ctx.stage);
+    for (auto e : m.edges()) {
+        poll();
+        push(e);
+    }
     auto live = static_cast<std::int64_t>(ctx.work.live_vertex_count());
     const std::size_t max_pops = 20 * m.n_edges() + 1000;
     std::vector<TriMesh::EdgeHandle> spokes, link;
     for (std::size_t pops = 0; live > target && !queue.empty() && pops < max_pops; ++pops) {
-        if ((pops & 8191) == 0) ctx.progress.poll(ctx.stage);
+        if ((pops & 63) == 0) ctx.progress.poll(ctx.stage);  // a collapse: up to a millisecond on a million faces
         const Entry top = queue.top();
         queue.pop();
         const TriMesh::EdgeHandle e(top.edge);
@@ -183,7 +196,7 @@ void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio
     const std::size_t max_splits = 4 * m.n_vertices() + 1000;
     std::vector<TriMesh::EdgeHandle> around;
     for (std::size_t pops = 0; !queue.empty() && pops < 8 * max_splits && stats.long_splits < max_splits; ++pops) {
-        if ((pops & 8191) == 0) ctx.progress.poll(ctx.stage);
+        if ((pops & 63) == 0) ctx.progress.poll(ctx.stage);
         const auto [top_key, idx] = queue.top();
         queue.pop();
         const TriMesh::EdgeHandle e(idx);

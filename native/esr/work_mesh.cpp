@@ -4,8 +4,11 @@
 
 namespace esr {
 
-WorkMesh::WorkMesh(const TriMesh& original, const Features& features, const PnSurface& pn) : mesh(original)
+WorkMesh::WorkMesh(const TriMesh& original, const Features& features, const PnSurface& pn, Progress* progress)
+    : mesh(original)
 {
+    Poller poll(progress);
+    poll.now();
     mesh.request_vertex_status();
     mesh.request_edge_status();
     mesh.request_halfedge_status();
@@ -21,6 +24,7 @@ WorkMesh::WorkMesh(const TriMesh& original, const Features& features, const PnSu
 
     // Handles of M and M_O agree at the start: M is a copy.
     for (auto v : mesh.vertices()) {
+        poll();
         SurfacePoint sp;
         for (auto h : original.vih_range(v))  // a halfedge into v that has a face
             if (original.face_handle(h).is_valid()) {
@@ -36,6 +40,7 @@ WorkMesh::WorkMesh(const TriMesh& original, const Features& features, const PnSu
         set_origin(v, features.type(v) == VertexType::Corner ? v.idx() : -1);
     }
     for (auto e : mesh.edges()) {
+        poll();
         set_feature(e, features.is_feature(e));
         set_edge_curve(e, features.curve_of_edge[e.idx()]);
     }

@@ -5,6 +5,7 @@
 
 #include "esr/features.h"
 #include "esr/mesh.h"
+#include "esr/progress.h"
 #include "esr/pn_triangles.h"
 
 namespace esr {
@@ -28,7 +29,8 @@ class WorkMesh {
 public:
     /// M := a copy of M_O; every vertex sits at its own corner of an incident original face,
     /// curve vertices also know their curve and arc length, corners their original vertex.
-    WorkMesh(const TriMesh& original, const Features& features, const PnSurface& pn);
+    /// `progress`, when given, is polled for cancellation as it goes.
+    WorkMesh(const TriMesh& original, const Features& features, const PnSurface& pn, Progress* progress = nullptr);
     WorkMesh(const WorkMesh&) = delete;
     WorkMesh& operator=(const WorkMesh&) = delete;
 

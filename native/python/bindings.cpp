@@ -283,7 +283,7 @@ PYBIND11_MODULE(esr_native, m)
             esr::RemeshResult result;
             {
                 py::gil_scoped_release release;
-                const esr::InputMesh input = esr::build_mesh(soup);
+                const esr::InputMesh input = esr::build_mesh(soup, {}, &reporter);
                 // input indices -> mesh indices (isolated vertices were dropped)
                 std::vector<int> mesh_index(soup.vertices.size(), -1);
                 for (std::size_t i = 0; i < input.input_vertex_of.size(); ++i)

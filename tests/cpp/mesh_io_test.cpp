@@ -44,6 +44,22 @@ TEST(MeshIO, BuildsClosedTetrahedron)
     for (auto v : m.mesh.vertices()) EXPECT_FALSE(m.mesh.is_boundary(v));
 }
 
+TEST(MeshIO, BuildingPollsTheProgressAndCanBeCancelled)
+{
+    // 1.75 s for 1.6 million faces: the Python module passes its progress in
+    struct Count : Progress {
+        bool cancel_requested() override { return ++polls < 0; }
+        int polls = 0;
+    } count;
+    const TriangleSoup s = icosphere(5);  // 20,480 faces
+    build_mesh(s, {}, &count);
+    EXPECT_GT(count.polls, 3 * 20480 / 256);
+    struct Stop : Progress {
+        bool cancel_requested() override { return true; }
+    } stop;
+    EXPECT_THROW(build_mesh(s, {}, &stop), Cancelled);
+}
+
 TEST(MeshIO, EmptyInputIsRejected)
 {
     EXPECT_NE(build_error(TriangleSoup{}).find("no vertices"), std::string::npos);

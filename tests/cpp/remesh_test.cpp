@@ -175,10 +175,40 @@ TEST(Remesh, CancellationStopsWithCancelled)
     EXPECT_THROW(remesh(mesh_of(icosphere(3)), with_target(700), {}, {}, &stop), Cancelled);
 }
 
+TEST(Remesh, PreparationPollsForCancellationAsItGoes)
+{
+    // On 1.6 million faces preparation took 6 s, and it polled only at its end: a cancel
+    // waited that long. Its steps now poll every few hundred elements.
+    struct CountPolls : Progress {
+        bool cancel_requested() override
+        {
+            polls_in_preparation += stage_ == Stage::Preparation;
+            return false;
+        }
+        void stage_begin(Stage s) override { stage_ = s; }
+        Stage stage_ = Stage::Preparation;
+        int polls_in_preparation = 0;
+    } count;
+    remesh(mesh_of(icosphere(5)), with_target(2000), {}, {}, &count);  // 20,480 faces
+    EXPECT_GT(count.polls_in_preparation, 100);
+
+    struct StopAtOnce : Progress {
+        bool cancel_requested() override { return ++polls > 0; }
+        int polls = 0;
+    } stop;
+    try {
+        remesh(mesh_of(icosphere(5)), with_target(2000), {}, {}, &stop);
+        ADD_FAILURE() << "not cancelled";
+    } catch (const Cancelled& e) {
+        EXPECT_NE(std::string(e.what()).find("preparation"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(stop.polls, 1);
+}
+
 TEST(Remesh, CancellationInsideAParallelPassStopsEveryLane)
 {
     // the second poll of stage 2 comes from inside lane 0 of its first relocation pass (every
-    // 1024 vertices), while lane 1 runs on its own thread: Cancelled must reach the caller
+    // 64 vertices), while lane 1 runs on its own thread: Cancelled must reach the caller
     struct StopInsideALane : Progress {
         bool cancel_requested() override { return stage_ == Stage::AreaRemeshing && ++polls_ == 2; }
         void stage_begin(Stage s) override { stage_ = s; }
