@@ -167,11 +167,28 @@ def read_vertex_weights(obj, mesh, group_name):
     return weights
 
 
+def unique_pairs(pairs):
+    """(k, 2) int64 vertex pairs, each sorted, unique, in lexicographic order."""
+    p = np.sort(np.asarray(pairs, dtype=np.int64).reshape(-1, 2), axis=1)
+    if len(p) == 0:
+        return p
+    # one int64 key per pair: np.unique(axis=0) took 6.7 s for the 4.8 million edge uses of
+    # 1.6 million faces, this 0.76 s (indices stay below 3e9, so n * n fits)
+    n = int(p[:, 1].max()) + 1
+    keys = np.unique(p[:, 0] * n + p[:, 1])
+    return np.column_stack([keys // n, keys % n])
+
+
 def triangle_edges(triangles):
-    """Unique undirected edges (e, 2), sorted pairs, and how many triangles use each."""
+    """Unique undirected edges (e, 2), sorted pairs in lexicographic order, and how many
+    triangles use each."""
     t = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
-    directed = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
-    return np.unique(np.sort(directed, axis=1), axis=0, return_counts=True)
+    a = t.ravel()
+    b = t[:, [1, 2, 0]].ravel()
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    n = int(hi.max()) + 1 if len(hi) else 1  # keys as in unique_pairs
+    keys, counts = np.unique(lo * n + hi, return_counts=True)
+    return np.column_stack([keys // n, keys % n]), counts
 
 
 def boundary_edges(triangles):
@@ -180,13 +197,13 @@ def boundary_edges(triangles):
     return edges[counts == 1]
 
 
-def _keep_triangle_edges(pairs, triangles, vertex_count):
-    """The pairs that are edges of the triangles (drops loose edges), sorted and unique."""
+def _keep_triangle_edges(pairs, edges, vertex_count):
+    """The pairs that are among `edges` (the triangles' edges: drops loose edges), sorted and
+    unique."""
     if len(pairs) == 0:
         return np.empty((0, 2), dtype=np.int64)
-    edges, _ = triangle_edges(triangles)
     key = lambda p: p[:, 0] * vertex_count + p[:, 1]  # noqa: E731
-    pairs = np.unique(np.sort(np.asarray(pairs, dtype=np.int64), axis=1), axis=0)
+    pairs = unique_pairs(pairs)
     return pairs[np.isin(key(pairs), key(edges))]
 
 
@@ -202,7 +219,9 @@ class MeshInput:
 
     @property
     def used_vertex_count(self):
-        return int(len(np.unique(self.faces))) if len(self.faces) else 0
+        if len(self.faces) == 0:
+            return 0
+        return int(np.count_nonzero(np.bincount(np.asarray(self.faces).ravel())))
 
 
 def read_input(obj, depsgraph=None, *, apply_modifiers=True, use_sharp_edges=True,
@@ -225,15 +244,16 @@ def read_input(obj, depsgraph=None, *, apply_modifiers=True, use_sharp_edges=Tru
         n = len(vertices)
         pieces = []
         sharp = np.empty((0, 2), dtype=np.int64)
+        edges, uses = triangle_edges(faces)
         if use_sharp_edges:
-            sharp = _keep_triangle_edges(read_sharp_edges(mesh), faces, n)
+            sharp = _keep_triangle_edges(read_sharp_edges(mesh), edges, n)
             pieces.append(sharp)
-        boundary = boundary_edges(faces) if len(faces) else np.empty((0, 2), dtype=np.int64)
+        boundary = edges[uses == 1]
         if boundary_as_features:  # the remesher treats them as features anyway
             pieces.append(boundary)
         features = None
         if pieces and sum(len(p) for p in pieces):
-            features = np.unique(np.concatenate(pieces), axis=0)
+            features = unique_pairs(np.concatenate(pieces))
         weights = None
         if density_group:
             weights = read_vertex_weights(obj, mesh, density_group)
