@@ -46,6 +46,11 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
                     const std::vector<std::pair<int, int>>& marked_edges = {},
                     const std::vector<double>& density_weights = {}, Progress* progress = nullptr);
 
+/// Throws InvalidInputError when a run cannot fit in `machine_bytes` of memory: about 1 kB per
+/// input face (the 1.6-million-face feline peaked at 1.73 GB) and 2 kB per target vertex.
+/// remesh() checks this against the machine's physical memory before it allocates anything large.
+void check_memory(std::size_t input_faces, std::int64_t target, double machine_bytes);
+
 /// The feature detection options remesh() derives from `options` (feature angle, boundary
 /// corners) and from the target edge length on `original` (isolated creases too short to keep).
 FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& original);
