@@ -172,9 +172,7 @@ def unique_pairs(pairs):
     p = np.sort(np.asarray(pairs, dtype=np.int64).reshape(-1, 2), axis=1)
     if len(p) == 0:
         return p
-    # one int64 key per pair: np.unique(axis=0) took 6.7 s for the 4.8 million edge uses of
-    # 1.6 million faces, this 0.76 s (indices stay below 3e9, so n * n fits)
-    n = int(p[:, 1].max()) + 1
+    n = int(p[:, 1].max()) + 1  # one int64 key per pair, as in triangle_edges
     keys = np.unique(p[:, 0] * n + p[:, 1])
     return np.column_stack([keys // n, keys % n])
 
@@ -186,7 +184,9 @@ def triangle_edges(triangles):
     a = t.ravel()
     b = t[:, [1, 2, 0]].ravel()
     lo, hi = np.minimum(a, b), np.maximum(a, b)
-    n = int(hi.max()) + 1 if len(hi) else 1  # keys as in unique_pairs
+    # one int64 key per edge: np.unique(axis=0) on the pairs took 6.7 s for the 4.8 million
+    # edge uses of 1.6 million faces, this 0.76 s (indices stay below 3e9, so n * n fits)
+    n = int(hi.max()) + 1 if len(hi) else 1
     keys, counts = np.unique(lo * n + hi, return_counts=True)
     return np.column_stack([keys // n, keys % n]), counts
 
