@@ -356,9 +356,7 @@ std::string file_bytes(std::ifstream& in)
     in.seekg(0, std::ios::end);
     const std::streamoff size = in.tellg();
     in.seekg(0, std::ios::beg);
-    if (size < 0 || !in) {
-        in.clear();
-        in.seekg(0, std::ios::beg);
+    if (size < 0 || !in) {  // not seekable: nothing was read yet
         in.clear();
         return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     }

@@ -284,6 +284,25 @@ TEST(Relocation, NoWorseMovesPassWhereTheStarAlreadyFails)
     expect_on_surface(q);
 }
 
+// Moves every vertex of a fresh bumpy grid by `step` (in units of its star's mean radius) under
+// `options`; for each move that passes, calls check(v, before, after) with the star's worst face
+// error before and after it.
+template <class Check>
+void move_each_vertex(const MoveOptions& options, const Eigen::Vector2d& step, Check check)
+{
+    Reference r(mesh_of(bumpy_grid()));
+    LocalOps ops(*r.work, *r.map, options.fidelity);
+    StarMap star;
+    MoveStats stats;
+    for (auto v : r.work->mesh.vertices()) {
+        if (!build_star_map(*r.work, v, star)) continue;
+        const double before = star_face_error(ops, r.work->mesh, v);
+        if (move_vertex(*r.work, *r.map, star, step * star.mean_radius, options, stats) != MoveRefusal::None) continue;
+        check(v, before, star_face_error(ops, r.work->mesh, v));
+    }
+    expect_on_surface(r);
+}
+
 TEST(Relocation, AWorseningToleranceLetsFailingStarsGetALittleWorse)
 {
     // The same second try with MoveOptions::no_worse_tolerance: more moves pass than without,
@@ -292,24 +311,13 @@ TEST(Relocation, AWorseningToleranceLetsFailingStarsGetALittleWorse)
     std::size_t passed[2] = {0, 0};
     const double tolerances[2] = {0.0, 0.3};
     for (int i = 0; i < 2; ++i) {
-        Reference r(mesh_of(bumpy_grid()));
         MoveOptions relaxed = tight_fidelity();
         relaxed.relaxed_gap_fraction = 1e9;
         relaxed.no_worse_tolerance = tolerances[i];
-        LocalOps ops(*r.work, *r.map, relaxed.fidelity);
-        StarMap star;
-        MoveStats stats;
-        for (auto v : r.work->mesh.vertices()) {
-            if (!build_star_map(*r.work, v, star)) continue;
-            const double before = star_face_error(ops, r.work->mesh, v);
-            if (move_vertex(*r.work, *r.map, star, Eigen::Vector2d(0.0, 0.2 * star.mean_radius), relaxed, stats) !=
-                MoveRefusal::None)
-                continue;
+        move_each_vertex(relaxed, Eigen::Vector2d(0.0, 0.2), [&](TriMesh::VertexHandle v, double before, double after) {
             ++passed[i];
-            const double after = star_face_error(ops, r.work->mesh, v);
             EXPECT_LE(after, std::max(before, 1.0) * (1.0 + tolerances[i]) * (1.0 + 1e-9)) << "vertex " << v.idx();
-        }
-        expect_on_surface(r);
+        });
     }
     EXPECT_GT(passed[1], passed[0]);
 }
@@ -322,25 +330,14 @@ TEST(Relocation, AWorseningToleranceLetsAdmissibleStarsGetALittleWorse)
     std::size_t worsened[2] = {0, 0};
     const double tolerances[2] = {0.0, 0.3};
     for (int i = 0; i < 2; ++i) {
-        Reference r(mesh_of(bumpy_grid()));
         MoveOptions relaxed;
         relaxed.fidelity = FidelityThresholds::from_angles(0.4, 0.6);
         relaxed.relaxed_gap_fraction = 1e9;
         relaxed.no_worse_tolerance = tolerances[i];
-        LocalOps ops(*r.work, *r.map, relaxed.fidelity);
-        StarMap star;
-        MoveStats stats;
-        for (auto v : r.work->mesh.vertices()) {
-            if (!build_star_map(*r.work, v, star)) continue;
-            const double before = star_face_error(ops, r.work->mesh, v);
-            if (move_vertex(*r.work, *r.map, star, Eigen::Vector2d(0.6 * star.mean_radius, 0.0), relaxed, stats) !=
-                MoveRefusal::None)
-                continue;
-            const double after = star_face_error(ops, r.work->mesh, v);
+        move_each_vertex(relaxed, Eigen::Vector2d(0.6, 0.0), [&](TriMesh::VertexHandle v, double before, double after) {
             EXPECT_LE(after, std::max(before, 1.0) * (1.0 + tolerances[i]) * (1.0 + 1e-9)) << "vertex " << v.idx();
             if (before <= 1.0 && after > 1.0) ++worsened[i];
-        }
-        expect_on_surface(r);
+        });
     }
     EXPECT_EQ(worsened[0], 0u);
     EXPECT_GT(worsened[1], 0u);
