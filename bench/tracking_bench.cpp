@@ -7,9 +7,9 @@
 // patch already in the pool (and in the first list element, paper: "most"), faces visited per
 // walk (paper: about 1.2), patches alive at the end and at peak, patch memory, peak RSS and the
 // time per relocation. Not a test: it only reports.
-#include "esr/features.h"
-#include "esr/mesh_io.h"
-#include "esr/relocation.h"
+#include "esr/surface/features.h"
+#include "esr/io/mesh_io.h"
+#include "esr/pipeline/relocation.h"
 
 #include <chrono>
 #include <cmath>

@@ -1,26 +1,33 @@
 # esr_core: the whole method, static and free of Python, so every stage is testable from C++.
+# One folder a layer; each layer uses only the layers listed above it.
 add_library(esr_core STATIC
-  esr/options.cpp
-  esr/mesh_io.cpp
-  esr/mesh_formats.cpp
-  esr/triangle_tree.cpp
-  esr/metrics.cpp
-  esr/record.cpp
-  esr/stats_report.cpp
-  esr/features.cpp
-  esr/pn_triangles.cpp
-  esr/fidelity.cpp
-  esr/parameterization.cpp
-  esr/patch_pool.cpp
-  esr/work_mesh.cpp
-  esr/surface_map.cpp
-  esr/relocation.cpp
-  esr/density.cpp
-  esr/local_ops.cpp
-  esr/area_remeshing.cpp
-  esr/vertex_count.cpp
-  esr/regularization.cpp
-  esr/remesh.cpp
+  # core: the mesh type, options, errors, progress, records
+  esr/core/options.cpp
+  esr/core/record.cpp
+  # io: reading, validating and writing meshes
+  esr/io/mesh_io.cpp
+  esr/io/mesh_formats.cpp
+  # metrics: Table 1's quality, distances
+  esr/metrics/triangle_tree.cpp
+  esr/metrics/metrics.cpp
+  esr/metrics/stats_report.cpp
+  # surface: the original mesh as a surface (features, PN triangles, fidelity, density)
+  esr/surface/features.cpp
+  esr/surface/pn_triangles.cpp
+  esr/surface/fidelity.cpp
+  esr/surface/density.cpp
+  # tracking: the work mesh and its map onto the original (patches, parameterization)
+  esr/tracking/parameterization.cpp
+  esr/tracking/patch_pool.cpp
+  esr/tracking/work_mesh.cpp
+  esr/tracking/surface_map.cpp
+  # pipeline: local operations, relocation, the four stages and the driver
+  esr/pipeline/local_ops.cpp
+  esr/pipeline/relocation.cpp
+  esr/pipeline/area_remeshing.cpp
+  esr/pipeline/vertex_count.cpp
+  esr/pipeline/regularization.cpp
+  esr/pipeline/remesh.cpp
 )
 target_include_directories(esr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)

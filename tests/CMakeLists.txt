@@ -5,20 +5,20 @@ add_library(esr_test_fixtures STATIC cpp/fixtures.cpp)
 target_link_libraries(esr_test_fixtures PUBLIC esr_core)
 target_include_directories(esr_test_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 
-# Unit tests: meshes built in code, seconds in all.
+# Unit tests: meshes built in code, seconds in all. One file per module, in the layers of native/esr.
 add_executable(esr_unit_tests
-  cpp/mesh_io_test.cpp
-  cpp/metrics_test.cpp
-  cpp/options_test.cpp
-  cpp/record_test.cpp
-  cpp/features_test.cpp
-  cpp/pn_triangles_test.cpp
-  cpp/fidelity_test.cpp
-  cpp/parameterization_test.cpp
-  cpp/relocation_test.cpp
-  cpp/local_ops_test.cpp
-  cpp/density_test.cpp
-  cpp/remesh_test.cpp
+  cpp/core/options_test.cpp
+  cpp/core/record_test.cpp
+  cpp/io/mesh_io_test.cpp
+  cpp/metrics/metrics_test.cpp
+  cpp/surface/features_test.cpp
+  cpp/surface/pn_triangles_test.cpp
+  cpp/surface/fidelity_test.cpp
+  cpp/surface/density_test.cpp
+  cpp/tracking/parameterization_test.cpp
+  cpp/pipeline/relocation_test.cpp
+  cpp/pipeline/local_ops_test.cpp
+  cpp/pipeline/remesh_test.cpp
 )
 target_compile_definitions(esr_unit_tests PRIVATE ESR_MODELS_DIR="${ESR_MODELS_DIR}")
 target_link_libraries(esr_unit_tests PRIVATE esr_test_fixtures GTest::gtest_main)

@@ -5,10 +5,10 @@
 //                                         as one JSON object on stdout
 //
 // Exit status: 0 success, 2 bad input or usage (message on stderr), 1 internal error.
-#include "esr/errors.h"
-#include "esr/mesh_io.h"
-#include "esr/remesh.h"
-#include "esr/stats_report.h"
+#include "esr/core/errors.h"
+#include "esr/io/mesh_io.h"
+#include "esr/pipeline/remesh.h"
+#include "esr/metrics/stats_report.h"
 
 #include <cmath>
 #include <type_traits>

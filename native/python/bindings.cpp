@@ -4,12 +4,12 @@
 // the GIL released. Bad input raises ValueError (esr::InvalidInputError is a
 // std::invalid_argument), a failure of the method raises esr_native.RemeshError. No C++
 // exception and no assert reaches Blender.
-#include "esr/errors.h"
-#include "esr/mesh_io.h"
-#include "esr/options.h"
-#include "esr/progress.h"
-#include "esr/remesh.h"
-#include "esr/stats_report.h"
+#include "esr/core/errors.h"
+#include "esr/io/mesh_io.h"
+#include "esr/core/options.h"
+#include "esr/core/progress.h"
+#include "esr/pipeline/remesh.h"
+#include "esr/metrics/stats_report.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>

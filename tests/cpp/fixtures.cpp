@@ -1,6 +1,6 @@
 #include "fixtures.h"
 
-#include "esr/mesh_io.h"
+#include "esr/io/mesh_io.h"
 
 #include <cmath>
 #include <filesystem>

@@ -2,7 +2,7 @@
 // oriented with outward (or +z) normals.
 #pragma once
 
-#include "esr/mesh.h"
+#include "esr/core/mesh.h"
 
 #include <string>
 

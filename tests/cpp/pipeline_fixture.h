@@ -1,13 +1,13 @@
 // Everything a pipeline stage works on, built from one mesh, for stage-level unit tests.
 #pragma once
 
-#include "esr/density.h"
-#include "esr/features.h"
-#include "esr/local_ops.h"
-#include "esr/pn_triangles.h"
-#include "esr/stage_context.h"
-#include "esr/surface_map.h"
-#include "esr/work_mesh.h"
+#include "esr/surface/density.h"
+#include "esr/surface/features.h"
+#include "esr/pipeline/local_ops.h"
+#include "esr/surface/pn_triangles.h"
+#include "esr/pipeline/stage_context.h"
+#include "esr/tracking/surface_map.h"
+#include "esr/tracking/work_mesh.h"
 
 #include <memory>
 

@@ -1,11 +1,11 @@
 // Regression tests on the models of ../shared/models: every model is read and validated, its
 // topology matches models/SOURCES.md, and where the paper's Table 1 lists the original mesh
 // our metrics reproduce its numbers.
-#include "esr/density.h"
-#include "esr/mesh_io.h"
-#include "esr/features.h"
-#include "esr/metrics.h"
-#include "esr/remesh.h"
+#include "esr/surface/density.h"
+#include "esr/io/mesh_io.h"
+#include "esr/surface/features.h"
+#include "esr/metrics/metrics.h"
+#include "esr/pipeline/remesh.h"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,450 @@
+#include "esr/io/mesh_io.h"
+
+#include "esr/core/errors.h"
+#include "esr/io/mesh_formats.h"
+
+#include <OpenMesh/Core/IO/IOManager.hh>
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/IO/importer/ImporterT.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <iterator>
+#include <fstream>
+#include <functional>
+#include <numeric>
+#include <sstream>
+
+namespace esr {
+namespace {
+
+constexpr std::size_t kExamplesPerProblem = 5;  // a message names at most this many places
+
+// Collects the places where one kind of problem occurs and throws one message naming them.
+class ProblemList {
+public:
+    explicit ProblemList(std::string what) : what_(std::move(what)) {}
+
+    void add(const std::string& where)
+    {
+        if (examples_.size() < kExamplesPerProblem) examples_.push_back(where);
+        ++count_;
+    }
+
+    void throw_if_any() const
+    {
+        if (count_ == 0) return;
+        std::ostringstream s;
+        s << count_ << " " << what_ << ": ";
+        for (std::size_t i = 0; i < examples_.size(); ++i) s << (i ? "; " : "") << examples_[i];
+        if (count_ > examples_.size()) s << "; and " << count_ - examples_.size() << " more";
+        throw InvalidInputError(s.str());
+    }
+
+private:
+    std::string what_;
+    std::vector<std::string> examples_;
+    std::size_t count_ = 0;
+};
+
+std::string describe_face(std::int64_t face, const std::array<std::int64_t, 3>& t)
+{
+    std::ostringstream s;
+    s << "face " << face << " = (" << t[0] << ", " << t[1] << ", " << t[2] << ")";
+    return s.str();
+}
+
+// Union-find over face corners, used to count the fans around each vertex.
+class DisjointSets {
+public:
+    explicit DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+    std::size_t find(std::size_t x)
+    {
+        while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];  // path halving
+        return x;
+    }
+    void unite(std::size_t a, std::size_t b) { parent_[find(a)] = find(b); }
+
+private:
+    std::vector<std::size_t> parent_;
+};
+
+// Items 0 .. count-1 grouped by key(item), a vertex index in [0, n_keys): the items of vertex k
+// are ids[start[k] .. start[k + 1]), in increasing order (a counting sort). The validation below
+// sorts such indices and reads the rest from the triangles. With 32-byte records and sorted
+// copies of them it touched about 600 MB for a 1.6-million-face input: build_mesh took 2.8 s
+// there, now 1.75 (0.8 of it OpenMesh's add_face); the 100k-face feline 0.17 -> 0.07 s.
+struct VertexBuckets {
+    std::vector<std::size_t> start;
+    std::vector<std::size_t> ids;
+
+    template <class Key>
+    VertexBuckets(std::size_t count, std::size_t n_keys, Key key) : start(n_keys + 1, 0), ids(count)
+    {
+        for (std::size_t i = 0; i < count; ++i) ++start[key(i) + 1];
+        for (std::size_t k = 0; k < n_keys; ++k) start[k + 1] += start[k];
+        std::vector<std::size_t> next(start.begin(), start.end() - 1);
+        for (std::size_t i = 0; i < count; ++i) ids[next[key(i)]++] = i;
+    }
+
+    /// Orders each vertex's items by `less` (they share the key, so the whole order is then
+    /// by key, then by `less`).
+    template <class Less>
+    void sort_groups(Less less)
+    {
+        for (std::size_t k = 0; k + 1 < start.size(); ++k)
+            if (start[k + 1] - start[k] > 1)
+                std::sort(ids.begin() + static_cast<std::ptrdiff_t>(start[k]),
+                          ids.begin() + static_cast<std::ptrdiff_t>(start[k + 1]), less);
+    }
+};
+
+}  // namespace
+
+InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of, Progress* progress)
+{
+    Poller poll(progress);
+    const auto& V = soup.vertices;
+    const auto& T = soup.triangles;
+    const std::int64_t n = static_cast<std::int64_t>(V.size());
+    auto source = [&](std::size_t t) {
+        return source_face_of.empty() ? static_cast<std::int64_t>(t) : source_face_of[t];
+    };
+    if (!source_face_of.empty() && source_face_of.size() != T.size())
+        throw InvalidInputError("source_face_of has " + std::to_string(source_face_of.size()) +
+                                " entries for " + std::to_string(T.size()) + " triangles");
+
+    // empty input
+    if (V.empty()) throw InvalidInputError("the mesh is empty: it has no vertices");
+    if (T.empty())
+        throw InvalidInputError("the mesh has no faces (" + std::to_string(V.size()) + " vertices)");
+
+    // coordinates
+    {
+        ProblemList bad("vertices have a non-finite coordinate (NaN or infinity)");
+        for (std::size_t i = 0; i < V.size(); ++i) {
+            poll();
+            const auto& p = V[i];
+            if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+                std::ostringstream s;
+                s << "vertex " << i << " = (" << p[0] << ", " << p[1] << ", " << p[2] << ")";
+                bad.add(s.str());
+            }
+        }
+        bad.throw_if_any();
+    }
+
+    // indices
+    {
+        ProblemList bad("faces refer to a vertex index out of range [0, " + std::to_string(n) + ")");
+        for (std::size_t t = 0; t < T.size(); ++t, poll())
+            for (std::int64_t i : T[t])
+                if (i < 0 || i >= n) {
+                    bad.add(describe_face(source(t), T[t]) + " has index " + std::to_string(i));
+                    break;
+                }
+        bad.throw_if_any();
+    }
+
+    // degenerate faces: a repeated index
+    {
+        ProblemList bad("faces are degenerate (a vertex index repeats)");
+        for (std::size_t t = 0; t < T.size(); ++t) {
+            poll();
+            const auto& f = T[t];
+            if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) bad.add(describe_face(source(t), f));
+        }
+        bad.throw_if_any();
+    }
+
+    // duplicate faces: the same three vertices in any order
+    auto sorted_corners = [&](std::size_t t) {
+        auto k = T[t];
+        std::sort(k.begin(), k.end());
+        return k;
+    };
+    {
+        VertexBuckets faces(T.size(), V.size(), [&](std::size_t t) {
+            return static_cast<std::size_t>(std::min({T[t][0], T[t][1], T[t][2]}));
+        });
+        poll.now();
+        faces.sort_groups([&](std::size_t x, std::size_t y) {
+            return std::make_pair(sorted_corners(x), x) < std::make_pair(sorted_corners(y), y);
+        });
+        ProblemList bad("faces are duplicates of an earlier face (same three vertices)");
+        poll.now();
+        for (std::size_t i = 1; i < faces.ids.size(); ++i) {
+            poll();
+            const std::size_t first = faces.ids[i - 1], again = faces.ids[i];
+            if (sorted_corners(again) == sorted_corners(first))
+                bad.add(describe_face(source(again), T[again]) + " repeats " +
+                        describe_face(source(first), T[first]));
+        }
+        bad.throw_if_any();
+    }
+
+    // edges: at most two faces each, traversed in opposite directions. Edge h = 3t + c runs
+    // from corner c of triangle t to corner c + 1.
+    auto from = [&](std::size_t h) { return T[h / 3][h % 3]; };
+    auto to = [&](std::size_t h) { return T[h / 3][(h % 3 + 1) % 3]; };
+    auto lo = [&](std::size_t h) { return std::min(from(h), to(h)); };
+    auto hi = [&](std::size_t h) { return std::max(from(h), to(h)); };
+    VertexBuckets edges(3 * T.size(), V.size(), [&](std::size_t h) { return static_cast<std::size_t>(lo(h)); });
+    poll.now();
+    edges.sort_groups([&](std::size_t x, std::size_t y) { return std::make_pair(hi(x), x) < std::make_pair(hi(y), y); });
+    const std::vector<std::size_t>& sorted_edges = edges.ids;  // by (lo, hi, triangle)
+    auto same_edge = [&](std::size_t x, std::size_t y) { return lo(x) == lo(y) && hi(x) == hi(y); };
+    poll.now();
+    {
+        ProblemList non_manifold("edges are non-manifold (shared by more than two faces)");
+        ProblemList flipped("edges have faces of inconsistent orientation (both traverse the edge "
+                            "in the same direction; the face order must agree across every edge)");
+        for (std::size_t i = 0; i < sorted_edges.size(); poll()) {
+            std::size_t j = i;
+            while (j < sorted_edges.size() && same_edge(sorted_edges[j], sorted_edges[i])) ++j;
+            const std::size_t uses = j - i;
+            auto where = [&] {  // only for a problem: a stream for each of the feline's 150k edges took 0.08 s
+                std::ostringstream s;
+                s << "edge (" << lo(sorted_edges[i]) << ", " << hi(sorted_edges[i]) << ") in faces";
+                for (std::size_t k = i; k < j && k < i + 4; ++k) s << " " << source(sorted_edges[k] / 3);
+                if (uses > 4) s << " ...";
+                return s.str();
+            };
+            auto forward = [&](std::size_t h) { return from(h) < to(h); };
+            if (uses > 2) non_manifold.add(where());
+            else if (uses == 2 && forward(sorted_edges[i]) == forward(sorted_edges[i + 1])) flipped.add(where());
+            i = j;
+        }
+        non_manifold.throw_if_any();
+        flipped.throw_if_any();
+    }
+
+    // vertices: the faces around each must form one fan. Corners of two faces across an
+    // interior edge belong to the same fan at both of its ends.
+    {
+        DisjointSets fans(3 * T.size());
+        for (std::size_t i = 0; i + 1 < sorted_edges.size(); ++i) {
+            poll();
+            const std::size_t x = sorted_edges[i], y = sorted_edges[i + 1];
+            if (!same_edge(x, y)) continue;
+            // x runs from corner x % 3 to the next corner of its triangle; y the other way round.
+            const std::size_t tx = x - x % 3, ty = y - y % 3;
+            fans.unite(x, ty + (y % 3 + 1) % 3);
+            fans.unite(tx + (x % 3 + 1) % 3, y);
+        }
+        // corner h = 3t + c is corner c of triangle t; a vertex's corners in increasing order
+        const VertexBuckets corners(3 * T.size(), V.size(), [&](std::size_t h) { return static_cast<std::size_t>(from(h)); });
+        poll.now();
+        ProblemList bad("vertices are non-manifold (their faces form several fans that touch "
+                        "only at the vertex)");
+        std::vector<std::size_t> roots;
+        for (std::size_t v = 0; v < V.size(); ++v) {
+            poll();
+            roots.clear();
+            for (std::size_t i = corners.start[v]; i < corners.start[v + 1]; ++i) roots.push_back(fans.find(corners.ids[i]));
+            std::sort(roots.begin(), roots.end());
+            const auto distinct = std::unique(roots.begin(), roots.end()) - roots.begin();
+            if (distinct > 1)
+                bad.add("vertex " + std::to_string(v) + " joins " + std::to_string(distinct) + " fans");
+        }
+        bad.throw_if_any();
+    }
+
+    // build the mesh, dropping isolated vertices
+    InputMesh result;
+    InputReport& report = result.report;
+    report.input_vertex_count = V.size();
+    report.input_face_count = source_face_of.empty()
+                                  ? T.size()
+                                  : static_cast<std::size_t>(source_face_of.back() + 1);
+    std::vector<std::int64_t> new_index(V.size(), -1);
+    for (const auto& t : T)
+        for (std::int64_t i : t) new_index[i] = 0;
+    TriMesh& mesh = result.mesh;
+    mesh.reserve(V.size(), 3 * T.size() / 2, T.size());
+    for (std::size_t i = 0; i < V.size(); ++i) {
+        if (new_index[i] < 0) {
+            ++report.isolated_vertices_dropped;
+            continue;
+        }
+        new_index[i] = static_cast<std::int64_t>(result.input_vertex_of.size());
+        result.input_vertex_of.push_back(static_cast<std::int64_t>(i));
+        mesh.add_vertex(Vec3(V[i][0], V[i][1], V[i][2]));
+    }
+    if (report.isolated_vertices_dropped > 0)
+        report.warnings.push_back(std::to_string(report.isolated_vertices_dropped) +
+                                  " isolated vertices (used by no face) were dropped");
+
+    double diag2 = 0.0;  // squared bounding-box diagonal, to make the zero-area test relative
+    {
+        Vec3 lo = mesh.point(TriMesh::VertexHandle(0)), hi = lo;
+        for (auto v : mesh.vertices()) {
+            lo.minimize(mesh.point(v));
+            hi.maximize(mesh.point(v));
+        }
+        diag2 = (hi - lo).sqrnorm();
+    }
+    for (std::size_t t = 0; t < T.size(); ++t) {
+        poll();
+        const TriMesh::VertexHandle a(static_cast<int>(new_index[T[t][0]]));
+        const TriMesh::VertexHandle b(static_cast<int>(new_index[T[t][1]]));
+        const TriMesh::VertexHandle c(static_cast<int>(new_index[T[t][2]]));
+        const auto f = mesh.add_face(a, b, c);
+        // The checks above leave nothing add_face could refuse.
+        ESR_CHECK(f.is_valid(), "OpenMesh refused " << describe_face(source(t), T[t]));
+        const double twice_area = ((mesh.point(b) - mesh.point(a)) % (mesh.point(c) - mesh.point(a))).norm();
+        if (twice_area <= 1e-14 * diag2) ++report.zero_area_faces;
+    }
+    if (report.zero_area_faces > 0)
+        report.warnings.push_back(std::to_string(report.zero_area_faces) +
+                                  " faces have zero area (collinear or coincident corners)");
+    return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files
+
+namespace {
+
+using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<OpenMesh::DefaultTraitsDouble>;
+
+// Lets OpenMesh's readers parse the file, but records the faces as raw index lists instead of
+// adding them to a mesh: OpenMesh would silently split non-manifold faces off, and we want to
+// name them. Vertices still go into the scratch mesh so the readers' vertex calls stay valid;
+// face attributes are ignored (no face attribute is requested, and the texture calls are
+// overridden because they would walk the halfedges of a face that does not exist).
+class RecordingImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
+public:
+    using FaceHandle = OpenMesh::FaceHandle;
+    using VertexHandle = OpenMesh::VertexHandle;
+    explicit RecordingImporter(PolyMesh& scratch) : ImporterT<PolyMesh>(scratch) {}
+
+    FaceHandle add_face(const VHandles& indices) override
+    {
+        offsets.push_back(indices_flat.size());
+        for (auto vh : indices) indices_flat.push_back(vh.idx());
+        return FaceHandle();
+    }
+    void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec2f>&) override {}
+    void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec3f>&) override {}
+    void set_face_texindex(FaceHandle, int) override {}
+    void request_face_texcoords2D() override {}
+    void set_status(FaceHandle, const OpenMesh::Attributes::StatusInfo&) override {}
+    size_t n_faces() const override { return offsets.size(); }
+
+    std::vector<std::size_t> offsets;  // face k has indices_flat[offsets[k] .. offsets[k+1])
+    std::vector<std::int64_t> indices_flat;
+};
+
+std::string lower_extension(const std::string& path)
+{
+    const auto dot = path.find_last_of('.');
+    const auto slash = path.find_last_of('/');
+    if (dot == std::string::npos || (slash != std::string::npos && slash > dot)) return "";
+    std::string ext = path.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    return ext;
+}
+
+// The whole file, read at once when its size is known (a character iterator took 0.8 s for the
+// 78 MB of a 1.6-million-face OFF, one read 0.4 s), else as a stream (a pipe).
+std::string file_bytes(std::ifstream& in)
+{
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    in.seekg(0, std::ios::beg);
+    if (size < 0 || !in) {  // not seekable: nothing was read yet
+        in.clear();
+        return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    }
+    std::string bytes(static_cast<std::size_t>(size), '\0');
+    in.read(bytes.data(), size);
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+    return bytes;
+}
+
+bool is_supported(const std::string& ext)
+{
+    return ext == "off" || ext == "obj" || ext == "ply" || ext == "stl";
+}
+
+}  // namespace
+
+InputMesh read_mesh(const std::string& path)
+{
+    const std::string ext = lower_extension(path);
+    if (!is_supported(ext))
+        throw InvalidInputError("cannot read '" + path + "': unsupported file type '" + ext +
+                                "' (use OFF, OBJ, PLY or STL)");
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw InvalidInputError("cannot read '" + path + "': the file does not exist or is not readable");
+
+    FileMesh file;
+    if (ext == "stl") {
+        PolyMesh scratch;
+        RecordingImporter importer(scratch);
+        OpenMesh::IO::Options io_options;
+        if (!OpenMesh::IO::IOManager().read(path, importer, io_options))
+            throw InvalidInputError("cannot read '" + path + "': OpenMesh could not parse it as " + ext);
+        file.soup.vertices.resize(scratch.n_vertices());
+        for (auto v : scratch.vertices()) {
+            const auto& p = scratch.point(v);
+            file.soup.vertices[v.idx()] = {p[0], p[1], p[2]};
+        }
+        importer.offsets.push_back(importer.indices_flat.size());
+        std::vector<std::int64_t> polygon;
+        for (std::size_t f = 0; f + 1 < importer.offsets.size(); ++f) {
+            const auto begin = importer.indices_flat.begin() + static_cast<std::ptrdiff_t>(importer.offsets[f]);
+            const auto end = importer.indices_flat.begin() + static_cast<std::ptrdiff_t>(importer.offsets[f + 1]);
+            if (end - begin < 3)
+                throw InvalidInputError("'" + path + "': face " + std::to_string(f) + " has only " +
+                                        std::to_string(end - begin) + " corners");
+            polygon.assign(begin, end);
+            add_polygon(file, polygon, static_cast<std::int64_t>(f));
+        }
+    } else {
+        const std::string bytes = file_bytes(probe);
+        if (probe.bad()) throw InvalidInputError("cannot read '" + path + "': reading failed");
+        std::string error;
+        const bool ok = ext == "off"   ? read_off(bytes, file, error)
+                        : ext == "obj" ? read_obj(bytes, file, error)
+                                       : read_ply(bytes, file, error);
+        if (!ok) throw InvalidInputError("cannot read '" + path + "': " + error);
+    }
+    const TriangleSoup& soup = file.soup;
+    const std::vector<std::int64_t>& source_face_of = file.source_face_of;
+    const std::size_t polygons_triangulated = file.polygons_triangulated;
+    try {
+        InputMesh result = build_mesh(soup, source_face_of);
+        result.report.polygons_triangulated = polygons_triangulated;
+        if (polygons_triangulated > 0)
+            result.report.warnings.push_back(std::to_string(polygons_triangulated) +
+                                             " polygons with more than three corners were triangulated");
+        return result;
+    } catch (const InvalidInputError& e) {
+        throw InvalidInputError("'" + path + "': " + e.what());
+    }
+}
+
+void write_mesh(const TriMesh& mesh, const std::string& path)
+{
+    const std::string ext = lower_extension(path);
+    if (!is_supported(ext))
+        throw InvalidInputError("cannot write '" + path + "': unsupported file type '" + ext +
+                                "' (use OFF, OBJ, PLY or STL)");
+    if (ext != "stl") {
+        const std::string text = ext == "off" ? off_text(mesh) : (ext == "obj" ? obj_text(mesh) : ply_text(mesh));
+        std::ofstream out(path, std::ios::binary);
+        out.write(text.data(), static_cast<std::streamsize>(text.size()));
+        if (!out) throw RemeshError("cannot write '" + path + "'");
+        return;
+    }
+    OpenMesh::IO::Options options;
+    if (!OpenMesh::IO::write_mesh(mesh, path, options, 17))
+        throw RemeshError("cannot write '" + path + "'");
+}
+
+}  // namespace esr

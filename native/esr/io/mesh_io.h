@@ -1,0 +1,51 @@
+// esr/io/mesh_io.h: the door of the library. Every mesh enters here, from arrays or from a file,
+// and is checked before anything else sees it (ALGORITHM.md §2.1, STYLE.md §6).
+#pragma once
+
+#include "esr/core/mesh.h"
+#include "esr/core/progress.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace esr {
+
+/// What the door did to the input without refusing it.
+struct InputReport {
+    std::size_t input_vertex_count = 0;
+    std::size_t input_face_count = 0;        // polygons as given (before triangulation)
+    std::size_t polygons_triangulated = 0;   // quads and n-gons fanned into triangles
+    std::size_t isolated_vertices_dropped = 0;
+    std::size_t zero_area_faces = 0;         // kept, but they have no normal
+    std::vector<std::string> warnings;       // one readable sentence each
+};
+
+/// A validated, consistently oriented, manifold triangle mesh and where its parts came from.
+struct InputMesh {
+    TriMesh mesh;
+    /// For mesh vertex i, the index of the input vertex it came from (isolated ones are dropped).
+    std::vector<std::int64_t> input_vertex_of;
+    InputReport report;
+};
+
+/// Checks `soup` and builds the mesh, or throws InvalidInputError naming the problem and where:
+/// empty input, non-finite coordinates, out-of-range or negative indices, degenerate faces (an
+/// index repeats), duplicate faces, non-manifold edges, inconsistent orientation, non-manifold
+/// vertices. Isolated vertices are dropped with a warning. `source_face_of[t]`, when given,
+/// is the input face that triangle t came from, so messages name the caller's face. `progress`,
+/// when given, is polled as it goes (Cancelled stops it; a million faces take seconds).
+InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of = {},
+                     Progress* progress = nullptr);
+
+/// Reads OFF, OBJ, PLY (ours, in double precision: mesh_formats.h) or STL (OpenMesh's reader),
+/// triangulates polygons and builds the mesh as build_mesh does. Throws InvalidInputError for a missing or unreadable file, an
+/// unsupported extension or bad contents.
+InputMesh read_mesh(const std::string& path);
+
+/// Writes `mesh` in the format given by the extension of `path`: OFF, OBJ and PLY (ASCII) in
+/// full double precision, STL by OpenMesh (binary STL stores float). Throws RemeshError when the file cannot be written.
+void write_mesh(const TriMesh& mesh, const std::string& path);
+
+}  // namespace esr

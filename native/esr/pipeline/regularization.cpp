@@ -1,0 +1,809 @@
+#include "esr/pipeline/regularization.h"
+
+#include "esr/surface/features.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <queue>
+#include <vector>
+
+namespace esr {
+
+namespace {
+
+constexpr int kFlipSearchDepth = 5;  // flip_search: 4 and 6 measured (README)
+// Checked flips one search may try: the depth alone bounds it only exponentially. The most any
+// search tried on cow, helmet, triceratops, feline and elephant-with-holes was 95.
+constexpr int kFlipSearchBudget = 500;
+
+enum class EdgeKind { None = -1, Easy = 0, Long = 1, Short = 2, Drifting = 3 };
+
+// A corner should have at most (its angle sum) / kCornerFanAngleRad faces (thin_corner_fans).
+// 20 deg changed the same runs as 24 on the cow and camel (seeds 1-8); 30 raised the cow's
+// error 5.37 -> 5.55e-3.
+constexpr double kCornerFanAngleRad = 24.0 * M_PI / 180.0;
+
+int corner_face_cap(const TriMesh& m, TriMesh::VertexHandle v)
+{
+    return std::max(m.is_boundary(v) ? 1 : 3, static_cast<int>(std::floor(angle_sum(m, v) / kCornerFanAngleRad)));
+}
+
+class Regularizer {
+public:
+    Regularizer(StageContext& ctx, std::int64_t target, RegularizationStats& stats)
+        : ctx_(ctx), m_(ctx.work.mesh), target_(target), stats_(stats)
+    {
+    }
+
+    void run();
+
+private:
+    // valence defect delta(v) = d(v) - d_opt(v); corners count as regular and are not in R
+    bool counted(TriMesh::VertexHandle v) const { return ctx_.work.type(v) != VertexType::Corner; }
+    int delta(TriMesh::VertexHandle v) const
+    {
+        if (!counted(v)) return 0;
+        return valence_[v.idx()] - (m_.is_boundary(v) ? 4 : 6);
+    }
+    // R change when the valences of `vs` change by `dv`
+    int energy_change(std::initializer_list<std::pair<TriMesh::VertexHandle, int>> changes) const
+    {
+        int d = 0;
+        for (const auto& [v, dv] : changes)
+            if (v.is_valid() && counted(v)) {
+                const int x = delta(v);
+                d += (x + dv) * (x + dv) - x * x;
+            }
+        return d;
+    }
+    int flip_energy_change(TriMesh::EdgeHandle e) const
+    {
+        const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
+        return energy_change({{m_.from_vertex_handle(h), -1},
+                              {m_.to_vertex_handle(h), -1},
+                              {m_.to_vertex_handle(m_.next_halfedge_handle(h)), +1},
+                              {m_.to_vertex_handle(m_.next_halfedge_handle(o)), +1}});
+    }
+    bool flip_possible(TriMesh::EdgeHandle e) const { return !ctx_.work.is_feature(e) && flip_ok(m_, e); }
+
+    EdgeKind classify(TriMesh::EdgeHandle e) const
+    {
+        if (m_.status(e).deleted()) return EdgeKind::None;
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        // the energy first: four cached valences, where flip_possible walks around a vertex
+        if (flip_energy_change(e) < 0 && flip_possible(e)) return EdgeKind::Easy;
+        const int da = delta(a), db = delta(b);
+        // splits and collapses only while they keep |V| within half a percent of the target
+        const double slack = 0.005 * static_cast<double>(target_);
+        if (da > 0 && db > 0 && static_cast<double>(live_) < static_cast<double>(target_) + slack) return EdgeKind::Long;
+        if (da < 0 && db < 0 && static_cast<double>(live_) > static_cast<double>(target_) - slack) return EdgeKind::Short;
+        if ((da > 0 && db < 0) || (da < 0 && db > 0)) return EdgeKind::Drifting;
+        return EdgeKind::None;
+    }
+    int priority(EdgeKind k) const
+    {
+        // long and short tie: the one that moves |V| towards the target first
+        const bool above = static_cast<std::int64_t>(live_) > target_;
+        switch (k) {
+        case EdgeKind::Easy: return 0;
+        case EdgeKind::Long: return above ? 2 : 1;
+        case EdgeKind::Short: return above ? 1 : 2;
+        case EdgeKind::Drifting: return 3;
+        case EdgeKind::None: return 4;
+        }
+        return 4;
+    }
+    void push(TriMesh::EdgeHandle e)
+    {
+        const EdgeKind k = classify(e);
+        if (k == EdgeKind::None) return;
+        queue_.push({priority(k), e.idx()});
+    }
+    bool tabu(TriMesh::EdgeHandle e) const
+    {
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto stamp = version_[m_.from_vertex_handle(h).idx()] + version_[m_.to_vertex_handle(h).idx()];
+        return e.idx() < static_cast<int>(tabu_.size()) && tabu_[e.idx()] == stamp + 1;
+    }
+    void make_tabu(TriMesh::EdgeHandle e)
+    {
+        const auto h = m_.halfedge_handle(e, 0);
+        if (tabu_.size() < m_.n_edges()) tabu_.resize(m_.n_edges(), 0);
+        tabu_[e.idx()] = version_[m_.from_vertex_handle(h).idx()] + version_[m_.to_vertex_handle(h).idx()] + 1;
+    }
+
+    // Every change of M here goes through these four (and split_long_edge's undo, which
+    // recounts), so valence_ stays exact: the valences are read millions of times per run (a
+    // tenth of its instructions when each was a walk around the vertex).
+    OpRefusal flip(TriMesh::EdgeHandle e)
+    {
+        const auto ends = flip_ends(e);
+        const OpRefusal r = ctx_.ops.flip(e, false);
+        if (r == OpRefusal::None) count_flip(ends);
+        return r;
+    }
+    void unflip(TriMesh::EdgeHandle e)  // a flip back: vertices did not move, so it is valid
+    {
+        if (!flip_ok(m_, e)) return;
+        const auto ends = flip_ends(e);
+        flip_edge(m_, e);
+        count_flip(ends);
+    }
+    // the ends of e, then the vertices opposite it
+    std::array<TriMesh::VertexHandle, 4> flip_ends(TriMesh::EdgeHandle e) const
+    {
+        const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
+        return {m_.from_vertex_handle(h), m_.to_vertex_handle(h), m_.to_vertex_handle(m_.next_halfedge_handle(h)),
+                m_.to_vertex_handle(m_.next_halfedge_handle(o))};
+    }
+    void count_flip(const std::array<TriMesh::VertexHandle, 4>& ends)
+    {
+        --valence_[ends[0].idx()];
+        --valence_[ends[1].idx()];
+        ++valence_[ends[2].idx()];
+        ++valence_[ends[3].idx()];
+    }
+    // after a split or a collapse: v and its neighbours counted again
+    void recount_around(TriMesh::VertexHandle v)
+    {
+        if (valence_.size() < m_.n_vertices()) valence_.resize(m_.n_vertices(), 0);
+        valence_[v.idx()] = valence(m_, v);
+        for (auto w : m_.vv_range(v)) valence_[w.idx()] = valence(m_, w);
+    }
+    OpRefusal split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created)
+    {
+        const OpRefusal r = ctx_.ops.split(e, created);
+        if (r == OpRefusal::None) recount_around(*created);
+        return r;
+    }
+    // the vertex kept, invalid if refused
+    TriMesh::VertexHandle collapse(TriMesh::EdgeHandle e)
+    {
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        if (ctx_.ops.collapse_edge(e) != OpRefusal::None) return TriMesh::VertexHandle();
+        const auto kept = m_.status(a).deleted() ? b : a;
+        recount_around(kept);
+        return kept;
+    }
+
+    // After an operation around `seeds`: bump versions in the 2-ring (lifting tabus) and
+    // re-classify the edges of the 2-ring. The paper (§5.2) also smooths the touched region once
+    // by angles after each operation, lest the error condition block the next ones. Here it did
+    // block some (cow: 1,240 -> 1,612 refused operations) but the queue found other ways down
+    // (R after 263 -> 258; feline 749 -> 750), and without it the stage takes half the time
+    // (cow 0.89 -> 0.60e9 instructions, feline 0.63 -> 0.38 s). Seeds 1-24, cow and helmet:
+    // irregular 7.42 -> 7.49 % and 5.78 -> 5.62 %, mean min angle +0.3 deg, Hausdorff errors
+    // within 0.07e-3; seeds 1-8 on triceratops, horse, feline, camel, elephant, mushroom:
+    // irregular and errors within the seeds' spread; over 16 seeds fandisk's error 2.64 ->
+    // 2.82e-3 and blobby_3cc's 4.03 -> 4.18e-3 (spreads 2.0-3.3 and 3.5-5.3). Session 7 measured
+    // only 0.3 % fewer instructions without it, on an earlier build; why that differed is not
+    // known.
+    void after_change(const std::vector<TriMesh::VertexHandle>& seeds);
+    // every edge with an end in `vs`, once each, in handle order
+    std::vector<TriMesh::EdgeHandle> edges_around(const std::vector<TriMesh::VertexHandle>& vs) const
+    {
+        std::vector<TriMesh::EdgeHandle> edges;
+        for (auto v : vs)
+            for (auto h : m_.voh_range(v)) edges.push_back(m_.edge_handle(h));
+        std::sort(edges.begin(), edges.end());
+        edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+        return edges;
+    }
+    void easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh::EdgeHandle>* flipped_edges);
+    int collapse_energy_change(TriMesh::EdgeHandle e) const;
+    int local_energy(const std::vector<TriMesh::VertexHandle>& vs) const;
+    bool split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector<TriMesh::VertexHandle>& touched);
+    bool flip_search(const std::vector<TriMesh::VertexHandle>& around, int energy, int depth,
+                     std::vector<TriMesh::VertexHandle>& touched);
+    bool finish_walk(const std::vector<TriMesh::VertexHandle>& near, int energy,
+                     std::vector<TriMesh::VertexHandle>& touched);
+    bool drift(TriMesh::EdgeHandle e);
+    bool drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle black, TriMesh::VertexHandle third,
+                    std::vector<TriMesh::VertexHandle>& touched, int energy0 = 0, std::size_t step_limit = 0);
+    bool isolated(TriMesh::VertexHandle v) const;
+    bool move_isolated(TriMesh::VertexHandle v);
+    std::size_t move_isolated_vertices();
+    void drain_queue(std::size_t start_count);
+
+    StageContext& ctx_;
+    TriMesh& m_;
+    std::int64_t target_;
+    RegularizationStats& stats_;
+    std::size_t live_ = 0;
+    std::size_t spent_ = 0;  // accepted operations, against the budget
+    std::vector<int> valence_;  // of every vertex, by flip, unflip, split and collapse
+    std::vector<std::uint64_t> version_;
+    std::vector<std::uint64_t> tabu_;
+    int search_budget_ = 0;         // flips flip_search may still try
+    std::vector<char> split_here_;  // 1: made by a long-edge split of drain_queue
+    bool split_here(TriMesh::VertexHandle v) const
+    {
+        return v.idx() < static_cast<int>(split_here_.size()) && split_here_[v.idx()];
+    }
+    std::priority_queue<std::pair<int, int>, std::vector<std::pair<int, int>>, std::greater<>> queue_;
+};
+
+void Regularizer::after_change(const std::vector<TriMesh::VertexHandle>& seeds)
+{
+    if (version_.size() < m_.n_vertices()) version_.resize(m_.n_vertices(), 0);
+    std::vector<TriMesh::VertexHandle> ring1, ring2;
+    for (auto v : seeds) {
+        if (m_.status(v).deleted()) continue;
+        ring1.push_back(v);
+        for (auto w : m_.vv_range(v)) ring1.push_back(w);
+    }
+    std::sort(ring1.begin(), ring1.end());
+    ring1.erase(std::unique(ring1.begin(), ring1.end()), ring1.end());
+    for (auto v : ring1) {
+        ring2.push_back(v);
+        for (auto w : m_.vv_range(v)) ring2.push_back(w);
+    }
+    std::sort(ring2.begin(), ring2.end());
+    ring2.erase(std::unique(ring2.begin(), ring2.end()), ring2.end());
+    for (auto v : ring2) ++version_[v.idx()];
+    // each edge once, though both its ends may be in the ring (classify counts valences)
+    for (auto e : edges_around(ring2)) push(e);
+}
+
+void Regularizer::easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh::EdgeHandle>* flipped_edges)
+{
+    // flip easy edges among the spokes and the link of v until none is left (each lowers R)
+    for (int round = 0; round < 16; ++round) {
+        bool flipped = false;
+        std::vector<TriMesh::EdgeHandle> edges;
+        for (auto h : m_.voh_range(v)) {
+            edges.push_back(m_.edge_handle(h));
+            if (m_.face_handle(h).is_valid()) edges.push_back(m_.edge_handle(m_.next_halfedge_handle(h)));
+        }
+        for (auto e : edges) {
+            if (classify(e) != EdgeKind::Easy) continue;
+            if (flip(e) == OpRefusal::None) {
+                ++stats_.easy_flips;
+                flipped = true;
+                if (flipped_edges) flipped_edges->push_back(e);
+            }
+        }
+        if (!flipped) break;
+    }
+}
+
+// The R change of collapsing e (either direction: the merged vertex is the same), ALGORITHM.md
+// §14.2 made generic for boundary edges: the merged vertex has valence d_a + d_b - 2 - (faces of
+// e), is a boundary vertex if a or b was, and a corner (not counted) if a or b was; the vertex
+// opposite e in each of its faces loses one.
+int Regularizer::collapse_energy_change(TriMesh::EdgeHandle e) const
+{
+    const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
+    const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+    const int da = delta(a), db = delta(b);
+    int d = -da * da - db * db;
+    int faces = 0;
+    for (auto g : {h, o}) {
+        if (!m_.face_handle(g).is_valid()) continue;
+        ++faces;
+        const auto x = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+        if (!counted(x)) continue;
+        const int dx = delta(x);
+        d += (dx - 1) * (dx - 1) - dx * dx;
+    }
+    if (counted(a) && counted(b)) {
+        const int merged = valence_[a.idx()] + valence_[b.idx()] - 2 - faces;
+        const int dm = merged - (m_.is_boundary(a) || m_.is_boundary(b) ? 4 : 6);
+        d += dm * dm;
+    }
+    return d;
+}
+
+int Regularizer::local_energy(const std::vector<TriMesh::VertexHandle>& vs) const
+{
+    int r = 0;
+    for (auto v : vs)
+        if (!m_.status(v).deleted()) r += delta(v) * delta(v);
+    return r;
+}
+
+// Splits the long edge e, runs the easy flips around the new vertex, and keeps the result only
+// if R, counting `energy` (the change of R so far), ends lower; otherwise undoes it exactly (the
+// easy flips back, then the new vertex collapsed into its first end).
+bool Regularizer::split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector<TriMesh::VertexHandle>& touched)
+{
+    const auto h = m_.halfedge_handle(e, 0);
+    const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+    // R over the 2-ring of the edge covers every valence the split and its flips change
+    std::vector<TriMesh::VertexHandle> region;
+    for (auto v : {a, b})
+        for (auto w : m_.vv_range(v)) {
+            region.push_back(w);
+            for (auto u : m_.vv_range(w)) region.push_back(u);
+        }
+    std::sort(region.begin(), region.end());
+    region.erase(std::unique(region.begin(), region.end()), region.end());
+    const int before = local_energy(region);
+    struct EdgeState {
+        TriMesh::VertexHandle from, to;
+        bool feature;
+        int curve;
+    };
+    std::vector<EdgeState> edge_states;  // a's and b's edges, whose handles a collapse may swap
+    for (auto v : {a, b})
+        for (auto g : m_.voh_range(v)) {
+            const auto ge = m_.edge_handle(g);
+            edge_states.push_back({v, m_.to_vertex_handle(g), ctx_.work.is_feature(ge), ctx_.work.edge_curve(ge)});
+        }
+    TriMesh::VertexHandle created;
+    if (split(e, &created) != OpRefusal::None) return false;
+    ++live_;
+    std::vector<TriMesh::EdgeHandle> flips;
+    easy_flips_around(created, &flips);
+    region.push_back(created);
+    if (energy + local_energy(region) - before < 0) {
+        ++stats_.long_splits;
+        touched.push_back(created);
+        return true;
+    }
+    // undo: the flips in reverse, then created -> a restores the faces (a, b, c), (b, a, d)
+    for (auto it = flips.rbegin(); it != flips.rend(); ++it) unflip(*it);
+    const auto back = find_halfedge(m_, created, a);
+    if (back.is_valid() && collapse_ok(m_, back)) {
+        m_.collapse(back);
+        recount_around(a);
+        --live_;
+        for (const EdgeState& st : edge_states) {
+            const auto again = find_halfedge(m_, st.from, st.to);
+            if (!again.is_valid()) continue;
+            ctx_.work.set_feature(m_.edge_handle(again), st.feature);
+            ctx_.work.set_edge_curve(m_.edge_handle(again), st.curve);
+        }
+        return false;
+    }
+    // cannot happen for a fresh split; keep the (valid) split rather than leave it half undone
+    touched.push_back(created);
+    return true;
+}
+
+// Flips that lower R in the end: an easy one (energy + its change < 0) among the edges of
+// `around`, or one that keeps energy <= 0 followed by such a search, one level shallower, around
+// its quad (the pair stepping aside, or a defect moving towards another). Whatever does not
+// end lower is undone. Depth 5 at the end of walks, seeds 1-8 with three rounds: irregular
+// helmet 7.6 -> 5.8 %, cow 8.9 -> 7.4, horse 6.7 -> 5.4, feline 8.1 -> 6.5 (README).
+bool Regularizer::flip_search(const std::vector<TriMesh::VertexHandle>& around, int energy, int depth,
+                              std::vector<TriMesh::VertexHandle>& touched)
+{
+    const std::vector<TriMesh::EdgeHandle> edges = edges_around(around);
+    // first an easy flip anywhere here, then the deeper searches
+    for (int pass = 0; pass < 2; ++pass)
+        for (auto e : edges) {
+            if (m_.status(e).deleted() || tabu(e)) continue;
+            const int d = flip_energy_change(e);
+            if (pass == 0 ? energy + d >= 0 : (depth <= 1 || energy + d > 0)) continue;
+            if (!flip_possible(e)) continue;
+            if (search_budget_-- <= 0) return false;
+            if (flip(e) != OpRefusal::None) continue;
+            const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
+            const std::vector<TriMesh::VertexHandle> quad{m_.from_vertex_handle(h), m_.to_vertex_handle(h),
+                                                          m_.to_vertex_handle(m_.next_halfedge_handle(h)),
+                                                          m_.to_vertex_handle(m_.next_halfedge_handle(o))};
+            if (pass == 0 || flip_search(quad, energy + d, depth - 1, touched)) {
+                ++stats_.searched_flips;
+                touched.insert(touched.end(), quad.begin(), quad.end());
+                return true;
+            }
+            unflip(e);
+        }
+    return false;
+}
+
+// A walk that brought its pair next to other irregular vertices without lowering R yet: the
+// puzzle (paper §5.1) goes on with the easy, short or long edge that appeared there. The walk is
+// kept when that one operation makes the total change of R negative; a tentative split is undone
+// exactly (its easy flips back, then the new vertex collapsed into its first end), a collapse is
+// only applied when its exact R change (§14.2) already decides. Failing those, a short search of
+// flips (flip_search) may still find a way down.
+bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, int energy,
+                              std::vector<TriMesh::VertexHandle>& touched)
+{
+    for (auto e : edges_around(near)) {
+        if (m_.status(e).deleted() || tabu(e)) continue;
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        switch (classify(e)) {
+        case EdgeKind::Easy:
+            if (energy + flip_energy_change(e) < 0 && flip(e) == OpRefusal::None) {
+                ++stats_.easy_flips;
+                touched.insert(touched.end(), {a, b});
+                return true;
+            }
+            break;
+        case EdgeKind::Short: {
+            if (m_.is_boundary(e) || energy + collapse_energy_change(e) >= 0) break;
+            const auto kept = collapse(e);
+            if (!kept.is_valid()) break;
+            ++stats_.short_collapses;
+            --live_;
+            easy_flips_around(kept, nullptr);
+            touched.push_back(kept);
+            return true;
+        }
+        case EdgeKind::Long:
+            if (m_.is_boundary(e) || ctx_.work.is_feature(e)) break;
+            if (split_long_edge(e, energy, touched)) return true;
+            break;
+        default: break;
+        }
+    }
+    search_budget_ = kFlipSearchBudget;
+    return flip_search(near, energy, kFlipSearchDepth, touched);
+}
+
+// One side of a drifting-edge walk (ALGORITHM.md §14.4). The pair (white, black) moves across
+// the face (white, black, third) by flipping (white, third), and on in the same direction. The
+// walk is kept only if it lowers R, counting the easy flips it makes possible at its end and the
+// one operation that finishes it (finish_walk); otherwise every flip is undone, so a pair never
+// wanders without progress.
+bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle black, TriMesh::VertexHandle third,
+                             std::vector<TriMesh::VertexHandle>& touched, int energy0, std::size_t step_limit)
+{
+    const std::size_t max_steps = step_limit > 0 ? step_limit
+        : std::min<std::size_t>(200, 2 * static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(live_)))));
+    std::vector<TriMesh::EdgeHandle> done;  // flips of this walk, to undo on failure
+    int energy = energy0;                   // R change so far, counting what made the pair
+    auto try_easy_flips = [&](std::initializer_list<TriMesh::VertexHandle> around) {
+        for (auto v : around)
+            for (auto h : m_.voh_range(v)) {
+                const auto e = m_.edge_handle(h);
+                if (classify(e) != EdgeKind::Easy) continue;
+                const int dr = flip_energy_change(e);
+                if (flip(e) == OpRefusal::None) {
+                    done.push_back(e);
+                    energy += dr;
+                    break;  // the circulator is invalid after a flip at v
+                }
+            }
+    };
+    std::vector<TriMesh::VertexHandle> near;  // where the pair met other irregular vertices
+    for (std::size_t step = 0; step < max_steps; ++step) {
+        const auto he = find_halfedge(m_, white, third);
+        if (!he.is_valid()) break;
+        const auto e = m_.edge_handle(he);
+        if (!flip_possible(e)) break;
+        const int dr = flip_energy_change(e);
+        if (dr > 0) {  // irregular vertices ahead
+            near = {white, black, third};
+            break;
+        }
+        // the far vertex x of the flipped edge's other face (the one without black)
+        TriMesh::VertexHandle x;
+        for (auto g : {he, m_.opposite_halfedge_handle(he)}) {
+            if (!m_.face_handle(g).is_valid()) continue;
+            const auto opposite = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+            if (opposite != black) x = opposite;
+        }
+        if (!x.is_valid()) break;
+        if (flip(e) != OpRefusal::None) break;
+        done.push_back(e);
+        energy += dr;
+        ++stats_.drift_flips;
+        touched.insert(touched.end(), {white, black, third, x});
+        if (energy < 0) break;
+        // the pair met irregular vertices: stop here and see whether easy flips now lower R
+        if (!(delta(x) > 0 && delta(third) < 0)) {
+            try_easy_flips({third, x});
+            near = {white, black, third, x};
+            break;
+        }
+        // continue in the same direction: the face of (third, x) away from the old black
+        const auto cx = find_halfedge(m_, third, x);
+        if (!cx.is_valid()) break;
+        TriMesh::VertexHandle next_third;
+        for (TriMesh::FaceHandle f : {TriMesh::FaceHandle(m_.face_handle(cx)), TriMesh::FaceHandle(m_.opposite_face_handle(cx))}) {
+            if (!f.is_valid()) continue;
+            bool has_black = false;
+            TriMesh::VertexHandle other;
+            for (auto v : m_.fv_range(f)) {
+                if (v == black) has_black = true;
+                if (v != third && v != x) other = v;
+            }
+            if (!has_black) next_third = other;
+        }
+        if (!next_third.is_valid()) break;
+        black = third;
+        white = x;
+        third = next_third;
+    }
+    if (energy < 0) return true;
+    if (!done.empty() && !near.empty() && finish_walk(near, energy, touched)) return true;
+    // undo in reverse order: vertices did not move, so every flip back is valid again
+    for (auto it = done.rbegin(); it != done.rend(); ++it) unflip(*it);
+    touched.clear();
+    return false;
+}
+
+bool Regularizer::drift(TriMesh::EdgeHandle e)
+{
+    const auto h = m_.halfedge_handle(e, 0);
+    auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+    if (delta(a) < 0) std::swap(a, b);  // a white, b black
+    ++stats_.drift_walks;
+    for (auto g : {find_halfedge(m_, a, b), find_halfedge(m_, b, a)}) {
+        if (!m_.face_handle(g).is_valid()) continue;
+        const auto third = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+        std::vector<TriMesh::VertexHandle> touched;
+        if (drift_side(a, b, third, touched)) {
+            after_change(touched);
+            return true;
+        }
+    }
+    ++stats_.drift_failures;
+    return false;
+}
+
+bool Regularizer::isolated(TriMesh::VertexHandle v) const
+{
+    for (auto w : m_.vv_range(v))
+        if (delta(w) != 0) return false;
+    return true;
+}
+
+// Paper §5.3: an isolated irregular vertex v becomes regular by one flip, which leaves a new
+// drifting pair beside it (R rises by 2): for a white v the flip of a spoke (v, y), giving the
+// pairs (p, y), (q, y) with (p, q) the new edge; for a black v the flip of a link edge (p, q),
+// giving the pairs (z, p), (z, q) with (v, z) the new edge. One of the pairs then walks away from
+// v (short walks: the partner must be near); the move is kept only if R ends lower than before,
+// else the walk and the flip are undone.
+bool Regularizer::move_isolated(TriMesh::VertexHandle v)
+{
+    constexpr std::size_t kWalkSteps = 12;
+    std::vector<TriMesh::EdgeHandle> candidates;
+    for (auto h : m_.voh_range(v)) {
+        if (delta(v) > 0) candidates.push_back(m_.edge_handle(h));
+        else if (m_.face_handle(h).is_valid()) candidates.push_back(m_.edge_handle(m_.next_halfedge_handle(h)));
+    }
+    for (auto e : candidates) {
+        if (!flip_possible(e)) continue;
+        const int energy0 = flip_energy_change(e);
+        if (flip(e) != OpRefusal::None) continue;
+        // the new edge (s, t): for a black v one end is v, for a white v neither is
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto s = m_.from_vertex_handle(h), t = m_.to_vertex_handle(h);
+        // the pairs and, for each, the vertex a walk must not flip back towards
+        struct Pair {
+            TriMesh::VertexHandle white, black, back;
+        };
+        std::vector<Pair> pairs;
+        if (s == v || t == v) {  // black v: (v, z) is new, p and q are the other corners
+            const auto z = s == v ? t : s;
+            for (auto g : {h, m_.opposite_halfedge_handle(h)})
+                pairs.push_back({z, m_.to_vertex_handle(m_.next_halfedge_handle(g)), v});
+        } else {  // white v: (p, q) is new, y the corner across from v
+            TriMesh::VertexHandle y;
+            for (auto g : {h, m_.opposite_halfedge_handle(h)}) {
+                const auto opposite = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+                if (opposite != v) y = opposite;
+            }
+            pairs.push_back({s, y, t});
+            pairs.push_back({t, y, s});
+        }
+        for (const Pair& pair : pairs) {
+            if (!(delta(pair.white) > 0 && delta(pair.black) < 0)) continue;
+            const auto wb = find_halfedge(m_, pair.white, pair.black);
+            if (!wb.is_valid()) continue;
+            for (auto g : {wb, m_.opposite_halfedge_handle(wb)}) {
+                if (!m_.face_handle(g).is_valid()) continue;
+                const auto third = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+                if (third == pair.back) continue;
+                std::vector<TriMesh::VertexHandle> touched;
+                if (drift_side(pair.white, pair.black, third, touched, energy0, kWalkSteps)) {
+                    ++stats_.isolated_moves;
+                    touched.insert(touched.end(), {v, s, t});
+                    after_change(touched);
+                    return true;
+                }
+            }
+        }
+        unflip(e);
+    }
+    return false;
+}
+
+std::size_t Regularizer::move_isolated_vertices()
+{
+    std::size_t moved = 0;
+    const std::size_t n = m_.n_vertices();
+    for (std::size_t i = 0; i < n; ++i) {
+        if ((i & 63) == 0) ctx_.progress.poll(Stage::Regularization);
+        const TriMesh::VertexHandle v(static_cast<int>(i));
+        if (m_.status(v).deleted() || std::abs(delta(v)) != 1 || !isolated(v)) continue;
+        if (move_isolated(v)) ++moved;
+    }
+    return moved;
+}
+
+void Regularizer::drain_queue(std::size_t start_count)
+{
+    const std::size_t budget = 10 * start_count;  // kappa |V| accepted operations
+    const std::size_t max_pops = 100 * m_.n_edges() + 1000;
+    while (!queue_.empty()) {
+        if (stats_.pops++ > max_pops || spent_ >= budget) {
+            stats_.stopped_by_budget = true;
+            break;
+        }
+        if (std::abs(static_cast<double>(live_) - static_cast<double>(start_count)) > 0.02 * start_count) {
+            stats_.stopped_by_vertex_drift = true;
+            break;
+        }
+        if ((stats_.pops & 1023) == 0) ctx_.progress.checkpoint(Stage::Regularization, std::min(1.0, double(spent_) / budget));
+        else if ((stats_.pops & 63) == 0) ctx_.progress.poll(Stage::Regularization);
+        const auto [prio, idx] = queue_.top();
+        queue_.pop();
+        const TriMesh::EdgeHandle e(idx);
+        if (m_.status(e).deleted()) continue;
+        const EdgeKind kind = classify(e);
+        if (kind == EdgeKind::None) continue;
+        if (priority(kind) != prio) {  // changed since it was queued
+            queue_.push({priority(kind), idx});
+            continue;
+        }
+        if (tabu(e)) continue;
+        const auto h = m_.halfedge_handle(e, 0);
+        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        bool ok = false;
+        switch (kind) {
+        case EdgeKind::Easy:
+            ok = flip(e) == OpRefusal::None;
+            if (ok) {
+                ++stats_.easy_flips;
+                after_change({a, b});
+            }
+            break;
+        case EdgeKind::Long: {
+            // unchecked: a split that raises R at first often opens easy flips and walks later
+            // (keeping it only when R ends lower, as finish_walk does, cost the helmet 1.1
+            // points of irregularity on seeds 9-16)
+            TriMesh::VertexHandle created;
+            ok = split(e, &created) == OpRefusal::None;
+            if (ok) {
+                if (split_here_.size() <= static_cast<std::size_t>(created.idx())) split_here_.resize(created.idx() + 1, 0);
+                split_here_[created.idx()] = 1;
+                ++stats_.long_splits;
+                ++live_;
+                easy_flips_around(created, nullptr);
+                after_change({created});
+            }
+            break;
+        }
+        case EdgeKind::Short: {
+            // never the vertex of a split of this stage: a split and a collapse can undo each
+            // other until the budget runs out (the helmet, seed 11: 22,590 of each, 1.5 s, 18 %
+            // irregular). Refusing collapses that raise R instead changed most runs and cost
+            // the cow's contrast run 0.6e-3 of error (seeds 1-4); this rule changed no cow,
+            // horse or feline run of seeds 1-4.
+            const auto kept = split_here(a) || split_here(b) ? TriMesh::VertexHandle() : collapse(e);
+            ok = kept.is_valid();
+            if (ok) {
+                ++stats_.short_collapses;
+                --live_;
+                easy_flips_around(kept, nullptr);
+                after_change({kept});
+            }
+            break;
+        }
+        case EdgeKind::Drifting: ok = drift(e); break;
+        case EdgeKind::None: break;
+        }
+        if (ok) {
+            ++spent_;
+        } else {
+            ++stats_.refused;
+            make_tabu(e);
+        }
+    }
+}
+
+void Regularizer::run()
+{
+    live_ = ctx_.work.live_vertex_count();
+    const std::size_t start_count = live_;
+    const std::size_t thinned = thin_corner_fans(ctx_);
+    stats_.corner_collapses += thinned;
+    live_ -= thinned;
+    version_.assign(m_.n_vertices(), 0);
+    valence_.resize(m_.n_vertices());
+    for (auto v : m_.vertices()) valence_[v.idx()] = valence(m_, v);
+    tabu_.assign(m_.n_edges(), 0);
+    for (auto e : m_.edges()) push(e);
+    drain_queue(start_count);
+    // When the queue is empty only isolated irregular vertices are left (paper §5.1); moving
+    // them (§5.3) makes new easy, short, long and drifting edges. Each kept move lowers R. One
+    // round: on the cow a second and more found nothing more (11.2 % irregular after one, 11.4
+    // after two, 11.2 after four).
+    stats_.energy_at_queue_end = valence_energy(ctx_.work);
+    if (stats_.stopped_by_budget || stats_.stopped_by_vertex_drift) return;
+    if (move_isolated_vertices() > 0) drain_queue(start_count);
+}
+
+}  // namespace
+
+// Corners are not in R (their valence follows their angles), and stages 1-2 leave some with far
+// more faces than their angles hold: the cow's cone tips (angle sums of about 100 deg) came with
+// 10-12 faces and ended with up to 9, faces of 9-13 deg that were the run's smallest angle on
+// five of eight seeds. Flips cannot take such faces away (a spoke flip makes the ring vertex's
+// two angles one face's), a collapse of a ring edge can: here the shortest first, judged by
+// distance as the sliver repairs are (the tips' faces fail the corner-normal test), until the
+// corner has at most corner_face_cap faces or no collapse passes. Seeds 1-16, cow: min angle
+// 13.0 -> 14.5 deg (worst seed 9.2 -> 12.2), irregular 7.54 -> 7.42 %, mean min angle 50.35 ->
+// 50.36 deg, error 5.46 -> 5.63e-3 (its largest distances far from the tips; seeds 1-8 5.35 ->
+// 5.37); camel min angle 12.2 -> 12.4 deg; seeds 1-8 of the nine other models within 0.02.
+std::size_t thin_corner_fans(StageContext& ctx)
+{
+    TriMesh& m = ctx.work.mesh;
+    std::size_t removed = 0;
+    std::vector<std::pair<double, TriMesh::EdgeHandle>> ring;
+    const std::size_t n = m.n_vertices();
+    for (std::size_t i = 0; i < n; ++i) {
+        const TriMesh::VertexHandle c(static_cast<int>(i));
+        if (m.status(c).deleted() || ctx.work.type(c) != VertexType::Corner) continue;
+        const int cap = corner_face_cap(m, c);
+        // each pass takes one face away, so the valence bounds the passes
+        for (int pass = valence(m, c); pass > 0; --pass) {
+            if (valence(m, c) - (m.is_boundary(c) ? 1 : 0) <= cap) break;
+            ring.clear();
+            for (auto h : m.voh_range(c)) {
+                if (!m.face_handle(h).is_valid()) continue;
+                const auto g = m.next_halfedge_handle(h);  // the edge of face(h) opposite c
+                const auto e = m.edge_handle(g);
+                if (ctx.work.is_feature(e) || ctx.work.type(m.from_vertex_handle(g)) == VertexType::Corner ||
+                    ctx.work.type(m.to_vertex_handle(g)) == VertexType::Corner)
+                    continue;
+                ring.emplace_back(m.calc_edge_sqr_length(e), e);
+            }
+            std::sort(ring.begin(), ring.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+            bool collapsed = false;
+            for (const auto& entry : ring)
+                if (ctx.ops.collapse_edge(entry.second, true) == OpRefusal::None) {
+                    collapsed = true;
+                    break;
+                }
+            if (!collapsed) break;
+            ++removed;
+        }
+    }
+    return removed;
+}
+
+int flip_valence_energy_change(const WorkMesh& work, TriMesh::EdgeHandle e)
+{
+    const TriMesh& m = work.mesh;
+    const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
+    int d = 0;
+    for (const auto& [v, dv] : {std::pair{m.from_vertex_handle(h), -1}, std::pair{m.to_vertex_handle(h), -1},
+                                std::pair{m.to_vertex_handle(m.next_halfedge_handle(h)), +1},
+                                std::pair{m.to_vertex_handle(m.next_halfedge_handle(o)), +1}}) {
+        if (work.type(v) == VertexType::Corner) continue;
+        const int x = valence(m, v) - (m.is_boundary(v) ? 4 : 6);
+        d += (x + dv) * (x + dv) - x * x;
+    }
+    return d;
+}
+
+std::int64_t valence_energy(const WorkMesh& work)
+{
+    std::int64_t r = 0;
+    for (auto v : work.mesh.vertices()) {
+        if (work.type(v) == VertexType::Corner) continue;
+        const std::int64_t d = static_cast<std::int64_t>(valence(work.mesh, v) - (work.mesh.is_boundary(v) ? 4 : 6));
+        r += d * d;
+    }
+    return r;
+}
+
+void regularize_connectivity(StageContext& ctx, std::int64_t target_vertex_count, RegularizationStats& stats)
+{
+    stats.energy_before = valence_energy(ctx.work);
+    Regularizer(ctx, target_vertex_count, stats).run();
+    stats.energy_after = valence_energy(ctx.work);
+}
+
+}  // namespace esr

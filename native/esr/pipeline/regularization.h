@@ -1,0 +1,40 @@
+// esr/pipeline/regularization.h: stage 3, connectivity regularization (paper §5, ALGORITHM.md §14): the
+// valence "puzzle" solved with easy flips, splits of long edges, collapses of short edges and
+// walks of drifting edges, all in one priority queue, with budgets that make it terminate.
+// Unlike the paper, no smoothing after each operation (Regularizer::after_change says why).
+#pragma once
+
+#include "esr/pipeline/stage_context.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace esr {
+
+struct RegularizationStats {
+    std::size_t easy_flips = 0, long_splits = 0, short_collapses = 0;
+    std::size_t drift_walks = 0, drift_flips = 0, drift_failures = 0;
+    std::size_t isolated_moves = 0;  // paper §5.3 moves of isolated irregular vertices kept
+    std::size_t searched_flips = 0;  // flips kept by the search at the end of walks (flip_search)
+    std::size_t corner_collapses = 0;  // ring edges of overfull corner fans collapsed (thin_corner_fans)
+    std::size_t refused = 0;   // operations the geometric or fidelity checks refused
+    std::size_t pops = 0;      // queue entries processed
+    std::int64_t energy_before = 0, energy_after = 0;  // R = sum (d - d_opt)^2 over non-corners
+    std::int64_t energy_at_queue_end = 0;  // R when the queue first ran empty (before §5.3 moves)
+    bool stopped_by_budget = false, stopped_by_vertex_drift = false;
+};
+
+/// R(M) of Eq. 5 with d_opt = 6 inside and 4 on the boundary; corners are not counted.
+std::int64_t valence_energy(const WorkMesh& work);
+
+/// Change of R when edge e is flipped (a, b lose one, the opposite vertices gain one).
+int flip_valence_energy_change(const WorkMesh& work, TriMesh::EdgeHandle e);
+
+/// Collapses ring edges of corners with more faces than their angle sum allows (one face per
+/// 24 deg; the puzzle leaves corners out of R); returns the number of collapses.
+std::size_t thin_corner_fans(StageContext& ctx);
+
+/// `target_vertex_count` breaks the tie between long and short edges (short first above it).
+void regularize_connectivity(StageContext& ctx, std::int64_t target_vertex_count, RegularizationStats& stats);
+
+}  // namespace esr

@@ -1,0 +1,551 @@
+#include "esr/pipeline/relocation.h"
+
+#include "esr/core/errors.h"
+#include "esr/metrics/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace esr {
+
+void MoveStats::count(MoveRefusal r)
+{
+    switch (r) {
+    case MoveRefusal::None: ++moved; break;
+    case MoveRefusal::OutsideKernel: ++outside_kernel; break;
+    case MoveRefusal::PatchFailed: ++patch_failed; break;
+    case MoveRefusal::FoldOver: ++fold_over; break;
+    case MoveRefusal::Inadmissible: ++inadmissible; break;
+    case MoveRefusal::NoGain: ++no_gain; break;
+    }
+}
+
+MoveStats& MoveStats::operator+=(const MoveStats& o)
+{
+    moved += o.moved;
+    outside_kernel += o.outside_kernel;
+    patch_failed += o.patch_failed;
+    fold_over += o.fold_over;
+    inadmissible += o.inadmissible;
+    no_gain += o.no_gain;
+    backed_off += o.backed_off;
+    return *this;
+}
+
+namespace {
+
+constexpr double kMinScaledAngle = 1e-6;
+// Largest distance of the input curve from a curve edge, over the edge's length (a circular arc
+// turning 45 deg, the corner angle, has 0.1). Seeds 1-8: blobby_3cc's error 5.4 -> 3.8e-3,
+// mushroom's 4.6 -> 4.0; fandisk unchanged. The same test on collapses along curves raised
+// fandisk's and elephant-with-holes' errors and was not kept.
+constexpr double kCurveChordGap = 0.1;
+
+Eigen::Vector2d polar(double r, double phi) { return {r * std::cos(phi), r * std::sin(phi)}; }
+
+}  // namespace
+
+bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star)
+{
+    const TriMesh& m = work.mesh;
+    // reuse the vectors' storage: the star is rebuilt for every vertex of every pass
+    star.ring.clear();
+    star.p.clear();
+    star.phi.clear();
+    star.radius.clear();
+    star.closed = true;
+    star.curve_forward = star.curve_backward = -1;
+    star.mean_radius = 0.0;
+    star.center = v;
+    const VertexType type = work.type(v);
+    if (type == VertexType::Corner) return false;
+
+    // Outgoing halfedges counter-clockwise. Boundary fans start after the gap; curve stars
+    // start at a feature edge so that the curve neighbours land at phi = 0 and phi = pi.
+    TriMesh::HalfedgeHandle start;
+    star.closed = !m.is_boundary(v);
+    if (!star.closed) {
+        for (auto h : m.voh_range(v))
+            if (!m.face_handle(h).is_valid()) start = m.ccw_rotated_halfedge_handle(h);
+    } else if (type == VertexType::Curve) {
+        for (auto h : m.voh_range(v))
+            if (work.is_feature(m.edge_handle(h))) {
+                start = h;
+                break;
+            }
+    } else {
+        start = m.halfedge_handle(v);
+    }
+    if (!start.is_valid()) return false;
+
+    thread_local std::vector<double> theta;  // 3-D angle at v of triangle (v, v_j, v_j+1)
+    theta.clear();
+    const Vec3& x = m.point(v);
+    auto h = start;
+    // once around (bounded as valence() is, though a valid mesh always comes back to start)
+    for (std::size_t step = 0; step == 0 || (h != start && step < m.n_halfedges()); ++step) {
+        star.ring.push_back(m.to_vertex_handle(h));
+        star.radius.push_back((m.point(m.to_vertex_handle(h)) - x).norm());
+        if (type == VertexType::Curve && work.is_feature(m.edge_handle(h))) {
+            if (star.curve_forward < 0) star.curve_forward = static_cast<int>(star.ring.size() - 1);
+            else star.curve_backward = static_cast<int>(star.ring.size() - 1);
+        }
+        if (m.face_handle(h).is_valid()) {
+            const auto next = m.ccw_rotated_halfedge_handle(h);
+            theta.push_back(angle_between(m.point(m.to_vertex_handle(h)) - x, m.point(m.to_vertex_handle(next)) - x));
+        }
+        h = m.ccw_rotated_halfedge_handle(h);
+    }
+    const int k = static_cast<int>(star.ring.size());
+    if (k < 2 || (star.closed && k < 3)) return false;
+    if (type == VertexType::Curve && (star.curve_forward < 0 || star.curve_backward < 0)) return false;
+
+    // scaled angles: 2 pi all round; pi for each side of a curve; pi for a boundary fan
+    thread_local std::vector<double> scaled;
+    scaled.assign(theta.size(), 0.0);
+    auto scale_range = [&](int from, int to, double total) {  // triangles [from, to)
+        double sum = 0.0;
+        for (int j = from; j < to; ++j) sum += theta[j];
+        if (!(sum > 0.0)) return false;
+        for (int j = from; j < to; ++j) scaled[j] = theta[j] * total / sum;
+        return true;
+    };
+    const int n_tri = static_cast<int>(theta.size());
+    bool ok;
+    if (!star.closed) {
+        // a boundary vertex of M is always a curve vertex (boundary edges are features)
+        ok = scale_range(0, n_tri, M_PI);
+        star.curve_forward = 0;
+        star.curve_backward = k - 1;
+    } else if (type == VertexType::Curve) {
+        ok = scale_range(0, star.curve_backward, M_PI) && scale_range(star.curve_backward, n_tri, M_PI);
+    } else {
+        ok = scale_range(0, n_tri, 2.0 * M_PI);
+    }
+    if (!ok) return false;
+    for (double a : scaled)
+        if (!(a > kMinScaledAngle && a < M_PI - kMinScaledAngle)) return false;
+
+    star.phi.resize(k);
+    star.p.resize(k);
+    double phi = 0.0;
+    for (int j = 0; j < k; ++j) {
+        star.phi[j] = phi;
+        star.p[j] = polar(star.radius[j], phi);
+        if (j < n_tri) phi += scaled[j];
+    }
+    double sum_r = 0.0;
+    for (double r : star.radius) sum_r += r;
+    star.mean_radius = sum_r / k;
+    return true;
+}
+
+namespace {
+
+// p lies strictly inside every star triangle's kernel condition.
+bool in_kernel(const StarMap& star, const Eigen::Vector2d& p, double eps)
+{
+    const double min_area = eps * star.mean_radius * star.mean_radius;
+    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+        const int a = static_cast<int>(j), b = star.next(static_cast<int>(j));
+        if (!(orient2d(p, star.p[a], star.p[b]) > min_area)) return false;
+    }
+    return true;
+}
+
+// The star triangle (by polar angle) that contains p, and p's barycentrics in (0, p_j, p_j+1).
+int containing_triangle(const StarMap& star, const Eigen::Vector2d& p, Bary& b)
+{
+    double a = fast_atan2(p.y(), p.x());
+    if (a < 0.0) a += 2.0 * M_PI;
+    const int n = static_cast<int>(star.triangle_count());
+    const int k = static_cast<int>(star.ring.size());
+    int j = n - 1;
+    for (int i = 0; i < n; ++i) {
+        const double end = i + 1 < k ? star.phi[i + 1] : 2.0 * M_PI;  // the last one closes the ring
+        if (a < end) {
+            j = i;
+            break;
+        }
+    }
+    const Eigen::Vector2d o(0.0, 0.0);
+    const Eigen::Vector2d& q1 = star.p[j];
+    const Eigen::Vector2d& q2 = star.p[star.next(j)];
+    const double area = orient2d(o, q1, q2);
+    b = clamp_bary({orient2d(p, q1, q2) / area, orient2d(p, q2, o) / area, orient2d(p, o, q1) / area});
+    return j;
+}
+
+// Star triangle j with the centre at xv, and the surface normals facing it.
+FaceSample star_face(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, std::size_t j, const Vec3& xv)
+{
+    const TriMesh& m = work.mesh;
+    const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
+    FaceSample f;
+    f.x[0] = xv;
+    f.x[1] = m.point(a);
+    f.x[2] = m.point(b);
+    Vec3 nf = (f.x[1] - f.x[0]) % (f.x[2] - f.x[0]);
+    const double len = nf.norm();
+    if (len > 0.0) nf /= len;
+    f.n[0] = map.normal_facing(work, star.center, nf);
+    f.n[1] = map.normal_facing(work, a, nf);
+    f.n[2] = map.normal_facing(work, b, nf);
+    return f;
+}
+
+// The star's worst fidelity error as it is, at least 1 (admissible stars count as 1).
+double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, const FidelityThresholds& t)
+{
+    double worst = 1.0;
+    const Vec3 x = work.mesh.point(star.center);
+    for (std::size_t j = 0; j < star.triangle_count(); ++j)
+        worst = std::max(worst, fidelity_error(star_face(work, map, star, j, x), t));
+    return worst;
+}
+
+// One attempt of move_vertex at `goal` (inside the kernel): lift, validate, apply or leave v as
+// it was. `old_worst`: star_worst_error before the move, for move_vertex's second try (faces no
+// worse than it times 1 + no_worse_tolerance are accepted); 0 for the first try (admissible
+// faces only).
+MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& goal,
+                     const MoveOptions& options, double old_worst)
+{
+    TriMesh& m = work.mesh;
+    const auto v = star.center;
+    const bool on_curve = work.type(v) == VertexType::Curve;
+    // lift onto M_O
+    SurfacePoint new_point;
+    double new_arc = work.arc(v);
+    if (on_curve) {
+        // 1-D, by arc length along the original curve (ALGORITHM.md §6.4)
+        const double t = goal.x();
+        const int toward = t > 0.0 ? star.curve_forward : star.curve_backward;
+        const double r = star.radius[toward];
+        const double lambda = std::min(r > 0.0 ? std::abs(t) / r : 0.0, 0.9);
+        const double unwrapped = work.arc(v) + lambda * map.arc_offset(work, v, star.ring[toward]);
+        new_arc = map.wrap_arc(work.curve(v), unwrapped);
+        new_point = map.point_on_curve(work.curve(v), new_arc);
+        // Its two curve edges must stay near the curve they stand for: face normals do not see
+        // a chord cutting across a bend of a boundary spread over a few input edges (blobby_3cc,
+        // seed 42: 9.1e-3 of the diagonal off a boundary turning 100 deg over four edges). A
+        // move may make a gap over kCurveChordGap x the edge only where it shrinks one.
+        const Vec3 moved = map.position(new_point);
+        for (int side : {star.curve_forward, star.curve_backward}) {
+            const auto u = star.ring[side];
+            const double su = work.arc(v) + map.arc_offset(work, v, u);
+            const Vec3& xu = m.point(u);
+            const double gap = map.curve_chord_gap(work.curve(v), unwrapped, su, moved, xu);
+            if (gap > kCurveChordGap * (xu - moved).norm() &&
+                gap > map.curve_chord_gap(work.curve(v), work.arc(v), su, m.point(v), xu))
+                return MoveRefusal::Inadmissible;
+        }
+    } else {
+        Bary b;
+        const int j = containing_triangle(star, goal, b);
+        const auto lifted = map.lift(work, {v, star.ring[j], star.ring[star.next(j)]}, b, 0);
+        if (!lifted) return MoveRefusal::PatchFailed;
+        new_point = *lifted;
+    }
+    const Vec3 new_x = map.position(new_point);
+
+    // validate the 3-D star: no fold-over, every face admissible (§4.1, §4.3)
+    const Vec3 old_x = m.point(v);
+    if (options.keep_min_angle) {
+        // smallest angles compared by their tangents (min_angle_tan)
+        double before = HUGE_VAL, after = HUGE_VAL;
+        for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+            const Vec3& xa = m.point(star.ring[j]);
+            const Vec3& xb = m.point(star.ring[star.next(static_cast<int>(j))]);
+            before = std::min(before, min_angle_tan(old_x, xa, xb));
+            after = std::min(after, min_angle_tan(new_x, xa, xb));
+        }
+        // the floor is for smooth vertices: with it, boundary vertices sliding along the rim
+        // raised the mushroom's error 4.3 -> 4.6e-3 (seeds 1-3) for 0.02 deg
+        const double floor = on_curve ? HUGE_VAL : min_angle_tan_bound(options.min_angle_floor_rad);
+        if (after < before && after < floor) return MoveRefusal::NoGain;
+    }
+    const SurfacePoint old_point = work.surface(v);
+    const Vec3 old_normal = work.surface_normal(v);
+    const double old_arc = work.arc(v);
+    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+        const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
+        const Vec3 old_n = (m.point(a) - old_x) % (m.point(b) - old_x);
+        const Vec3 new_n = (m.point(a) - new_x) % (m.point(b) - new_x);
+        if (!((old_n | new_n) > 0.0)) return MoveRefusal::FoldOver;
+    }
+    // evaluate the side normals with the vertex at its new place
+    work.set_surface(v, new_point, map.normal(new_point));
+    if (on_curve) work.set_curve_position(v, work.curve(v), new_arc);
+    m.point(v) = new_x;
+    bool admissible = true;
+    for (std::size_t j = 0; j < star.triangle_count() && admissible; ++j) {
+        const FaceSample f = star_face(work, map, star, j, new_x);
+        // A "no worse than before" rule for every move, as collapses have, measured a worse
+        // Hausdorff error on the helmet (10.5e-3 against 7.4e-3): moves give admissible faces
+        // except in move_vertex's second try (old_worst > 0), which checks the gap to M_O, for
+        // stars that fail the test already (old_worst > 1) or, with a worsening tolerance, for
+        // any star: the camel's and feline's thin parts had stars just admissible (worst 0.998)
+        // whose every move made one face a little worse than 1, so no tolerance ever applied
+        // there. Seeds 1-16: min angle camel 12.4 -> 14.9 deg, feline 13.7 -> 15.6 (seeds
+        // 1-8 14.2 -> 16.6), errors camel 3.37 -> 3.55e-3 (one seed 5.9), feline 3.26 -> 3.22.
+        const bool relaxed = old_worst > 1.0 || (old_worst > 0.0 && options.no_worse_tolerance > 0.0);
+        admissible = is_admissible(f, options.fidelity, map.min_twice_area()) ||
+                     (relaxed && fidelity_error(f, options.fidelity) <= old_worst * (1.0 + options.no_worse_tolerance));
+    }
+    if (!admissible) {
+        work.set_surface(v, old_point, old_normal);
+        if (on_curve) work.set_curve_position(v, work.curve(v), old_arc);
+        m.point(v) = old_x;
+        return MoveRefusal::Inadmissible;
+    }
+    return MoveRefusal::None;
+}
+
+}  // namespace
+
+double star_gap(const WorkMesh& work, SurfaceMap& map, TriMesh::VertexHandle v)
+{
+    const TriMesh& m = work.mesh;
+    double gap = 0.0;
+    for (auto h : m.voh_range(v)) {
+        if (!m.face_handle(h).is_valid()) continue;
+        const auto a = m.to_vertex_handle(h), b = m.to_vertex_handle(m.next_halfedge_handle(h));
+        const auto lifted = map.lift(work, {v, a, b}, {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}, 0);
+        if (!lifted) return HUGE_VAL;
+        gap = std::max(gap, (map.position(*lifted) - (m.point(v) + m.point(a) + m.point(b)) / 3.0).norm());
+    }
+    return gap;
+}
+
+MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& target,
+                        const MoveOptions& options, MoveStats& stats)
+{
+    const auto v = star.center;
+    const bool on_curve = work.type(v) == VertexType::Curve;
+    Eigen::Vector2d goal = on_curve ? Eigen::Vector2d(target.x(), 0.0) : target;
+
+    // §6.5: back off towards the current position until the target is in the kernel
+    bool inside = in_kernel(star, goal, options.kernel_epsilon);
+    int halvings = 0;
+    while (!inside && halvings < options.max_halvings) {
+        goal *= 0.5;
+        ++halvings;
+        inside = in_kernel(star, goal, options.kernel_epsilon);
+    }
+    auto refuse = [&](MoveRefusal r) {
+        stats.count(r);
+        return r;
+    };
+    if (!inside) return refuse(MoveRefusal::OutsideKernel);
+
+    // A step refused for fidelity or for the smallest angle is retried at half length
+    // (`refused_step_halvings` times): a shorter move in the same direction often passes
+    // where the full one cannot, which is what a line search would find. Two halvings against
+    // none, 3 seeds each: mean min angle +0.4 deg on cow and helmet, +0.25 on horse, -0.1 on
+    // triceratops, irregular share within +-0.3 points.
+    auto attempts = [&](double old_worst) {
+        MoveRefusal r = MoveRefusal::None;
+        Eigen::Vector2d step = goal;
+        for (int attempt = 0; attempt <= options.refused_step_halvings; ++attempt, step *= 0.5) {
+            r = try_move(work, map, star, step, options, old_worst);
+            if (r != MoveRefusal::Inadmissible && r != MoveRefusal::NoGain) break;
+        }
+        return r;
+    };
+    MoveRefusal r = attempts(0.0);  // admissible faces only
+    if (r == MoveRefusal::Inadmissible && options.relaxed_gap_fraction > 0.0) {
+        // the second try: faces no worse than the star's worst, if the gap to M_O stays small
+        const double limit = std::max(star_gap(work, map, v), options.relaxed_gap_fraction * star.mean_radius);
+        const SurfacePoint old_point = work.surface(v);
+        const Vec3 old_normal = work.surface_normal(v), old_x = work.mesh.point(v);
+        const double old_arc = work.arc(v);
+        r = attempts(star_worst_error(work, map, star, options.fidelity));
+        if (r == MoveRefusal::None && star_gap(work, map, v) > limit) {
+            work.set_surface(v, old_point, old_normal);
+            if (on_curve) work.set_curve_position(v, work.curve(v), old_arc);
+            work.mesh.point(v) = old_x;
+            r = MoveRefusal::Inadmissible;
+        }
+    }
+    if (r != MoveRefusal::None) return refuse(r);
+    if (halvings > 0) ++stats.backed_off;
+    stats.count(MoveRefusal::None);
+    return MoveRefusal::None;
+}
+
+RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes)
+{
+    const TriMesh& m = work.mesh;
+    RelocationSplit split;
+    n_lanes = std::max<std::size_t>(n_lanes, 1);
+    split.lanes.resize(n_lanes);
+    std::vector<TriMesh::VertexHandle> movable;
+    Vec3 lo(HUGE_VAL, HUGE_VAL, HUGE_VAL), hi(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
+    for (auto v : m.vertices()) {
+        if (work.type(v) == VertexType::Corner) continue;
+        movable.push_back(v);
+        lo.minimize(m.point(v));
+        hi.maximize(m.point(v));
+    }
+    if (movable.empty()) return split;
+    const Vec3 extent = hi - lo;
+    const int axis = extent[0] >= extent[1] && extent[0] >= extent[2] ? 0 : (extent[1] >= extent[2] ? 1 : 2);
+    // slab of every vertex by rank along the axis (ties by index: the same split on any machine);
+    // slab i holds the ranks r with floor(r lanes / n) = i, i.e. up to ceil((i + 1) n / lanes),
+    // found by partitioning, not sorting
+    std::vector<TriMesh::VertexHandle> ranked = movable;
+    auto before = [&](auto a, auto b) {
+        const double xa = m.point(a)[axis], xb = m.point(b)[axis];
+        return xa < xb || (xa == xb && a.idx() < b.idx());
+    };
+    std::vector<int> slab(m.n_vertices(), -1);  // corners stay -1: they never move
+    auto from = ranked.begin();
+    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
+        const auto to = ranked.begin() + static_cast<std::ptrdiff_t>(((lane + 1) * ranked.size() + n_lanes - 1) / n_lanes);
+        if (lane + 1 < n_lanes) std::nth_element(from, to, ranked.end(), before);
+        for (auto it = from; it != to; ++it) slab[it->idx()] = static_cast<int>(lane);
+        from = to;
+    }
+    for (auto v : movable) {
+        bool inner = true;
+        for (auto w : m.vv_range(v))
+            if (slab[w.idx()] >= 0 && slab[w.idx()] != slab[v.idx()]) inner = false;
+        (inner ? split.lanes[slab[v.idx()]] : split.border).push_back(v);
+    }
+    return split;
+}
+
+bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vector2d& target)
+{
+    // A_i(x, y) = c_i + a_i x + b_i y, the signed area of (p, p_i, p_i+1); the total A = sum c_i
+    // does not depend on (x, y), so Eq. 4 is linear least squares in (x, y).
+    const std::size_t n = star.triangle_count();
+    if (mu.size() != n || n == 0) return false;
+    thread_local std::vector<double> a, b, c;  // every move of every pass: no allocation
+    a.resize(n);
+    b.resize(n);
+    c.resize(n);
+    double total = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector2d& p = star.p[i];
+        const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(i))];
+        c[i] = 0.5 * (p.x() * q.y() - q.x() * p.y());
+        a[i] = 0.5 * (p.y() - q.y());
+        b[i] = 0.5 * (q.x() - p.x());
+        total += c[i];
+    }
+    double saa = 0.0, sab = 0.0, sbb = 0.0, sar = 0.0, sbr = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double r = mu[i] * total - c[i];
+        saa += a[i] * a[i];
+        sab += a[i] * b[i];
+        sbb += b[i] * b[i];
+        sar += a[i] * r;
+        sbr += b[i] * r;
+    }
+    if (star.curve_forward >= 0) {  // curve vertex: the 1-D minimiser along the x-axis
+        if (!(saa > 1e-12 * star.mean_radius * star.mean_radius * star.mean_radius * star.mean_radius)) return false;
+        target = Eigen::Vector2d(sar / saa, 0.0);
+        return true;
+    }
+    const double det = saa * sbb - sab * sab;
+    if (!(det > 1e-12 * (saa + sbb) * (saa + sbb))) return false;
+    target = Eigen::Vector2d((sbb * sar - sab * sbr) / det, (saa * sbr - sab * sar) / det);
+    return true;
+}
+
+bool centroid_target(const StarMap& star, Eigen::Vector2d& target)
+{
+    Eigen::Vector2d sum(0.0, 0.0);
+    double total = 0.0;
+    for (std::size_t i = 0; i < star.triangle_count(); ++i) {
+        const Eigen::Vector2d& p = star.p[i];
+        const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(i))];
+        const double area = 0.5 * std::abs(p.x() * q.y() - q.x() * p.y());  // of (0, p, q)
+        sum += area * (p + q) / 3.0;
+        total += area;
+    }
+    if (!(total > 0.0)) return false;
+    target = sum / total;
+    if (star.curve_forward >= 0) target.y() = 0.0;  // curve vertices move along the x-axis
+    return true;
+}
+
+bool star_angles(const StarMap& star, const Eigen::Vector2d& c, double& smallest, double& sum)
+{
+    double low = M_PI, total = 0.0;
+    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+        const Eigen::Vector2d& p = star.p[j];
+        const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(j))];
+        const double twice_area = orient2d(c, p, q);
+        if (!(twice_area > 0.0)) return false;
+        // the smallest angle is opposite the shortest side (min_triangle_angle, in 2-D)
+        const double cp = (p - c).squaredNorm(), pq = (q - p).squaredNorm(), qc = (c - q).squaredNorm();
+        const double dot = pq <= cp && pq <= qc ? (p - c).dot(q - c) : qc <= cp ? (q - p).dot(c - p) : (c - q).dot(p - q);
+        const double a = fast_atan2(twice_area, dot);
+        low = std::min(low, a);
+        total += a;
+    }
+    smallest = low;
+    sum = total;
+    return true;
+}
+
+bool best_angle_target(const StarMap& star, Eigen::Vector2d& target)
+{
+    auto score = [&](const Eigen::Vector2d& c) {
+        double smallest, sum;
+        return star_angles(star, c, smallest, sum) ? sum : -1.0;
+    };
+    double best = score(Eigen::Vector2d::Zero()) + 1e-3;
+    bool found = false;
+    for_each_nearby_point(star, {0.05, 0.15}, 6, [&](const Eigen::Vector2d& c) {
+        const double s = score(c);
+        if (s > best) {
+            best = s;
+            target = c;
+            found = true;
+        }
+    });
+    return found;
+}
+
+bool angle_target(const StarMap& star, Eigen::Vector2d& target)
+{
+    const int k = static_cast<int>(star.ring.size());
+    const Eigen::Vector2d p(0.0, 0.0);
+    Eigen::Vector2d sum(0.0, 0.0);
+    double weights = 0.0;
+    // in an open fan only the inner neighbours have two star triangles
+    const int first = star.closed ? 0 : 1, last = star.closed ? k - 1 : k - 2;
+    for (int j = first; j <= last; ++j) {
+        const Eigen::Vector2d& pj = star.p[j];
+        const Eigen::Vector2d& next = star.p[(j + 1) % k];
+        const Eigen::Vector2d& prev = star.p[(j + k - 1) % k];
+        const Eigen::Vector2d to_next = next - pj, to_p = p - pj, to_prev = prev - pj;
+        // alpha: sweeping counter-clockwise at p_j from p_j+1 passes p, then reaches p_j-1. The
+        // two parts are angles of the star triangles at p_j, each in (0, pi) for a valid star, so
+        // alpha in (0, 2 pi) is the counter-clockwise angle from p_j+1 to p_j-1: one atan2, and
+        // the half-angle rotation from cos alpha without sin/cos calls.
+        const double len_next = to_next.norm(), len_prev = to_prev.norm();
+        if (!(len_next > 0.0) || !(len_prev > 0.0)) return false;
+        const Eigen::Vector2d dir = to_next / len_next, back = to_prev / len_prev;
+        const double cos_a = std::clamp(dir.dot(back), -1.0, 1.0), sin_a = dir.x() * back.y() - dir.y() * back.x();
+        double alpha = fast_atan2(sin_a, cos_a);
+        if (alpha < 0.0) alpha += 2.0 * M_PI;
+        if (!(alpha > 1e-9)) return false;
+        const double cos_half = std::copysign(std::sqrt(0.5 * (1.0 + cos_a)), sin_a);
+        const double sin_half = std::sqrt(0.5 * (1.0 - cos_a));
+        const Eigen::Vector2d rotated(cos_half * dir.x() - sin_half * dir.y(), sin_half * dir.x() + cos_half * dir.y());
+        const double w = 1.0 / (alpha * alpha);
+        sum += w * (pj + to_p.norm() * rotated);
+        weights += w;
+    }
+    if (!(weights > 0.0)) return false;
+    target = sum / weights;
+    if (star.curve_forward >= 0) target.y() = 0.0;  // curve vertices move along the x-axis
+    return true;
+}
+
+}  // namespace esr

@@ -1,0 +1,33 @@
+// esr/pipeline/stage_context.h: what every pipeline stage works on, bundled so stage functions take one
+// argument besides their own parameters.
+#pragma once
+
+#include "esr/surface/density.h"
+#include "esr/pipeline/local_ops.h"
+#include "esr/core/options.h"
+#include "esr/core/progress.h"
+#include "esr/pipeline/relocation.h"
+#include "esr/tracking/surface_map.h"
+#include "esr/tracking/work_mesh.h"
+
+#include <vector>
+
+namespace esr {
+
+struct StageContext {
+    WorkMesh& work;
+    SurfaceMap& map;
+    const Density& density;
+    LocalOps& ops;
+    MoveOptions move;
+    const RemeshOptions& options;
+    Progress& progress;
+    MoveStats moves;  // every relocation of every stage
+    Stage stage = Stage::Preparation;  // the stage running, for cancellation polls
+    // Surface maps of relocation lanes 1, 2, ... (lane 0 uses `map`): whole-mesh relocation
+    // passes split every independent group between the lanes and run them in parallel.
+    std::vector<SurfaceMap*> lane_maps;
+    bool use_threads = true;  // false: the lanes run one after the other (same result)
+};
+
+}  // namespace esr

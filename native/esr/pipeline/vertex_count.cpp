@@ -1,0 +1,306 @@
+#include "esr/pipeline/vertex_count.h"
+
+#include "esr/pipeline/area_remeshing.h"
+#include "esr/core/random.h"
+
+#include <algorithm>
+#include <queue>
+#include <cmath>
+#include <vector>
+
+namespace esr {
+
+namespace {
+
+// Stage 1's orders are picked by the seed too. Its keys are edge lengths at the input's
+// vertices and its refinement went in face order, so every seed made the same close calls
+// where it refines or decimates (which vertex stays at a horn tip, say) and the means over
+// seeds did not sample them (README, session 10). The decimation's and the long splits' keys
+// are multiplied by 1 +- kOrderJitter / 2 per edge, a reordering among near-equal keys only;
+// the refinement starts at a face the seed picks and goes on in face order (in an order
+// shuffled by the seed the cow's error rose 5.45 -> 6.25e-3 over seeds 1-8: neighbouring
+// splits in turn matter). Seeds 1-8 against the fixed orders: irregular share and mean min
+// angle within 0.25 points / degrees on all ten models, errors cow 5.45 -> 5.35, helmet 6.55 ->
+// 6.32, camel 3.70 -> 3.42, triceratops 5.40 -> 6.11, fandisk 2.77 -> 3.01, feline 3.09 ->
+// 3.24, elephant 5.70 -> 5.93e-3, min angle helmet 19.6 -> 16.6 deg, feline 12.0 -> 13.1.
+constexpr double kOrderJitter = 0.02;
+
+double order_jitter(std::uint64_t seed, int element)
+{
+    return 1.0 + kOrderJitter * (unit_hash(seed, static_cast<std::uint64_t>(element) + 0x51ED27ull) - 0.5);
+}
+
+}  // namespace
+
+SizeField::SizeField(const TriMesh& original, const Density& density, std::int64_t target)
+    : original_(original), density_(density)
+{
+    // sum over faces of area / Psi = number of target triangles x s
+    double weighted_area = 0.0;
+    const Bary centre{1.0 / 3, 1.0 / 3, 1.0 / 3};
+    for (auto f : original.faces()) weighted_area += original.calc_face_area(f) / density.at(original, f, centre);
+    const double faces = 2.0 * static_cast<double>(std::max<std::int64_t>(target, 1));
+    scale_ = weighted_area / faces;
+}
+
+double SizeField::target_length(const WorkMesh& work, TriMesh::EdgeHandle e) const
+{
+    const auto h = work.mesh.halfedge_handle(e, 0);
+    const SurfacePoint& a = work.surface(work.mesh.from_vertex_handle(h));
+    const SurfacePoint& b = work.surface(work.mesh.to_vertex_handle(h));
+    const double psi = 0.5 * (density_.at(original_, a.face, a.bary) + density_.at(original_, b.face, b.bary));
+    // an equilateral triangle of side L has area sqrt(3)/4 L^2
+    return std::sqrt(4.0 / std::sqrt(3.0) * scale_ * psi);
+}
+
+void refine_violating_regions(StageContext& ctx, VertexCountStats& stats)
+{
+    TriMesh& m = ctx.work.mesh;
+    const std::size_t cap = ctx.work.live_vertex_count() / 2;
+    // these scans take seconds on a million faces, and a split there up to a few milliseconds
+    Poller poll(&ctx.progress, ctx.stage);
+    Poller poll_split(&ctx.progress, ctx.stage, 16);
+    auto count_inadmissible = [&] {
+        std::size_t n = 0;
+        for (auto f : m.faces()) {
+            poll();
+            n += !ctx.ops.face_is_admissible(f);
+        }
+        return n;
+    };
+    stats.inadmissible_faces_before = count_inadmissible();
+    for (int round = 0; round < 3 && stats.refinement_splits < cap; ++round) {
+        std::vector<std::pair<TriMesh::FaceHandle, double>> bad;
+        for (auto f : m.faces()) {
+            poll();
+            if (!ctx.ops.face_is_admissible(f)) bad.emplace_back(f, ctx.ops.face_error(f));
+        }
+        if (bad.empty()) break;
+        // from a face the seed picks, then on in face order: in face order from the first
+        // face every seed refined alike
+        const auto start = static_cast<std::size_t>(
+            unit_hash(ctx.options.random_seed, 0xF00Dull + static_cast<std::uint64_t>(round)) * bad.size());
+        std::rotate(bad.begin(), bad.begin() + std::min(start, bad.size()), bad.end());
+        std::size_t applied = 0;
+        for (const auto& [f, err] : bad) {
+            poll_split();
+            if (stats.refinement_splits >= cap) break;
+            if (m.status(f).deleted()) continue;
+            // the longest non-feature edge of the face
+            TriMesh::EdgeHandle longest;
+            double best = -1.0;
+            for (auto h : m.fh_range(f)) {
+                const auto e = m.edge_handle(h);
+                if (ctx.work.is_feature(e)) continue;
+                const double len = m.calc_edge_sqr_length(e);
+                if (len > best) {
+                    best = len;
+                    longest = e;
+                }
+            }
+            if (!longest.is_valid()) continue;
+            // every new face must have a lower error than the worse of the faces it replaces
+            double worst = err;
+            for (auto g : {m.face_handle(m.halfedge_handle(longest, 0)), m.face_handle(m.halfedge_handle(longest, 1))})
+                if (g.is_valid()) worst = std::max(worst, ctx.ops.face_error(g));
+            if (ctx.ops.split(longest, nullptr, worst) == OpRefusal::None) {
+                ++applied;
+                ++stats.refinement_splits;
+            }
+        }
+        if (applied == 0) break;
+        delaunay_flip_pass(ctx);
+    }
+    stats.inadmissible_faces_after = count_inadmissible();
+}
+
+namespace {
+
+// Removes vertices down to `target` by collapsing the shortest edge relative to the size field
+// first. After a collapse the kept vertex's edges (their lengths changed) are queued again, and
+// the edges of its link only if they were refused before (a link edge still queued keeps its
+// length, so its entry stays right). Every edge has one live entry: the others are stale by
+// their stamp. Half-edge collapses keep every vertex where it is on M_O, so no lift is needed;
+// stage 2 then redistributes the vertices.
+void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
+{
+    TriMesh& m = ctx.work.mesh;
+    struct Entry {
+        double key;  // length / target length
+        int edge;
+        std::uint32_t stamp;
+        bool operator>(const Entry& o) const { return key > o.key || (key == o.key && edge > o.edge); }
+    };
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    std::vector<std::uint32_t> stamp(m.n_edges(), 0);  // the live entry's stamp; 0: none (refused)
+    std::vector<double> live_key(m.n_edges(), 0.0);    // the live entry's key
+    auto ratio = [&](TriMesh::EdgeHandle e) {
+        return size.length_ratio(ctx.work, e) * order_jitter(ctx.options.random_seed, e.idx());
+    };
+    std::uint32_t clock = 0;
+    // An edge whose live entry already has its key is not pushed again: that entry pops where a
+    // new one would (equal key and edge), so only the push and the stale pop are saved.
+    auto push = [&](TriMesh::EdgeHandle e) {
+        const double key = ratio(e);
+        if (stamp[e.idx()] != 0 && live_key[e.idx()] == key) return;
+        stamp[e.idx()] = ++clock;
+        live_key[e.idx()] = key;
+        queue.push({key, e.idx(), clock});
+    };
+    Poller poll(&ctx.progress, ctx.stage);
+    for (auto e : m.edges()) {
+        poll();
+        push(e);
+    }
+    auto live = static_cast<std::int64_t>(ctx.work.live_vertex_count());
+    const std::size_t max_pops = 20 * m.n_edges() + 1000;
+    std::vector<TriMesh::EdgeHandle> spokes, link;
+    for (std::size_t pops = 0; live > target && !queue.empty() && pops < max_pops; ++pops) {
+        if ((pops & 63) == 0) ctx.progress.poll(ctx.stage);  // a collapse: up to a millisecond on a million faces
+        const Entry top = queue.top();
+        queue.pop();
+        const TriMesh::EdgeHandle e(top.edge);
+        if (m.status(e).deleted() || stamp[e.idx()] != top.stamp) continue;
+        stamp[e.idx()] = 0;
+        const auto h = m.halfedge_handle(e, 0);
+        const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+        if (ctx.ops.collapse_edge(e) != OpRefusal::None) continue;
+        --live;
+        ++stats.collapses;
+        const auto kept = m.status(a).deleted() ? b : a;
+        spokes.clear();
+        link.clear();
+        for (auto g : m.voh_range(kept)) {
+            spokes.push_back(m.edge_handle(g));
+            if (m.face_handle(g).is_valid()) link.push_back(m.edge_handle(m.next_halfedge_handle(g)));
+        }
+        for (auto x : spokes) push(x);
+        for (auto x : link)
+            if (stamp[x.idx()] == 0) push(x);
+    }
+}
+
+}  // namespace
+
+void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats)
+{
+    TriMesh& m = ctx.work.mesh;
+    auto ratio = [&](TriMesh::EdgeHandle e) { return size.length_ratio(ctx.work, e); };
+    auto key = [&](TriMesh::EdgeHandle e, double r) { return r * order_jitter(ctx.options.random_seed, e.idx()); };
+    // longest first; an entry is stale when its edge changed (was split)
+    std::priority_queue<std::pair<double, int>> queue;
+    for (auto e : m.edges()) {
+        const double r = ratio(e);
+        if (r > max_ratio) queue.push({key(e, r), e.idx()});
+    }
+    const std::size_t max_splits = 4 * m.n_vertices() + 1000;
+    std::vector<TriMesh::EdgeHandle> around;
+    for (std::size_t pops = 0; !queue.empty() && pops < 8 * max_splits && stats.long_splits < max_splits; ++pops) {
+        if ((pops & 63) == 0) ctx.progress.poll(ctx.stage);
+        const auto [top_key, idx] = queue.top();
+        queue.pop();
+        const TriMesh::EdgeHandle e(idx);
+        if (m.status(e).deleted() || key(e, ratio(e)) != top_key) continue;
+        TriMesh::VertexHandle created;
+        if (ctx.ops.split(e, &created) != OpRefusal::None) continue;
+        ++stats.long_splits;
+        around.clear();
+        for (auto g : m.voh_range(created)) around.push_back(m.edge_handle(g));
+        for (auto x : around) {
+            const double r = ratio(x);
+            if (r > max_ratio) queue.push({key(x, r), x.idx()});
+        }
+    }
+}
+
+void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
+{
+    if (static_cast<std::int64_t>(ctx.work.live_vertex_count()) > target) {
+        decimate(ctx, size, target, stats);
+        delaunay_flip_pass(ctx);
+    }
+    TriMesh& m = ctx.work.mesh;
+    constexpr int kMaxRounds = 200;
+    std::vector<std::pair<double, TriMesh::EdgeHandle>> candidates;
+    std::vector<std::uint32_t> lock(m.n_vertices(), 0);
+    std::uint32_t stamp = 0;
+    // The area step before each round relaxes the whole mesh the first time, and afterwards
+    // the neighbourhoods of the last round's operations: elsewhere nothing changed.
+    std::vector<TriMesh::VertexHandle> touched;
+    bool first = true;
+    for (int round = 0; round < kMaxRounds; ++round) {
+        const auto live = static_cast<std::int64_t>(ctx.work.live_vertex_count());
+        const std::int64_t delta = target - live;
+        ctx.progress.checkpoint(Stage::VertexCount, 0.0);
+        if (delta == 0) {
+            stats.reached = true;
+            break;
+        }
+        if (first) {
+            area_based_remeshing(ctx, 1, ctx.options.area_iterations_per_step, Stage::VertexCount);
+            first = false;
+        } else {
+            std::sort(touched.begin(), touched.end());
+            touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+            local_area_step(ctx, touched, ctx.options.area_iterations_per_step);
+        }
+        touched.clear();
+        ++stats.rounds;
+
+        // candidates by length relative to the size field: longest first for splits,
+        // shortest first for collapses
+        candidates.clear();
+        for (auto e : m.edges()) {
+            const double ratio = size.length_ratio(ctx.work, e);
+            candidates.emplace_back(delta > 0 ? -ratio : ratio, e);
+        }
+        std::sort(candidates.begin(), candidates.end(),
+                  [](const auto& x, const auto& y) { return x.first < y.first || (x.first == y.first && x.second < y.second); });
+        if (lock.size() < m.n_vertices()) lock.resize(m.n_vertices(), 0);
+        ++stamp;
+        auto locked = [&](TriMesh::VertexHandle v) { return lock[v.idx()] == stamp; };
+        const std::size_t wanted = static_cast<std::size_t>(std::llabs(delta));
+        std::size_t applied = 0;
+        for (const auto& [key, e] : candidates) {
+            if (applied >= wanted) break;
+            if (m.status(e).deleted()) continue;
+            const auto h = m.halfedge_handle(e, 0);
+            const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+            if (delta > 0) {
+                // split lock set: the vertices of the two faces of e
+                std::vector<TriMesh::VertexHandle> ring{a, b};
+                for (auto g : {h, m.halfedge_handle(e, 1)})
+                    if (m.face_handle(g).is_valid()) ring.push_back(m.to_vertex_handle(m.next_halfedge_handle(g)));
+                if (std::any_of(ring.begin(), ring.end(), locked)) continue;
+                TriMesh::VertexHandle created;
+                if (ctx.ops.split(e, &created) != OpRefusal::None) continue;
+                for (auto v : ring) lock[v.idx()] = stamp;
+                if (lock.size() < m.n_vertices()) lock.resize(m.n_vertices(), 0);
+                lock[created.idx()] = stamp;
+                touched.insert(touched.end(), ring.begin(), ring.end());
+                touched.push_back(created);
+                ++stats.splits;
+            } else {
+                // collapse lock set: the closed 1-rings of both ends
+                bool busy = locked(a) || locked(b);
+                for (auto v : {a, b})
+                    for (auto w : m.vv_range(v)) busy = busy || locked(w);
+                if (busy) continue;
+                std::vector<TriMesh::VertexHandle> ring;
+                for (auto v : {a, b}) {
+                    ring.push_back(v);
+                    for (auto w : m.vv_range(v)) ring.push_back(w);
+                }
+                if (ctx.ops.collapse_edge(e) != OpRefusal::None) continue;
+                for (auto v : ring) lock[v.idx()] = stamp;
+                touched.insert(touched.end(), ring.begin(), ring.end());
+                ++stats.collapses;
+            }
+            ++applied;
+        }
+        if (applied == 0) break;  // the target is not reachable under the fidelity constraints
+    }
+    stats.reached = static_cast<std::int64_t>(ctx.work.live_vertex_count()) == target;
+}
+
+}  // namespace esr

@@ -1,0 +1,55 @@
+// esr/pipeline/vertex_count.h: stage 1 of paper §3.4 (ALGORITHM.md §13, §4.4): refine the regions that
+// violate the fidelity criteria, then reach the requested vertex count by rounds of splits or
+// collapses on independent edge sets, with one area-remeshing step before every round.
+#pragma once
+
+#include "esr/pipeline/stage_context.h"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+namespace esr {
+
+/// The local target edge length: equilateral triangles of area s x Psi, with s chosen so that
+/// the surface holds about 2 N faces (paper §3.3.3: Psi is a relative area).
+class SizeField {
+public:
+    SizeField(const TriMesh& original, const Density& density, std::int64_t target_vertex_count);
+    /// Target length at an edge of M (Psi averaged at its two ends).
+    double target_length(const WorkMesh& work, TriMesh::EdgeHandle e) const;
+    /// An edge's length over its target length.
+    double length_ratio(const WorkMesh& work, TriMesh::EdgeHandle e) const
+    {
+        return std::sqrt(work.mesh.calc_edge_sqr_length(e)) / target_length(work, e);
+    }
+
+private:
+    const TriMesh& original_;
+    const Density& density_;
+    double scale_ = 1.0;  // s
+};
+
+struct VertexCountStats {
+    int rounds = 0;
+    std::size_t splits = 0, collapses = 0;
+    std::size_t refinement_splits = 0;       // §4.4
+    std::size_t long_splits = 0;             // split_long_edges
+    std::size_t inadmissible_faces_before = 0, inadmissible_faces_after = 0;
+    bool reached = false;
+};
+
+/// Up to 3 rounds: split the longest non-feature edge of every inadmissible face when that
+/// lowers the error of every face it touches; at most 0.5 |V| splits in all.
+void refine_violating_regions(StageContext& ctx, VertexCountStats& stats);
+
+/// Splits every edge longer than max_ratio x the size field's length, longest first, whatever
+/// the vertex count: where the input has more vertices than the target, decimation alone would
+/// keep its long edges.
+void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats);
+
+/// Splits or collapses until |V| = target (or no operation is possible); longest edges
+/// relative to the size field are split first, shortest collapsed first.
+void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats);
+
+}  // namespace esr

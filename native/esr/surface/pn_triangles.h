@@ -1,0 +1,56 @@
+// esr/surface/pn_triangles.h: the smooth reconstruction of M_O, one cubic PN triangle per original face
+// (paper §2.1, Vlachos et al. 2001; ALGORITHM.md §3).
+#pragma once
+
+#include "esr/surface/features.h"
+#include "esr/core/mesh.h"
+#include "esr/core/progress.h"
+
+#include <array>
+#include <vector>
+
+namespace esr {
+
+/// Barycentric coordinates in a face, weight i belonging to corner i (see face_corners).
+using Bary = std::array<double, 3>;
+
+/// The corners of original face f in canonical order: corner i is to_vertex(h_i) with
+/// h_0 = halfedge_handle(f), h_{i+1} = next(h_i) (the order of OpenMesh's face-vertex circulator).
+std::array<TriMesh::HalfedgeHandle, 3> face_corners(const TriMesh& mesh, TriMesh::FaceHandle f);
+
+/// Clamps rounding negatives (>= -1e-9) to zero and renormalises to sum 1.
+Bary clamp_bary(const Bary& b);
+
+struct PnOptions {
+    /// Edge curves may bulge off M_O by at most about this fraction of the bounding-box diagonal
+    /// (the tangent offset w_ij is clamped). Where M_O is coarse (the helmet's faces span half
+    /// the model) unclamped PN patches sit 4e-2 diagonals off the mesh that Metro measures
+    /// against; on fine meshes the clamp never acts. Infinity gives Vlachos' PN triangles.
+    double max_bulge_over_diagonal = 0.01;
+};
+
+class PnSurface {
+public:
+    /// Builds the patches from the corner (sector) normals of `features`. Feature and boundary
+    /// edges get straight control points, so both faces of a crease meet on the original edge
+    /// (no PN crack, ALGORITHM.md §19) and a point on a feature edge is the same for either face.
+    /// `progress`, when given, is polled for cancellation as it goes.
+    PnSurface(const TriMesh& original, const Features& features, const PnOptions& options = {},
+              Progress* progress = nullptr);
+
+    Vec3 point(TriMesh::FaceHandle f, const Bary& b) const;
+    /// Unit normal of the quadratic normal patch; the flat face normal when it degenerates.
+    Vec3 normal(TriMesh::FaceHandle f, const Bary& b) const;
+
+private:
+    struct Patch {
+        // cubic control points b300 b030 b003 b210 b120 b021 b012 b102 b201 b111
+        std::array<Vec3, 10> b;
+        // quadratic normal coefficients n200 n020 n002 n110 n011 n101, and the flat normal
+        std::array<Vec3, 6> n;
+        Vec3 flat;
+    };
+    std::vector<Patch> patches_;
+};
+
+}  // namespace esr
