@@ -12,7 +12,7 @@ FAILED and why); the exit status is 0 when every file succeeded, 1 when one fail
 arguments or a missing add-on.
 
 The add-on is found, in this order: already loaded (an enabled add-on or extension), the folder
-of this script when it holds the native module (an installed or staged copy), the installed
+of this script when it holds the native builds (an installed or staged copy), the installed
 add-on "explicit_remesh", the repository's build-addon/staging (after `python3 build_addon.py`).
 
 The importers and exporters differ between Blender 3.4 (Python add-ons import_mesh.ply,
@@ -148,7 +148,7 @@ def find_addon():
     for name, module in list(sys.modules.items()):
         if (name == PACKAGE or name.endswith("." + PACKAGE)) and hasattr(module, "bl_info"):
             return module
-    if any(HERE.glob("esr_native*.so")) and (HERE / "__init__.py").exists():
+    if any(HERE.glob("cp3*/esr_native*.so")) and (HERE / "__init__.py").exists():
         return _import_folder(HERE)
     import addon_utils
     for module in addon_utils.modules():

@@ -50,7 +50,12 @@ if(ESR_BUILD_PYTHON)
   target_link_libraries(esr_native PRIVATE esr_core)
   target_compile_definitions(esr_native PRIVATE ESR_VERSION="${PROJECT_VERSION}")
   set_target_properties(esr_native PROPERTIES
-    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python")
+    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python"
+    # Ready to ship as it is (build_addon.py bundles it): the shared libraries it needs are
+    # looked for beside it first. libstdc++ stays the system's (docs/DESIGN.md, "One zip for
+    # every Blender").
+    BUILD_RPATH "$ORIGIN"
+    INSTALL_RPATH "$ORIGIN")
 endif()
 
 # Measurement tools (they only report; speed goals are not tests).

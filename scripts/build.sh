@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # Configures and builds everything (library, CLI, Python module for Blender's Python, tests)
-# into build/ in Release. Usage: scripts/build.sh [extra cmake -D options]
+# in Release into build/, or into $ESR_BUILD_DIR (the other Debian release's root builds into
+# its own folder). Usage: scripts/build.sh [extra cmake -D options]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PYTHON=$(scripts/blender_python.sh)
 GENERATOR=()
 command -v ninja >/dev/null && GENERATOR=(-G Ninja)
-if [ -f build/CMakeCache.txt ] && ! grep -q "^CMAKE_GENERATOR:INTERNAL=${GENERATOR[1]:-Unix Makefiles}$" build/CMakeCache.txt; then
-  rm -rf build  # a cache from another generator cannot be reused
+BUILD_DIR=${ESR_BUILD_DIR:-build}
+if [ -f "$BUILD_DIR/CMakeCache.txt" ] && ! grep -q "^CMAKE_GENERATOR:INTERNAL=${GENERATOR[1]:-Unix Makefiles}$" "$BUILD_DIR/CMakeCache.txt"; then
+  rm -rf "$BUILD_DIR"  # a cache from another generator cannot be reused
 fi
-cmake -S . -B build "${GENERATOR[@]}" -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE="$PYTHON" "$@" >/dev/null
-cmake --build build --parallel "$(nproc)"
-echo "build.sh: built with Python $PYTHON"
+cmake -S . -B "$BUILD_DIR" "${GENERATOR[@]}" -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE="$PYTHON" "$@" >/dev/null
+cmake --build "$BUILD_DIR" --parallel "$(nproc)"
+echo "build.sh: built into $BUILD_DIR with Python $PYTHON"

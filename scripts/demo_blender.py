@@ -1,8 +1,9 @@
 """The main job, inside `blender -b SAMPLE.blend`: installs and enables the add-on zip made by
-build_addon.py (demo.sh points BLENDER_USER_SCRIPTS/CONFIG at a scratch profile, so the user's
-own profile is not touched), remeshes the active object with the scene's settings, prints the
-quality report with the time split into conversion, native remesh and writing the result, and
-runs bpy.ops.object.explicit_remesh once more as a user would.
+build_addon.py as a user would in this Blender (scripts/blender_install.py; demo.sh points
+BLENDER_USER_* at a scratch profile, so the user's own profile is not touched), remeshes the
+active object with the scene's settings, prints the quality report with the time split into
+conversion, native remesh and writing the result, and runs bpy.ops.object.explicit_remesh once
+more as a user would.
 
     blender -b blend_samples/cow.blend --python scripts/demo_blender.py -- ZIP [--target-vertices N]
 """
@@ -20,9 +21,11 @@ parser.add_argument("zip", help="dist/explicit_remesh-<version>.zip")
 parser.add_argument("--target-vertices", type=int, default=None)
 args = parser.parse_args(argv)
 
-print("install:", bpy.ops.preferences.addon_install(filepath=str(pathlib.Path(args.zip).resolve()), overwrite=True),
-      "enable:", bpy.ops.preferences.addon_enable(module="explicit_remesh"))
-from explicit_remesh import api  # noqa: E402  (the installed copy)
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import blender_install  # noqa: E402
+
+print("install:", blender_install.install(pathlib.Path(args.zip).resolve()))
+api = blender_install.enabled_package().api  # the installed copy
 obj = bpy.context.view_layer.objects.active
 if obj is None or obj.type != 'MESH':
     obj = next(o for o in bpy.context.scene.objects if o.type == 'MESH')

@@ -6,8 +6,14 @@ import sys
 import bpy
 import pytest
 
+import blender_process
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ESR_BUILD_DIR", ROOT / "build"))
+
+
+def pytest_report_header(config):
+    return f"blender: {blender_process.describe()}"
 
 
 @pytest.fixture(autouse=True)

@@ -8,6 +8,7 @@ its own module and libOpenMeshCore, is tested in a separate Blender (test_addon_
 Tests marked `requires_remesh` skip only while esr_native has no remesh(); the others use a
 stand-in for it where they need one (`fake_remesh`).
 """
+import importlib.machinery
 import importlib.util
 import math
 import os
@@ -19,6 +20,8 @@ import threading
 import bpy
 import numpy as np
 import pytest
+
+import float32
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ESR_BUILD_DIR", ROOT / "build"))
@@ -308,7 +311,7 @@ def test_new_object_is_placed_like_the_original(conversion, native):
                                      view_layer=view_layer)
     assert new.name == "fan_remeshed" and new.type == 'MESH' and new is not original
     assert set(new.users_collection) == {collection}
-    assert np.allclose(np.array(new.matrix_world), np.array(original.matrix_world))
+    float32.assert_close(new.matrix_world, original.matrix_world)
     assert [m.name for m in new.data.materials] == ["mat"]
     assert view_layer.objects.active == new
     assert list(view_layer.objects.selected) == [new]
@@ -387,7 +390,10 @@ def test_operator_calls_remesh_as_specified_and_adds_a_new_object(addon, native,
     obj.name = "ball"
     obj.data.calc_loop_triangles()
     n, m = len(obj.data.vertices), len(obj.data.loop_triangles)
-    obj.data.edges[0].use_edge_sharp = True  # Blender 3.4 API, as a user would mark it
+    from explicit_remesh import conversion
+    sharp = np.zeros(len(obj.data.edges), dtype=bool)
+    sharp[0] = True
+    conversion.write_sharp_edges(obj.data, sharp)  # the edge flag on 3.x, the attribute on 4.1+
     group = obj.vertex_groups.new(name="density")
     group.add([0, 1, 2], 1.0, 'REPLACE')
     settings = bpy.context.scene.esr_settings
@@ -482,8 +488,12 @@ class _FakeLayout:
 def test_panel_shows_why_the_native_module_did_not_load(addon, tmp_path):
     broken_name = "explicit_remesh_broken"
     broken = _stage(tmp_path, broken_name)
-    # not a shared object: the dynamic loader refuses it, as it would a foreign build
-    (broken / "esr_native.cpython-311-x86_64-linux-gnu.so").write_bytes(b"not an ELF file" * 64)
+    # not a shared object where this Python's build belongs: the dynamic loader refuses it, as
+    # it would a build for another platform
+    build = broken / addon.native_loader.abi_tag()
+    build.mkdir()
+    (build / f"esr_native{importlib.machinery.EXTENSION_SUFFIXES[0]}").write_bytes(
+        b"not an ELF file" * 64)
     addon.unregister()
     sys.path.insert(0, str(tmp_path))
     try:
@@ -612,7 +622,7 @@ def test_remesh_object_makes_a_good_mesh_beside_the_original(api, conversion):
     new = api.remesh_object(obj, target_vertices=1000)
     assert new.name == "mushroom_remeshed"
     assert set(new.users_collection) == set(obj.users_collection)
-    assert np.allclose(np.array(new.matrix_world), np.array(obj.matrix_world))
+    float32.assert_close(new.matrix_world, obj.matrix_world)
     assert abs(len(new.data.vertices) - 1000) <= 200
     assert np.array_equal(conversion.read_positions(obj.data), before)
     stats = api.stored_stats(new)

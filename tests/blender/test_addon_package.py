@@ -1,11 +1,14 @@
 """The built zip (dist/explicit_remesh-<version>.zip, from `python3 build_addon.py`): its
-layout and manifest, an install into a fresh profile in a separate Blender, and the batch
-script.
+layout and manifest, an install into a fresh profile in a separate Blender of the same kind
+and version as this one, the cow sample remeshed there, and the batch script.
 
-The install runs in its own `blender -b` with BLENDER_USER_SCRIPTS and BLENDER_USER_CONFIG
-pointing at temporary folders: this process has already loaded build/python's esr_native and
-the system libOpenMeshCore, so only a fresh process shows which library the installed add-on
-really loads.
+The zip holds one build per CPython ABI (build_addon.REQUIRED_BUILDS); the separate Blender
+must load the one for its Python, with the libraries bundled beside it. It is installed as a
+user would: Preferences > Install on 3.x, `blender --command extension install-file` for the
+4.2+ program, bpy.ops.extensions.package_install_files for the 4.2+ module (which has no
+command line). BLENDER_USER_* point at temporary folders: this process has already loaded
+build/python's esr_native and the system libOpenMeshCore, so only a fresh process shows which
+library the installed add-on really loads.
 """
 import importlib.util
 import json
@@ -20,11 +23,15 @@ import zipfile
 import bpy
 import pytest
 
+import blender_process
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ESR_BUILD_DIR", ROOT / "build"))
 PACKAGE = "explicit_remesh"
-OPENMESH = "libOpenMeshCore.so.9.0"
-BLENDER_TIMEOUT_S = 600  # a whole Blender run, remeshing included; generous for 2 cores
+# The cow sample remeshed by the installed add-on: the operator's count is within this ratio
+# of the target (measured 0.2-0.5 % off at 2904 and 1500, see test_samples.py).
+COW_TARGET = 2000
+COUNT_TOLERANCE_RATIO = 0.02
 
 sys.path.insert(0, str(BUILD / "python"))
 import esr_native  # noqa: E402
@@ -42,6 +49,7 @@ def _load(name, path):
 
 build_addon = _load("esr_build_addon", ROOT / "build_addon.py")
 batch = _load("esr_batch_remesh", ROOT / "addon" / "batch_remesh.py")
+THIS_ABI = f"cp{sys.version_info[0]}{sys.version_info[1]}"
 
 
 @pytest.fixture(scope="session")
@@ -51,32 +59,34 @@ def zip_path():
     return path
 
 
-def run_blender(args, env_extra=None, timeout=BLENDER_TIMEOUT_S):
-    env = dict(os.environ)
-    env.update(env_extra or {})
-    cmd = [bpy.app.binary_path, "-b", "--factory-startup", "-noaudio", *map(str, args)]
-    return subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                          text=True, timeout=timeout)
-
-
 def profile_env(root):
+    """A fresh Blender profile under `root`: add-ons, extensions and preferences go there."""
     return {"BLENDER_USER_SCRIPTS": str(root / "scripts"),
-            "BLENDER_USER_CONFIG": str(root / "config")}
+            "BLENDER_USER_CONFIG": str(root / "config"),
+            "BLENDER_USER_EXTENSIONS": str(root / "extensions")}
 
 
-INSTALL_SCRIPT = r'''
-import json, sys, traceback
+def run_script(script, args, env, user_preferences=False):
+    return blender_process.run(
+        blender_process.script_command(script, args, user_preferences), env)
+
+
+REPORT_SCRIPT = r"""
+import json, pathlib, sys, traceback
 import bpy
-zip_path, out_path = sys.argv[sys.argv.index("--") + 1:]
+zip_path, out_path, cow_path, cow_target, install_here, helper = sys.argv[sys.argv.index("--") + 1:]
+sys.path.insert(0, helper)
+import blender_install
 res = {}
 try:
-    res["install"] = sorted(bpy.ops.preferences.addon_install(filepath=zip_path, overwrite=True))
-    res["enable"] = sorted(bpy.ops.preferences.addon_enable(module="explicit_remesh"))
-    import explicit_remesh
-    from explicit_remesh import native_loader
-    native = native_loader.native
-    res["package_file"] = explicit_remesh.__file__
-    res["native_error"] = native_loader.error
+    if install_here == "1":
+        res.update(blender_install.install(zip_path))
+    package = blender_install.enabled_package()
+    loader = package.native_loader
+    native = loader.native
+    res["module_name"] = package.__name__
+    res["package_file"] = package.__file__
+    res["native_error"] = loader.error
     res["native_file"] = native.__file__
     res["operator"] = hasattr(bpy.types, "OBJECT_OT_explicit_remesh")
     res["panels"] = [n for n in ("VIEW3D_PT_esr", "VIEW3D_PT_esr_advanced") if hasattr(bpy.types, n)]
@@ -84,7 +94,7 @@ try:
     res["fields"] = list(native.RemeshOptions.field_names())
     res["scene_settings"] = hasattr(bpy.context.scene, "esr_settings")
     bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=3)
-    from explicit_remesh import conversion
+    conversion = package.conversion
     obj = bpy.context.active_object
     stats = native.mesh_stats(conversion.read_positions(obj.data), conversion.read_triangles(obj.data))
     res["stats_vertices"] = stats["vertices"]
@@ -94,28 +104,62 @@ try:
         res["operator_result"] = sorted(bpy.ops.object.explicit_remesh())
         new = bpy.context.view_layer.objects.active
         res["new_object"] = [new.name, len(new.data.vertices)]
-    res["disable"] = sorted(bpy.ops.preferences.addon_disable(module="explicit_remesh"))
+        # the cow sample with its density group, as a user would remesh it
+        bpy.ops.wm.open_mainfile(filepath=cow_path)
+        cow = bpy.data.objects["cow"]
+        bpy.context.view_layer.objects.active = cow
+        settings = bpy.context.scene.esr_settings
+        settings.target_mode = 'COUNT'
+        settings.target_vertex_count = int(cow_target)
+        res["cow_density_group"] = settings.density_group
+        res["cow_result"] = sorted(bpy.ops.object.explicit_remesh())
+        res["cow_vertices"] = len(bpy.context.view_layer.objects.active.data.vertices)
+    res["disable"] = blender_install.disable()
     res["operator_after_disable"] = hasattr(bpy.types, "OBJECT_OT_explicit_remesh")
     res["panel_after_disable"] = hasattr(bpy.types, "VIEW3D_PT_esr")
 except BaseException:
     res["exception"] = traceback.format_exc()
 with open(out_path, "w") as fh:
     json.dump(res, fh)
-'''
+"""
+
+
+def install_with_command_line(zip_path, env):
+    """`blender --command extension install-file -r user_default -e ZIP`, as the manual says."""
+    proc = blender_process.run(blender_process.program_command(
+        ["--command", "extension", "install-file", "-r", blender_process.EXTENSION_REPO, "-e",
+         zip_path]), env)
+    assert proc.returncode == 0, proc.stdout
+    return proc
 
 
 @pytest.fixture(scope="session")
 def installed(zip_path, tmp_path_factory):
-    """Installs and enables the zip in a fresh profile; returns (report dict, profile dir)."""
+    """Installs and enables the zip in a fresh profile, then reports from inside that Blender;
+    returns (report dict, profile dir)."""
     root = tmp_path_factory.mktemp("profile")
-    script = root / "install.py"
-    script.write_text(INSTALL_SCRIPT)
+    env = profile_env(root)
+    install_here = "1"
+    if blender_process.HAS_EXTENSIONS and not blender_process.IS_MODULE:
+        install_with_command_line(zip_path, env)
+        install_here = "0"
+    script = root / "report.py"
+    script.write_text(REPORT_SCRIPT)
     out = root / "report.json"
-    proc = run_blender(["--python", script, "--", zip_path, out], profile_env(root))
+    proc = run_script(script, [zip_path, out, ROOT / "blend_samples" / "cow.blend", COW_TARGET,
+                               install_here, ROOT / "scripts"], env,
+                      user_preferences=install_here == "0")
     assert out.exists(), f"Blender wrote no report (exit {proc.returncode}):\n{proc.stdout}"
     report = json.loads(out.read_text())
     assert "exception" not in report, report["exception"] + proc.stdout
     return report, root
+
+
+def installed_folder(report, root):
+    """The installed package's folder, which must be inside the fresh profile."""
+    folder = pathlib.Path(report["package_file"]).resolve().parent
+    assert folder.name == PACKAGE and root.resolve() in folder.parents, folder
+    return folder
 
 
 def readelf_dynamic(path):
@@ -126,19 +170,49 @@ def readelf_dynamic(path):
     return runpath, needed
 
 
+def bundle_info(zf, tag):
+    return json.loads(zf.read(f"{PACKAGE}/{tag}/bundle.json").decode())
+
+
 # -- the zip --------------------------------------------------------------------------------
 
-def test_zip_has_one_top_folder_with_module_and_library(zip_path):
-    names = zipfile.ZipFile(zip_path).namelist()
+def test_zip_has_one_top_folder_with_a_build_per_abi(zip_path):
+    with zipfile.ZipFile(zip_path) as zf:
+        names = zf.namelist()
+        infos = {tag: bundle_info(zf, tag) for tag in build_addon.REQUIRED_BUILDS}
     assert all(n.startswith(f"{PACKAGE}/") for n in names)
     files = {n.split("/", 1)[1] for n in names}
     for required in ("__init__.py", "blender_manifest.toml", "native_loader.py", "properties.py",
-                     "operators.py", "panels.py", "conversion.py", "api.py", "batch_remesh.py",
-                     OPENMESH):
+                     "operators.py", "panels.py", "conversion.py", "api.py", "batch_remesh.py"):
         assert required in files, required
-    modules = [f for f in files if re.fullmatch(r"esr_native\.cpython-311-x86_64-linux-gnu\.so", f)]
-    assert len(modules) == 1
+    assert set(build_addon.REQUIRED_BUILDS) == {"cp311", "cp313"}
+    for tag, info in infos.items():
+        assert info["abi"] == tag
+        assert re.fullmatch(rf"esr_native\.cpython-{tag[2:]}-x86_64-linux-gnu\.so", info["module"])
+        assert f"{tag}/{info['module']}" in files
+        assert any(lib.startswith("libOpenMeshCore.so.") for lib in info["libraries"]), info
+        for lib in info["libraries"]:
+            assert f"{tag}/{lib}" in files and f"{tag}/licenses/{lib}.txt" in files, lib
+    # nothing of one build at the top or in another's folder
+    assert not [f for f in files if ".so" in f and "/" not in f]
     assert not any("__pycache__" in n or n.endswith(".pyc") for n in names)
+
+
+def test_each_build_needs_only_its_bundle_and_system_libraries(zip_path, tmp_path):
+    with zipfile.ZipFile(zip_path) as zf:
+        zf.extractall(tmp_path)
+        infos = {tag: bundle_info(zf, tag) for tag in build_addon.REQUIRED_BUILDS}
+    for tag, info in infos.items():
+        folder = tmp_path / PACKAGE / tag
+        runpath, needed = readelf_dynamic(folder / info["module"])
+        assert runpath == [("RUNPATH", "$ORIGIN")], tag
+        for elf in [info["module"], *info["libraries"]]:
+            _, needed = readelf_dynamic(folder / elf)
+            foreign = [s for s in needed if s not in info["libraries"]
+                       and not build_addon.SYSTEM_LIBRARY.match(s)]
+            assert foreign == [], (tag, elf)
+        assert set(info["requires"]) <= set(build_addon.SYMBOL_FAMILIES)
+        assert "GLIBC" in info["requires"], info
 
 
 def test_manifest_is_a_valid_extension_manifest(zip_path):
@@ -157,6 +231,14 @@ def test_manifest_is_a_valid_extension_manifest(zip_path):
     assert zip_path.name == f"{PACKAGE}-{manifest['version']}.zip"
 
 
+@pytest.mark.skipif(not blender_process.HAS_EXTENSIONS or blender_process.IS_MODULE,
+                    reason="`blender --command extension validate` needs the 4.2+ program")
+def test_blender_validates_the_zip_as_an_extension(zip_path):
+    proc = blender_process.run(blender_process.program_command(
+        ["--command", "extension", "validate", zip_path]))
+    assert proc.returncode == 0 and "Success" in proc.stdout, proc.stdout
+
+
 def test_version_has_one_source(tmp_path):
     """build_addon reads bl_info and refuses a manifest that disagrees."""
     assert build_addon.addon_version() == build_addon.manifest_field(
@@ -173,24 +255,29 @@ def test_version_has_one_source(tmp_path):
 
 def test_install_registers_the_operator_and_panels(installed):
     report, root = installed
-    assert report["install"] == ["FINISHED"] and report["enable"] == ["FINISHED"]
-    addon_dir = root / "scripts" / "addons" / PACKAGE
-    assert pathlib.Path(report["package_file"]).parent == addon_dir
+    if "install" in report:
+        assert report["install"] == ["FINISHED"] and report["enable"] == ["FINISHED"]
+    expected_name = (f"bl_ext.{blender_process.EXTENSION_REPO}.{PACKAGE}"
+                     if blender_process.HAS_EXTENSIONS else PACKAGE)
+    assert report["module_name"] == expected_name
+    installed_folder(report, root)
     assert report["native_error"] is None
     assert report["operator"] and report["scene_settings"] and report["poll_mesh"]
     assert report["panels"] == ["VIEW3D_PT_esr", "VIEW3D_PT_esr_advanced"]
     assert report["fields"] == list(esr_native.RemeshOptions.field_names())
 
 
-def test_installed_module_loads_the_bundled_openmesh(installed):
+def test_installed_module_is_this_pythons_build_with_its_bundled_openmesh(installed):
     report, root = installed
-    addon_dir = (root / "scripts" / "addons" / PACKAGE).resolve()
+    build = installed_folder(report, root) / THIS_ABI
     module = pathlib.Path(report["native_file"]).resolve()
-    assert module.parent == addon_dir
-    assert report["maps"] == [str(addon_dir / OPENMESH)]  # and not /usr/lib's copy
+    assert module.parent == build
+    info = json.loads((build / "bundle.json").read_text())
+    (openmesh,) = [lib for lib in info["libraries"] if lib.startswith("libOpenMeshCore")]
+    assert report["maps"] == [str(build / openmesh)]  # and not /usr/lib's copy
     runpath, needed = readelf_dynamic(module)
     assert runpath == [("RUNPATH", "$ORIGIN")]
-    assert OPENMESH in needed
+    assert openmesh in needed
     assert report["stats_vertices"] == 162  # the bundled library works
 
 
@@ -206,6 +293,15 @@ def test_installed_operator_remeshes(installed):
     assert report["operator_result"] == ["FINISHED"]
     name, vertex_count = report["new_object"]
     assert name == "Icosphere_remeshed" and vertex_count > 0
+
+
+@requires_remesh
+def test_installed_operator_remeshes_the_cow_with_its_density_group(installed):
+    report, _ = installed
+    assert report["cow_density_group"] == "density"
+    assert report["cow_result"] == ["FINISHED"]
+    assert abs(report["cow_vertices"] - COW_TARGET) <= COUNT_TOLERANCE_RATIO * COW_TARGET, \
+        report["cow_vertices"]
 
 
 # -- batch_remesh.py ------------------------------------------------------------------------
@@ -243,8 +339,7 @@ def batch_input(icosphere, tmp_path):
 
 
 def _run_batch(script, in_dir, out_dir, env, target=100):
-    return run_blender(["--python", script, "--", in_dir, out_dir, "--target-vertices", target],
-                       env)
+    return run_script(script, [in_dir, out_dir, "--target-vertices", target], env)
 
 
 def _file_lines(stdout):
@@ -253,8 +348,8 @@ def _file_lines(stdout):
 
 def test_batch_script_reports_one_line_per_file(installed, batch_input, tmp_path):
     """From the installed folder (the script finds the module beside itself)."""
-    _, root = installed
-    script = root / "scripts" / "addons" / PACKAGE / "batch_remesh.py"
+    report, root = installed
+    script = installed_folder(report, root) / "batch_remesh.py"
     proc = _run_batch(script, batch_input, tmp_path / "out", profile_env(root))
     lines = _file_lines(proc.stdout)
     assert sorted(line.split(":")[0] for line in lines) == ["ball.obj", "ball.ply", "ball.stl"]
@@ -266,14 +361,13 @@ def test_batch_script_reports_one_line_per_file(installed, batch_input, tmp_path
 
 
 def test_batch_script_rejects_bad_arguments(installed, tmp_path):
-    _, root = installed
-    script = root / "scripts" / "addons" / PACKAGE / "batch_remesh.py"
+    report, root = installed
+    script = installed_folder(report, root) / "batch_remesh.py"
     empty = tmp_path / "empty"
     empty.mkdir()
     proc = _run_batch(script, empty, tmp_path / "out", profile_env(root))
     assert proc.returncode == 2 and "no .obj/.ply/.stl files" in proc.stdout
-    proc = run_blender(["--python", script, "--", empty, tmp_path / "out", "--set", "nope=1"],
-                       profile_env(root))
+    proc = run_script(script, [empty, tmp_path / "out", "--set", "nope=1"], profile_env(root))
     assert proc.returncode == 2 and "NAME=VALUE" in proc.stdout
 
 

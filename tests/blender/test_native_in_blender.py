@@ -17,7 +17,8 @@ def mesh_arrays(mesh):
 
 
 def test_module_loads_in_blenders_python(native):
-    assert sys.version_info[:2] == (3, 11)
+    # the build for this Python's ABI (ESR_BUILD_DIR names the build of this system)
+    assert f".cpython-{sys.version_info[0]}{sys.version_info[1]}-" in native.__file__
     assert native.__version__
     assert "area_steps" in native.RemeshOptions.field_names()
 

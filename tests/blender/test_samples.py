@@ -18,6 +18,8 @@ import bpy
 import numpy as np
 import pytest
 
+import float32
+
 import test_addon_inprocess as base  # helpers only: importing its fixtures would run them twice
 from test_addon_inprocess import _open_sample, _scene_snapshot, requires_remesh
 
@@ -154,7 +156,7 @@ def test_operator_makes_a_manifold_copy_of_the_requested_size_and_same_topology(
     assert new is not obj and new.name == f"{obj.name}_remeshed"
     assert set(bpy.data.objects.keys()) - names_before == {new.name}
     assert set(new.users_collection) == set(obj.users_collection)
-    assert np.allclose(np.array(new.matrix_world), np.array(obj.matrix_world))
+    float32.assert_close(new.matrix_world, obj.matrix_world)
     assert _fingerprint(obj.data) == before  # positions and faces of the original unchanged
     v1, f1 = conversion.read_positions(new.data), conversion.read_triangles(new.data)
     assert abs(len(v1) - target) <= COUNT_TOLERANCE_RATIO * target, (len(v1), target)
