@@ -56,14 +56,11 @@ def _module_file(folder):
 
 
 def _import(name, path):
+    """The extension module at `path`, imported as `name` (in sys.modules once it loaded)."""
     spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
+    module = importlib.util.module_from_spec(spec)  # the dynamic loader runs here
+    spec.loader.exec_module(module)
     sys.modules[name] = module
-    try:
-        spec.loader.exec_module(module)
-    except BaseException:
-        del sys.modules[name]
-        raise
     return module
 
 

@@ -14,7 +14,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/matrix_common.sh
 start=$(date +%s)
-eval "$(bash scripts/setup_matrix.sh)"   # HOST_BPY, ROOT_BPY
+matrix=$(bash scripts/setup_matrix.sh)  # a failed set-up stops here (set -e)
+eval "$matrix"                           # HOST_BPY, ROOT_BPY
 bash scripts/build.sh
 PYTHON=$(scripts/blender_python.sh)
 ROOT_BUILD="build-$OTHER_CODENAME"
