@@ -6,11 +6,10 @@
 #
 # The command runs in a private mount namespace, where /proc, /dev and /sys, the checkout,
 # ../shared (the test meshes) and the cache's wheels and venvs are mounted at the same paths
-# as on the host, the host's CA certificates for pip, and $ESR_APT_ARCHIVES (when set) over
-# the root's apt archive folder. The
-# mounts are taken down when the command ends, whatever its exit status, and being private
-# they are never seen by the host or by another run beside this one. Only ESR_* variables and
-# CI pass into the root's environment.
+# as on the host, the host's CA certificates for pip beside the root's, and $ESR_APT_ARCHIVES
+# (when set) over the root's apt archive folder. The mounts are taken down when the command
+# ends, whatever its exit status, and being private they are never seen by the host or by
+# another run beside this one. Only ESR_* variables and CI pass into the root's environment.
 set -euo pipefail
 source "$(dirname "$0")/matrix_common.sh"
 [ $# -gt 0 ] || matrix_fail "usage: in_root.sh COMMAND [ARGS...]"
@@ -64,7 +63,10 @@ passed=(PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin HOME=/
         LANG=C.UTF-8 TERM="${TERM:-dumb}")
 [ -f "$HOST_CA" ] && passed+=(PIP_CERT="$ROOT_CA")
 while IFS='=' read -r name _; do
-  case "$name" in ESR_*|CI) passed+=("$name=${!name}") ;; esac
+  case "$name" in
+    ESR_IN_MOUNT_NAMESPACE) ;;  # a root made inside the root gets a namespace of its own
+    ESR_*|CI) passed+=("$name=${!name}") ;;
+  esac
 done < <(env)
 
 cwd=$PWD
