@@ -45,9 +45,9 @@ bind_same_path "$REPO" "$REPO"
 mkdir -p "$ESR_CACHE/wheels" "$ESR_CACHE/venvs"
 bind_same_path "$ESR_CACHE/wheels" "$ESR_CACHE/wheels"
 bind_same_path "$ESR_CACHE/venvs" "$ESR_CACHE/venvs"
-# The host's certificate authorities, for pip: a machine whose HTTPS goes through a proxy with
-# its own authority trusts it there, and the root then trusts the same.
-HOST_CA=/etc/ssl/certs/ca-certificates.crt
+# The certificate authorities pip trusts on the host, for pip in the root: a machine whose
+# HTTPS goes through a proxy with its own authority trusts it there, and the root then too.
+HOST_CA=${PIP_CERT:-/etc/ssl/certs/ca-certificates.crt}
 ROOT_CA=/etc/esr-host-ca-certificates.crt
 if [ -f "$HOST_CA" ]; then
   touch "$OTHER_ROOT$ROOT_CA"
