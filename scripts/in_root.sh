@@ -36,6 +36,11 @@ bind_same_path() {
   mounted+=("$target")
 }
 
+# The root folder on itself first: inside, "/" is then a mount point as on a booted system,
+# which a mount namespace made in there (a root of its own, e.g. on a Debian 13 host run from
+# this root) needs.
+mount --bind "$OTHER_ROOT" "$OTHER_ROOT"
+mounted+=("$OTHER_ROOT")
 mount -t proc proc "$OTHER_ROOT/proc"
 mounted+=("$OTHER_ROOT/proc")
 bind_same_path /dev /dev
