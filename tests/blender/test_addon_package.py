@@ -28,8 +28,9 @@ import blender_process
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ESR_BUILD_DIR", ROOT / "build"))
 PACKAGE = "explicit_remesh"
-# The cow sample remeshed by the installed add-on: the operator's count is within this ratio
-# of the target (measured 0.2-0.5 % off at 2904 and 1500, see test_samples.py).
+# The cow sample remeshed by the installed add-on, with its density group: the operator's count
+# is within this ratio of the target (measured 2008 in each of Blender 3.4.1, 4.3.2, 4.5.18 and
+# 5.2.4, +0.4 %).
 COW_TARGET = 2000
 COUNT_TOLERANCE_RATIO = 0.02
 
