@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,35 +25,89 @@ constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
 
-const char* kUsage =
-    "usage: esr-remesh INPUT OUTPUT --target-vertices N [--feature-angle DEG] [--contrast G]\n"
-    "                  [--density-weights FILE] [--stats-json FILE] [--seed S] [--no-regularize]\n"
-    "                  [--features-out FILE.obj]\n"
-    "       esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
-    "\n"
-    "  INPUT OUTPUT              remesh INPUT into OUTPUT (format from the extension)\n"
-    "  --target-vertices N       number of output vertices (> 0)\n"
-    "  --feature-angle DEG       crease angle between face normals (60)\n"
-    "  --contrast G              curvature adaptivity gamma, 0 = uniform (0)\n"
-    "  --density-weights FILE    one weight in [0, 1] per input vertex, one per line:\n"
-    "                            weight 1 is painted_density_ratio (4) times denser\n"
-    "  --stats-json FILE         write the remeshing statistics as JSON\n"
-    "  --seed S                  random seed; equal seeds give equal results (42)\n"
-    "  --no-regularize           skip the connectivity regularization\n"
-    "  --features-out FILE.obj   write the creases and corners found in INPUT (OBJ lines and\n"
-    "                            points over its vertices; Blender imports it) to check them\n"
-    "  --set NAME=VALUE          any field of RemeshOptions (angles in radians), e.g.\n"
-    "                            --set angle_iterations=10\n"
-    "\n"
-    "  --stats ORIGINAL [OTHER]  print the quality of ORIGINAL, or of OTHER against ORIGINAL\n"
-    "                            (with Hausdorff and RMS distances over ORIGINAL's bbox diagonal)\n"
-    "                            as one JSON object on stdout\n"
-    "  --samples N               at least N area samples per direction for distances (200000)\n"
-    "  --seed S                  seed of the distance sampling (1)\n"
-    "  --compact                 JSON on one line\n"
-    "  --help, --version\n"
-    "\n"
-    "Files: OFF, OBJ, PLY, STL. Exit status: 0 ok, 2 bad input or usage, 1 internal error.\n";
+// The usage text. The flags' defaults and the list of --set options come from RemeshOptions'
+// own definitions (esr::for_each_option), so they cannot drift from the core.
+std::string number_text(double value)
+{
+    std::ostringstream s;
+    s << value;
+    return s.str();
+}
+
+// `text` as lines of at most `width` characters, each starting with `indent`.
+std::string wrapped(const std::string& text, const std::string& indent, std::size_t width)
+{
+    std::istringstream words(text);
+    std::string out, line, word;
+    while (words >> word) {
+        if (!line.empty() && indent.size() + line.size() + 1 + word.size() > width) {
+            out += indent + line + "\n";
+            line.clear();
+        }
+        line += (line.empty() ? "" : " ") + word;
+    }
+    if (!line.empty()) out += indent + line + "\n";
+    return out;
+}
+
+std::string option_list()
+{
+    const esr::RemeshOptions defaults;
+    std::string out;
+    esr::for_each_option([&](const auto& spec) {
+        out += "  " + std::string(spec.name) + "=" + esr::value_text(spec, defaults.*spec.member) + ", " +
+               esr::range_text(spec) + "\n";
+        out += wrapped(spec.description, "      ", 78);
+    });
+    return out;
+}
+
+std::string usage()
+{
+    const esr::RemeshOptions d;
+    return "usage: esr-remesh INPUT OUTPUT --target-vertices N [--feature-angle DEG] [--contrast G]\n"
+           "                  [--density-weights FILE] [--stats-json FILE] [--seed S] [--no-regularize]\n"
+           "                  [--features-out FILE.obj] [--set NAME=VALUE ...]\n"
+           "       esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
+           "\n"
+           "  INPUT OUTPUT              remesh INPUT into OUTPUT (format from the extension)\n"
+           "  --target-vertices N       number of output vertices (> 0)\n"
+           "  --feature-angle DEG       crease angle between face normals, degrees (" +
+           number_text(d.feature_angle_rad / esr::kRadiansPerDegree) +
+           ")\n"
+           "  --contrast G              curvature adaptivity gamma, 0 = uniform (" +
+           number_text(d.density_contrast) +
+           ")\n"
+           "  --density-weights FILE    one weight in [0, 1] per input vertex, one per line:\n"
+           "                            weight 1 is painted_density_ratio (" +
+           number_text(d.painted_density_ratio) +
+           ") times denser\n"
+           "  --stats-json FILE         write the remeshing statistics as JSON\n"
+           "  --seed S                  random seed; equal seeds give equal results (" +
+           std::to_string(d.random_seed) +
+           ")\n"
+           "  --no-regularize           skip the connectivity regularization\n"
+           "  --features-out FILE.obj   write the creases and corners found in INPUT (OBJ lines and\n"
+           "                            points over its vertices; Blender imports it) to check them\n"
+           "  --set NAME=VALUE          any option below (angles in radians), e.g. --set angle_iterations=10\n"
+           "\n"
+           "  --stats ORIGINAL [OTHER]  print the quality of ORIGINAL, or of OTHER against ORIGINAL\n"
+           "                            (with Hausdorff and RMS distances over ORIGINAL's bbox diagonal)\n"
+           "                            as one JSON object on stdout\n"
+           "  --samples N               at least N area samples per direction for distances (" +
+           std::to_string(esr::DistanceOptions{}.min_area_samples) +
+           ")\n"
+           "  --seed S                  seed of the distance sampling (" +
+           std::to_string(esr::DistanceOptions{}.random_seed) +
+           ")\n"
+           "  --compact                 JSON on one line\n"
+           "  --help, --version\n"
+           "\n"
+           "Options (NAME=default, range):\n" +
+           option_list() +
+           "\n"
+           "Files: OFF, OBJ, PLY, STL. Exit status: 0 ok, 2 bad input or usage, 1 internal error.\n";
+}
 
 struct UsageError : std::invalid_argument {
     using std::invalid_argument::invalid_argument;
@@ -105,9 +160,10 @@ void set_option(esr::RemeshOptions& options, const std::string& assignment)
     if (eq == std::string::npos) throw UsageError("--set needs NAME=VALUE, got '" + assignment + "'");
     const std::string name = assignment.substr(0, eq), text = assignment.substr(eq + 1);
     bool found = false;
-    esr::for_each_option([&](const char* field, auto member, const char*) {
-        if (name != field) return;
+    esr::for_each_option([&](const auto& spec) {
+        if (name != spec.name) return;
         found = true;
+        const auto member = spec.member;
         using T = std::remove_reference_t<decltype(options.*member)>;
         if constexpr (std::is_same_v<T, bool>) {
             if (text != "true" && text != "false" && text != "1" && text != "0")
@@ -200,7 +256,7 @@ int run(const std::vector<std::string>& args)
             return args[++i];
         };
         if (a == "--help" || a == "-h") {
-            std::cout << kUsage;
+            std::cout << usage();
             return kExitOk;
         } else if (a == "--version") {
             std::cout << "esr-remesh " << ESR_VERSION << "\n";
@@ -265,7 +321,7 @@ int main(int argc, char** argv)
     try {
         return run(std::vector<std::string>(argv + 1, argv + argc));
     } catch (const UsageError& e) {
-        std::cerr << "esr-remesh: " << e.what() << "\n\n" << kUsage;
+        std::cerr << "esr-remesh: " << e.what() << "\n\n" << usage();
         return kExitBadInput;
     } catch (const esr::InvalidInputError& e) {
         std::cerr << "esr-remesh: bad input: " << e.what() << "\n";

@@ -19,6 +19,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 namespace py = pybind11;
 
@@ -133,6 +135,36 @@ private:
     std::chrono::steady_clock::time_point last_call_{};
 };
 
+const char* unit_name(esr::OptionUnit unit)
+{
+    switch (unit) {
+    case esr::OptionUnit::Plain: return "plain";
+    case esr::OptionUnit::Count: return "count";
+    case esr::OptionUnit::Angle: return "angle";
+    }
+    return "plain";
+}
+
+// One option's definition as a dict (see RemeshOptions.field_info's docstring).
+template <class T>
+py::dict field_info(const esr::OptionSpec<T>& spec, const esr::RemeshOptions& defaults)
+{
+    py::dict d;
+    d["name"] = spec.name;
+    d["keyword"] = spec.keyword;
+    d["label"] = spec.label;
+    d["description"] = spec.description;
+    d["type"] = std::is_same_v<T, bool> ? "bool" : std::is_integral_v<T> ? "int" : "float";
+    d["unit"] = unit_name(spec.unit);
+    d["level"] = spec.level == esr::OptionLevel::Basic ? "basic" : "advanced";
+    d["default"] = defaults.*spec.member;
+    const bool bounded = !std::is_same_v<T, bool>;
+    for (const auto& [key, value] : {std::pair{"min", spec.min}, std::pair{"max", spec.max},
+                                     std::pair{"soft_min", spec.soft_min}, std::pair{"soft_max", spec.soft_max}})
+        d[key] = bounded ? py::cast(value) : py::none();
+    return d;
+}
+
 py::array_t<double> points_array(const esr::TriMesh& mesh)
 {
     py::array_t<double> out({static_cast<py::ssize_t>(mesh.n_vertices()), py::ssize_t(3)});
@@ -171,27 +203,40 @@ PYBIND11_MODULE(esr_native, m)
         }
     });
 
-    // RemeshOptions: every field comes from esr::for_each_option, so C++, Python and the add-on
-    // cannot drift apart.
+    // RemeshOptions: every field and its description come from esr::for_each_option, so C++,
+    // Python and the add-on cannot drift apart.
     py::class_<esr::RemeshOptions> options(m, "RemeshOptions",
-                                           "Parameters of the remesher; defaults from the paper "
-                                           "and ALGORITHM.md section 17.");
+                                           "Parameters of the remesher; field_info() describes "
+                                           "each (range, label, description, unit, level).");
     options.def(py::init<>());
     py::list names;
-    esr::for_each_option([&](const char* name, auto member, const char* doc) {
-        options.def_readwrite(name, member, doc);
-        names.append(name);
+    esr::for_each_option([&](const auto& spec) {
+        options.def_readwrite(spec.name, spec.member, spec.description);
+        names.append(spec.name);
     });
     options.def_static(
         "field_names", [names]() { return names; }, "Names of all fields, in declaration order.");
+    options.def_static(
+        "field_info",
+        []() {
+            py::list info;
+            const esr::RemeshOptions defaults;
+            esr::for_each_option([&](const auto& spec) { info.append(field_info(spec, defaults)); });
+            return info;
+        },
+        "One dict per field, in declaration order: name (the field), keyword (the Blender "
+        "property and api.remesh_object keyword), label, description, type ('bool', 'int', "
+        "'float'), unit ('plain', 'count', 'angle': radians), level ('basic', 'advanced'), "
+        "default, and min, max (the range validate() accepts) and soft_min, soft_max (the usual "
+        "range, a slider's ends); None for a bool's bounds.");
     options.def("validate", [](const esr::RemeshOptions& o) { esr::validate(o); },
                 "Raise ValueError naming the first field out of range.");
     options.def("__repr__", [](const esr::RemeshOptions& o) {
         py::object self = py::cast(o);
         std::string s = "RemeshOptions(";
         bool first = true;
-        esr::for_each_option([&](const char* name, auto, const char*) {
-            s += (first ? "" : ", ") + std::string(name) + "=" + std::string(py::repr(self.attr(name)));
+        esr::for_each_option([&](const auto& spec) {
+            s += (first ? "" : ", ") + std::string(spec.name) + "=" + std::string(py::repr(self.attr(spec.name)));
             first = false;
         });
         return s + ")";

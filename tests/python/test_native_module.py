@@ -108,6 +108,54 @@ def test_options_mirror_the_native_struct(native):
         o.validate()
 
 
+FIELD_INFO_KEYS = {"name", "keyword", "label", "description", "type", "unit", "level", "default",
+                   "min", "max", "soft_min", "soft_max"}
+
+
+def test_field_info_describes_every_field_in_order(native):
+    info = native.RemeshOptions.field_info()
+    assert [i["name"] for i in info] == list(native.RemeshOptions.field_names())
+    defaults = native.RemeshOptions()
+    for i in info:
+        assert set(i) == FIELD_INFO_KEYS, i["name"]
+        assert i["default"] == getattr(defaults, i["name"])
+        assert i["type"] == type(i["default"]).__name__
+        assert i["unit"] in ("plain", "count", "angle") and i["level"] in ("basic", "advanced")
+        assert len(i["description"]) > 20 and i["label"]
+        if i["type"] == "bool":
+            assert (i["min"], i["max"], i["soft_min"], i["soft_max"]) == (None,) * 4
+        else:
+            assert i["min"] <= i["soft_min"] < i["soft_max"] <= i["max"], i["name"]
+            assert i["min"] <= i["default"] <= i["max"], i["name"]
+    assert len({i["keyword"] for i in info}) == len(info)
+    by_name = {i["name"]: i for i in info}
+    assert by_name["feature_angle_rad"]["unit"] == "angle"
+    assert by_name["feature_angle_rad"]["max"] == pytest.approx(np.pi)
+    assert by_name["feature_angle_rad"]["keyword"] == "feature_angle"
+    assert by_name["target_vertex_count"]["keyword"] == "target_vertices"
+    assert by_name["area_steps"]["level"] == "advanced"
+    # a fresh list each call: changing one cannot change the next
+    info[0]["label"] = "changed"
+    assert native.RemeshOptions.field_info()[0]["label"] != "changed"
+
+
+def test_validate_follows_field_info_at_both_ends(native):
+    for i in native.RemeshOptions.field_info():
+        if i["type"] == "bool" or i["name"] == "random_seed":
+            continue
+        o = native.RemeshOptions()
+        for end, beyond in ((i["min"], -1), (i["max"], +1)):
+            if end >= 2**62:  # the count's range ends where int64 does
+                continue
+            setattr(o, i["name"], end)
+            o.validate()
+            step = 1 if i["type"] == "int" else np.spacing(abs(end)) * 4 or 1e-300
+            setattr(o, i["name"], end + beyond * step)
+            with pytest.raises(ValueError, match=f"^{i['name']} must be "):
+                o.validate()
+            setattr(o, i["name"], i["default"])
+
+
 def test_exception_hierarchy(native):
     assert issubclass(native.RemeshError, RuntimeError)
     assert issubclass(native.Cancelled, native.RemeshError)

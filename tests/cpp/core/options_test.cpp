@@ -4,46 +4,123 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
+#include <type_traits>
 
 using namespace esr;
 
+namespace {
+
+std::string validation_message(const RemeshOptions& o)
+{
+    try {
+        validate(o);
+    } catch (const InvalidInputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// The value just outside [min, max] below min (above max when `above`), or false when the
+// type cannot hold one.
+template <class T>
+bool just_outside(T bound, bool above, T& out)
+{
+    if constexpr (std::is_floating_point_v<T>) {
+        out = std::nextafter(bound, above ? std::numeric_limits<T>::infinity() : -std::numeric_limits<T>::infinity());
+        return true;
+    } else {
+        if (above ? bound == std::numeric_limits<T>::max() : bound == std::numeric_limits<T>::lowest()) return false;
+        out = above ? bound + 1 : bound - 1;
+        return true;
+    }
+}
+
+}  // namespace
+
 TEST(Options, DefaultsAreValid) { EXPECT_NO_THROW(validate(RemeshOptions{})); }
 
-TEST(Options, EveryFieldIsVisitedOnceWithADoc)
+TEST(Options, EveryFieldIsDefinedOnceWithNamesAndText)
 {
-    std::set<std::string> names;
+    std::set<std::string> names, keywords, labels;
     int count = 0;
-    for_each_option([&](const char* name, auto, const char* doc) {
-        names.insert(name);
-        EXPECT_GT(std::string(doc).size(), 10u) << name;
+    for_each_option([&](const auto& spec) {
+        names.insert(spec.name);
+        keywords.insert(spec.keyword);
+        labels.insert(spec.label);
+        EXPECT_GT(std::string(spec.description).size(), 20u) << spec.name;
+        EXPECT_FALSE(std::string(spec.label).empty()) << spec.name;
         ++count;
     });
     EXPECT_EQ(static_cast<std::size_t>(count), names.size());
-    EXPECT_EQ(count, 16);  // a new RemeshOptions field must be added to for_each_option too
+    EXPECT_EQ(names.size(), keywords.size());
+    EXPECT_EQ(names.size(), labels.size());
+    // Counted by hand from RemeshOptions: a field without a definition in for_each_option would
+    // be neither validated nor reachable from Python, Blender or the CLI.
+    EXPECT_EQ(count, 16);
 }
 
-TEST(Options, ValidateNamesTheBadField)
+TEST(Options, EveryDefaultLiesInItsRangeAndTheSliderInsideIt)
 {
-    auto message = [](RemeshOptions o) -> std::string {
-        try {
-            validate(o);
-        } catch (const InvalidInputError& e) {
-            return e.what();
+    const RemeshOptions defaults;
+    for_each_option([&](const auto& spec) {
+        EXPECT_TRUE(spec.accepts(defaults.*spec.member)) << spec.name;
+        EXPECT_LE(spec.min, spec.soft_min) << spec.name;
+        EXPECT_LT(spec.soft_min, spec.soft_max) << spec.name;
+        EXPECT_LE(spec.soft_max, spec.max) << spec.name;
+    });
+}
+
+TEST(Options, ValidateAcceptsEachEndOfTheRangeAndRejectsBeyondNamingTheField)
+{
+    int checked_ends = 0;
+    for_each_option([&](const auto& spec) {
+        using T = std::remove_reference_t<decltype(RemeshOptions{}.*spec.member)>;
+        if constexpr (!std::is_same_v<T, bool>) {
+            for (const bool above : {false, true}) {
+                RemeshOptions o;
+                o.*spec.member = above ? spec.max : spec.min;
+                EXPECT_NO_THROW(validate(o)) << spec.name << (above ? " at max" : " at min");
+                T beyond{};
+                if (!just_outside(above ? spec.max : spec.min, above, beyond)) continue;
+                o.*spec.member = beyond;
+                const std::string message = validation_message(o);
+                EXPECT_EQ(message.rfind(std::string(spec.name) + " must be ", 0), 0u) << message;
+                ++checked_ends;
+            }
         }
-        return "";
-    };
+    });
+    EXPECT_GE(checked_ends, 2 * 11);  // every bounded end of the numeric fields but the seed's
+}
+
+TEST(Options, ValidateNamesTheBadFieldAndItsRange)
+{
     RemeshOptions o;
     o.area_steps = 0;
-    EXPECT_EQ(message(o), "area_steps must be in [1, 1000], got 0");
+    EXPECT_EQ(validation_message(o), "area_steps must be in [1, 1000], got 0");
     o = RemeshOptions{};
     o.target_vertex_count = -5;
-    EXPECT_NE(message(o).find("target_vertex_count"), std::string::npos);
+    EXPECT_EQ(validation_message(o), "target_vertex_count must be >= 0, got -5");
     o = RemeshOptions{};
     o.smoothness_angle_rad = std::nan("");
-    EXPECT_NE(message(o).find("smoothness_angle_rad"), std::string::npos);
+    EXPECT_NE(validation_message(o).find("smoothness_angle_rad"), std::string::npos);
     o = RemeshOptions{};
     o.curvature_alpha = 1.5;
-    EXPECT_NE(message(o).find("curvature_alpha"), std::string::npos);
+    EXPECT_NE(validation_message(o).find("curvature_alpha"), std::string::npos);
+}
+
+TEST(Options, AnglesAreRadiansAndTheirMessagesSayDegreesToo)
+{
+    for_each_option([&](const auto& spec) {
+        const std::string name = spec.name;
+        const bool named_radians = name.size() > 4 && name.compare(name.size() - 4, 4, "_rad") == 0;
+        EXPECT_EQ(spec.unit == OptionUnit::Angle, named_radians) << name;
+    });
+    RemeshOptions o;
+    o.feature_angle_rad = 60.0;  // degrees passed where radians belong
+    EXPECT_EQ(validation_message(o),
+              "feature_angle_rad must be in [0.0174533, 3.14159] radians (1 to 180 degrees), got 60 (3437.75 "
+              "degrees)");
 }
