@@ -7,6 +7,10 @@ file); 4.2+ extensions read `blender_manifest.toml`. `bl_info["version"]` is the
 
 If the native module `esr_native` cannot be loaded, only the sidebar panel is registered, and
 it shows why (see native_loader.py).
+
+Scripts call `explicit_remesh.remesh_object(obj, target_vertices=5000, ...)` (api.py; in 4.2+
+`bl_ext.<repo>.explicit_remesh.remesh_object`). It is looked up on first use, so importing the
+package needs neither bpy's registration nor the native module.
 """
 
 bl_info = {
@@ -41,6 +45,14 @@ def register():
         # Undo the part that succeeded, then let the error reach Blender's add-on manager.
         unregister()
         raise
+
+
+def __getattr__(name):
+    """`remesh_object` of api.py, imported when first asked for."""
+    if name == "remesh_object":
+        from .api import remesh_object
+        return remesh_object
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def unregister():

@@ -1,27 +1,32 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Python API of the add-on: remesh an object into a new one.
+"""Python API of the add-on: remesh objects into new ones.
 
-    from explicit_remesh import api      # bl_ext.<repo>.explicit_remesh in Blender 4.2+
-    new_obj = api.remesh_object(bpy.context.active_object, target_vertices=5000,
-                                density_group="density", feature_angle_rad=0.6)
+    import explicit_remesh                 # bl_ext.<repo>.explicit_remesh in Blender 4.2+
+    new_obj = explicit_remesh.remesh_object(bpy.context.active_object, target_vertices=5000,
+                                            density_group="density",
+                                            feature_angle=math.radians(40))
 
-remesh_object runs three steps. The operator's execute() calls remesh_object itself, and its
-invoke() (the UI) runs the same steps with step 2 on a worker thread, so all give identical
-results:
+The keywords are those of bpy.ops.object.explicit_remesh (settings.py lists them; angles in
+radians). remesh_object runs three steps; the operator runs the same steps for each selected
+object, with step 2 on a worker thread in the UI, so all give identical results:
 
 1. `prepare(obj, settings, ...)` copies everything out of Blender into a RemeshJob and checks
    it (main thread; raises ValueError for input the user can fix);
 2. `run(job, progress)` calls esr_native.remesh; it touches no bpy data;
 3. `finish(job, result, ...)` writes the result as a new object beside the original.
 
-Nothing in the scene changes before step 3, that is before the native call succeeded.
+Nothing in the scene changes before step 3, that is before the native call succeeded. For
+several objects, `prepare_all`, `run_all` and `finish_all` do the same: an object with bad
+input is set aside with its error and the others go on; the new objects are made only once
+every native call has ended, all of them or (when one cannot be made) none.
 """
 import json
 from dataclasses import dataclass, field
 
 import bpy
+import numpy as np
 
-from . import conversion, native_loader, properties
+from . import conversion, native_loader, properties, settings as spec
 
 native = native_loader.load()
 
@@ -36,18 +41,19 @@ class RemeshJob:
     warnings: list = field(default_factory=list)  # from validate_mesh (isolated vertices...)
 
 
-def resolve_settings(target_vertices=None, **settings):
-    """All settings: the defaults, overridden by `settings` (names of ESR_PG_settings).
-    `target_vertices` asks for that many output vertices (target mode COUNT)."""
-    unknown = sorted(set(settings) - set(properties.ALL_SETTINGS))
+def resolve_settings(base=None, **given):
+    """Every setting: `base` (default: the defaults) overridden by `given` (keywords of
+    settings.py). A target value given alone (target_vertices, target_ratio or
+    target_edge_length) chooses its target mode."""
+    unknown = sorted(set(given) - set(properties.KEYWORDS))
     if unknown:
         raise TypeError(f"unknown setting(s) {', '.join(unknown)}; "
-                        f"known: {', '.join(properties.ALL_SETTINGS)}")
-    resolved = properties.default_settings()
-    resolved.update(settings)
-    if target_vertices is not None:
-        resolved["target_mode"] = 'COUNT'
-        resolved["target_vertex_count"] = int(target_vertices)
+                        f"known: {', '.join(properties.KEYWORDS)}")
+    resolved = dict(properties.default_settings() if base is None else base)
+    resolved.update(given)
+    mode = spec.target_mode_of(given, given.get("target_mode"))
+    if mode is not None:
+        resolved["target_mode"] = mode
     return resolved
 
 
@@ -68,7 +74,11 @@ def prepare(obj, settings, *, depsgraph=None):
         density_group=settings["density_group"], density_strength=settings["density_strength"])
     if len(mesh_input.faces) == 0:
         raise ValueError(f"'{obj.name}' has no faces")
-    options = properties.options_from_settings(settings, mesh_input.used_vertex_count)
+    area = 0.0
+    if settings["target_mode"] == 'EDGE_LENGTH':
+        area = conversion.surface_area(mesh_input.vertices, mesh_input.faces,
+                                       np.array(obj.matrix_world))
+    options = properties.options_from_settings(settings, mesh_input.used_vertex_count, area)
     report = native.validate_mesh(mesh_input.vertices, mesh_input.faces)  # ValueError if bad
     return RemeshJob(object_name=obj.name, mesh_input=mesh_input, options=options,
                      settings=dict(settings), warnings=list(report.get("warnings", [])))
@@ -102,6 +112,64 @@ def finish(job, result, *, original=None, view_layer=None):
     return new_obj
 
 
+# -- several objects ------------------------------------------------------------------------
+
+def prepare_all(objects, settings, *, depsgraph=None):
+    """A RemeshJob for each object that can be remeshed, and (name, error) for the others."""
+    jobs, failures = [], []
+    for obj in objects:
+        try:
+            jobs.append(prepare(obj, settings, depsgraph=depsgraph))
+        except ValueError as exc:
+            failures.append((getattr(obj, "name", "?"), exc))
+    return jobs, failures
+
+
+def run_all(jobs, progress=None):
+    """Runs the jobs in order: one result dict, or the ValueError or RemeshError it raised,
+    per job (a failed one does not stop the next). `progress(index, stage, fraction) -> bool`
+    is `run`'s progress for job `index`; True stops them all with esr_native.Cancelled."""
+    outcomes = []
+    for index, job in enumerate(jobs):
+        step = None
+        if progress is not None:
+            step = lambda stage, fraction, index=index: progress(index, stage, fraction)  # noqa: E731
+        try:
+            outcomes.append(run(job, step))
+        except native.Cancelled:
+            raise
+        except (ValueError, native.RemeshError) as exc:
+            outcomes.append(exc)
+    return outcomes
+
+
+def finish_all(jobs, outcomes, *, view_layer=None):
+    """The new objects of the jobs that succeeded, all selected, the first one active. If one
+    cannot be made, the ones made are removed and the error raised: all or nothing."""
+    made = []
+    try:
+        for job, outcome in zip(jobs, outcomes):
+            if not isinstance(outcome, Exception):
+                made.append(finish(job, outcome, view_layer=view_layer))
+    except BaseException:
+        for obj in made:
+            mesh = obj.data
+            bpy.data.objects.remove(obj)
+            bpy.data.meshes.remove(mesh)
+        raise
+    if len(made) > 1:
+        layer = view_layer or bpy.context.view_layer
+        for obj in made:
+            try:
+                obj.select_set(True, view_layer=layer)
+            except RuntimeError:  # its collections are excluded from this view layer
+                pass
+        layer.objects.active = made[0]
+    return made
+
+
+# -- reading results ------------------------------------------------------------------------
+
 def stored_stats(new_obj):
     """The stats dict `finish` stored on a result object ({} if none)."""
     try:
@@ -131,13 +199,14 @@ def summary(stats):
     return line
 
 
-def remesh_object(obj, target_vertices=None, *, progress=None, **settings):
+def remesh_object(obj, *, progress=None, **settings):
     """Remeshes `obj` (a mesh object in Object Mode) into a new object "<name>_remeshed" and
-    returns it; `obj` is not changed. `settings` are ESR_PG_settings names (RemeshOptions
-    fields such as feature_angle_rad, and target_mode, target_ratio, use_sharp_edges,
-    density_group, density_strength, apply_modifiers); the others keep their
-    defaults. Raises ValueError for bad input, esr_native.RemeshError when remeshing fails and
-    esr_native.Cancelled when `progress` returned True."""
-    job = prepare(obj, resolve_settings(target_vertices, **settings))
+    returns it; `obj` is not changed. `settings` are the keywords of
+    bpy.ops.object.explicit_remesh (settings.py: target_vertices, target_ratio,
+    target_edge_length, feature_angle in radians, density_group, ...); the others keep their
+    defaults, and a target value given alone chooses its target mode. Raises ValueError for bad
+    input, esr_native.RemeshError when remeshing fails and esr_native.Cancelled when
+    `progress(stage, fraction)` returned True."""
+    job = prepare(obj, resolve_settings(**settings))
     result = run(job, progress)
     return finish(job, result, original=obj)

@@ -3,7 +3,7 @@
 
     blender -b --python addon/batch_remesh.py -- IN_DIR OUT_DIR --target-vertices N
     blender -b --python addon/batch_remesh.py -- IN_DIR OUT_DIR --ratio 0.5 \\
-        --set feature_angle_rad=0.6 --set density_contrast=1
+        --set feature_angle=0.6 --set density_contrast=1
 
 Each file is imported, each of its mesh objects remeshed with api.remesh_object (the target
 shared out by vertex count), and the results written to OUT_DIR under the same file name and
@@ -183,7 +183,7 @@ def parse_args(argv, defaults):
                         help="output vertices per file (shared out among its objects)")
     target.add_argument("--ratio", type=float, help="output vertices over input vertices")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                        help=f"any setting: {', '.join(defaults)}")
+                        help=f"any setting (angles in radians): {', '.join(defaults)}")
     args = parser.parse_args(argv)
     settings = {"apply_modifiers": False}
     for item in args.set:
@@ -211,10 +211,10 @@ def remesh_file(api, path, out_dir, target_vertices, settings):
     counts = [len(o.data.vertices) for o in objects]
     results, lines = [], []
     for obj, count in zip(objects, counts):
-        target = None
+        target = {}
         if target_vertices is not None:
-            target = max(1, round(target_vertices * count / sum(counts)))
-        new_obj = api.remesh_object(obj, target_vertices=target, **settings)
+            target["target_vertices"] = max(1, round(target_vertices * count / sum(counts)))
+        new_obj = api.remesh_object(obj, **settings, **target)
         results.append(new_obj)
         lines.append(stats_line(api, new_obj))
     out = out_dir / path.name

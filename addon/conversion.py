@@ -167,6 +167,17 @@ def read_vertex_weights(obj, mesh, group_name):
     return weights
 
 
+def surface_area(vertices, faces, matrix_world=None):
+    """Total area of the triangles, in world space when `matrix_world` (4x4) is given (so the
+    object's scale counts, non-uniform scale too)."""
+    v = np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
+    if matrix_world is not None:
+        m = np.asarray(matrix_world, dtype=np.float64)
+        v = v @ m[:3, :3].T + m[:3, 3]
+    t = v[np.asarray(faces, dtype=np.int64).reshape(-1, 3)]
+    return 0.5 * float(np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1).sum())
+
+
 def unique_pairs(pairs):
     """(k, 2) int64 vertex pairs, each sorted, unique, in lexicographic order."""
     p = np.sort(np.asarray(pairs, dtype=np.int64).reshape(-1, 2), axis=1)

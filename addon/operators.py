@@ -1,18 +1,32 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""OBJECT_OT_esr_remesh (bpy.ops.object.explicit_remesh).
+"""OBJECT_OT_esr_remesh (bpy.ops.object.explicit_remesh): each selected mesh object remeshed
+into a new object beside it.
 
-execute() is synchronous (scripts, `blender -b`, redo) and calls api.remesh_object with the
-scene's settings. invoke() in the UI runs the same native call on a worker thread, with a modal
-timer showing progress; Esc asks the native side to stop through the progress callback. The
-worker thread never touches bpy: it gets numpy arrays and RemeshOptions and hands back a dict.
-Nothing in the scene changes until the native call has succeeded; the result is a new object.
+The settings are the operator's own properties (made from settings.py, like the sidebar's),
+so the redo panel (Adjust Last Operation, F9) shows them and runs again, and scripts pass
+them as keywords:
+
+    bpy.ops.object.explicit_remesh(target_vertices=5000, density_group="detail",
+                                   feature_angle=math.radians(60))
+
+Angles are radians, as in all of Blender's Python API. A setting the caller did not pass is
+taken from the sidebar's (Scene.esr_settings), in invoke() and in execute() alike; one it
+passed is used as given. A target value passed alone (target_vertices, target_ratio,
+target_edge_length) chooses its target mode.
+
+execute() is synchronous (scripts, `blender -b`, redo). invoke() in the UI runs the same native
+calls on a worker thread, with a modal timer showing progress over all objects; Esc stops the
+native call in progress. The worker thread never touches bpy: it gets numpy arrays and
+RemeshOptions and hands back dicts. The new objects are made only when every native call has
+ended, so a cancelled or failed run leaves the scene as it was; an object with bad input is
+reported by name and the others are remeshed.
 """
 import threading
 import time
 
 import bpy
 
-from . import api, native_loader, properties
+from . import api, native_loader, panels, properties, settings as spec
 
 native = native_loader.load()
 
@@ -24,19 +38,33 @@ _PASS_THROUGH = {
 }
 
 
-class RemeshWorker:
-    """Runs api.run(job) on a thread. The progress callback (called by the native side with the
-    GIL held) records the stage and fraction and returns the cancel flag."""
+def remesh_targets(context):
+    """The selected mesh objects, the active one first; the active object alone when no mesh
+    is selected (a script that only set the active object)."""
+    active = context.active_object
+    selected = [o for o in context.selected_objects if o.type == 'MESH']
+    if not selected:
+        return [active] if active is not None and active.type == 'MESH' else []
+    if active in selected:
+        selected.remove(active)
+        selected.insert(0, active)
+    return selected
 
-    def __init__(self, job, run=api.run):
-        self.job = job
+
+class RemeshWorker:
+    """Runs api.run_all(jobs) on a thread. The progress callback (called by the native side with
+    the GIL held) records which job, the stage and the fraction, and returns the cancel flag."""
+
+    def __init__(self, jobs, run_all=api.run_all):
+        self.jobs = list(jobs)
+        self.index = 0
         self.stage = "starting"
-        self.fraction = 0.0
-        self.result = None
-        self.error = None
+        self.fraction = 0.0   # over all jobs
+        self.outcomes = None  # one result dict or exception per job, once done
+        self.error = None     # esr_native.Cancelled, or what stopped them all
         self.started = time.monotonic()
         self._cancel = threading.Event()
-        self._run = run
+        self._run_all = run_all
         self._thread = threading.Thread(target=self._main, name="esr-remesh", daemon=True)
 
     def start(self):
@@ -50,6 +78,10 @@ class RemeshWorker:
     def cancel_requested(self):
         return self._cancel.is_set()
 
+    @property
+    def object_name(self):
+        return self.jobs[min(self.index, len(self.jobs) - 1)].object_name
+
     def done(self):
         return not self._thread.is_alive()
 
@@ -57,49 +89,48 @@ class RemeshWorker:
         self._thread.join(timeout)
         return self.done()
 
-    def progress(self, stage, fraction):
-        self.stage, self.fraction = str(stage), float(fraction)
+    def progress(self, index, stage, fraction):
+        self.index, self.stage = index, str(stage)
+        self.fraction = (index + float(fraction)) / len(self.jobs)
         return self._cancel.is_set()
 
     def _main(self):
         try:
-            self.result = self._run(self.job, self.progress)
+            self.outcomes = self._run_all(self.jobs, self.progress)
         except BaseException as exc:  # handed to the main thread, which reports it
             self.error = exc
 
 
-def report_error(operator, object_name, exc):
-    """ERROR report for a failed remesh; returns the operator's result set."""
+def report_error(operator, object_name, exc, level='ERROR'):
+    """A report for a failed remesh of one object; returns the operator's result set."""
     if isinstance(exc, native.Cancelled):
         operator.report({'WARNING'}, f"Remeshing '{object_name}' was cancelled")
     elif isinstance(exc, ValueError):
-        operator.report({'ERROR'}, f"Cannot remesh '{object_name}': {exc}")
+        operator.report({level}, f"Cannot remesh '{object_name}': {exc}")
     elif isinstance(exc, native.RemeshError):
-        operator.report({'ERROR'}, f"Remeshing '{object_name}' failed: {exc}")
+        operator.report({level}, f"Remeshing '{object_name}' failed: {exc}")
     else:
-        operator.report({'ERROR'},
-                        f"Remeshing '{object_name}' failed: {type(exc).__name__}: {exc}")
+        operator.report({level}, f"Remeshing '{object_name}' failed: {type(exc).__name__}: {exc}")
     return {'CANCELLED'}
 
 
 class OBJECT_OT_esr_remesh(bpy.types.Operator):
-    """Remesh the active mesh into a new object with near-equilateral triangles and almost
+    """Remesh the selected meshes into new objects with near-equilateral triangles and almost
     all vertices of valence 6 (Surazhsky & Gotsman 2003)"""
     bl_idname = "object.explicit_remesh"
     bl_label = "Explicit Remesh"
     bl_options = {'REGISTER', 'UNDO'}
 
+    __annotations__ = properties.operator_annotations()
+
     _running = None  # the RemeshWorker of the modal run in progress (one at a time)
 
     @classmethod
     def poll(cls, context):
-        obj = context.active_object
-        if obj is None:
-            cls.poll_message_set("Needs an active mesh object")
-            return False
-        if obj.type != 'MESH':
-            cls.poll_message_set(f"Needs an active mesh object ('{obj.name}' is a "
-                                 f"{obj.type.lower()})")
+        if not remesh_targets(context):
+            obj = context.active_object
+            what = f" ('{obj.name}' is a {obj.type.lower()})" if obj is not None else ""
+            cls.poll_message_set(f"Needs a selected mesh object{what}")
             return False
         if context.mode != 'OBJECT':
             cls.poll_message_set("Works in Object Mode only (switch out of "
@@ -110,36 +141,60 @@ class OBJECT_OT_esr_remesh(bpy.types.Operator):
             return False
         return True
 
+    def draw(self, context):
+        panels.draw_settings(self.layout, self, context.active_object, advanced=True)
+
+    def settings(self, context):
+        """Every setting: as the caller passed it, else the sidebar's. A target value passed
+        alone chooses its mode. Filled into the properties, so that redo runs the same."""
+        given = {k for k in properties.KEYWORDS if self.properties.is_property_set(k)}
+        mode = spec.target_mode_of(given, self.target_mode if "target_mode" in given else None)
+        scene = context.scene.esr_settings
+        for keyword in properties.KEYWORDS:
+            if keyword not in given:
+                setattr(self, keyword, getattr(scene, keyword))
+        if mode is not None:
+            self.target_mode = mode
+        return properties.settings_from(self)
+
+    def _prepare(self, context):
+        """The jobs, or None after reporting why there are none."""
+        try:
+            settings = properties.checked_settings(self.settings(context))
+        except ValueError as exc:
+            self.report({'ERROR'}, str(exc))
+            return None
+        jobs, self._failures = api.prepare_all(remesh_targets(context), settings,
+                                               depsgraph=context.evaluated_depsgraph_get())
+        if not jobs:
+            for name, exc in self._failures:
+                report_error(self, name, exc)
+            return None
+        return jobs
+
     # -- synchronous -----------------------------------------------------------------------
 
     def execute(self, context):
-        obj = context.active_object
-        settings = properties.settings_from_group(context.scene.esr_settings)
-        try:
-            new_obj = api.remesh_object(obj, **settings)
-        except Exception as exc:
-            return report_error(self, getattr(obj, "name", "?"), exc)
-        self._report_done(obj.name, new_obj)
-        return {'FINISHED'}
+        jobs = self._prepare(context)
+        if jobs is None:
+            return {'CANCELLED'}
+        return self._complete(context, jobs, api.run_all(jobs))
 
     # -- modal, on a worker thread ----------------------------------------------------------
 
     def invoke(self, context, event):
         if context.window is None:  # blender -b, or called without a window
             return self.execute(context)
-        obj = context.active_object
-        settings = properties.settings_from_group(context.scene.esr_settings)
-        try:
-            job = api.prepare(obj, settings, depsgraph=context.evaluated_depsgraph_get())
-        except Exception as exc:
-            return report_error(self, getattr(obj, "name", "?"), exc)
-        self._worker = RemeshWorker(job).start()
+        jobs = self._prepare(context)
+        if jobs is None:
+            return {'CANCELLED'}
+        self._worker = RemeshWorker(jobs).start()
         OBJECT_OT_esr_remesh._running = self._worker
         wm = context.window_manager
         self._timer = wm.event_timer_add(0.1, window=context.window)
         wm.modal_handler_add(self)
         wm.progress_begin(0, 100)
-        self._status(context, f"Remeshing '{job.object_name}'...")
+        self._status(context, f"Remeshing '{jobs[0].object_name}'...")
         return {'RUNNING_MODAL'}
 
     def modal(self, context, event):
@@ -150,11 +205,16 @@ class OBJECT_OT_esr_remesh(bpy.types.Operator):
             if not worker.done():
                 context.window_manager.progress_update(int(100 * worker.fraction))
                 what = "Cancelling" if worker.cancel_requested else "Remeshing"
-                self._status(context, f"{what} '{worker.job.object_name}': {worker.stage} "
+                of = f" ({worker.index + 1} of {len(worker.jobs)})" if len(worker.jobs) > 1 else ""
+                self._status(context, f"{what} '{worker.object_name}'{of}: {worker.stage} "
                                       f"{100 * worker.fraction:.0f}%  (Esc to cancel)")
                 return {'RUNNING_MODAL'}
             self._end(context)
-            return self._complete(context, worker)
+            if worker.error is not None:
+                return report_error(self, worker.object_name, worker.error)
+            if worker.cancel_requested:  # finished before it saw the request: keep nothing
+                return report_error(self, worker.object_name, native.Cancelled("cancelled"))
+            return self._complete(context, worker.jobs, worker.outcomes)
         return {'PASS_THROUGH'} if event.type in _PASS_THROUGH else {'RUNNING_MODAL'}
 
     def cancel(self, context):
@@ -165,18 +225,25 @@ class OBJECT_OT_esr_remesh(bpy.types.Operator):
             worker.join(timeout=10.0)
         self._end(context)
 
-    def _complete(self, context, worker):
-        name = worker.job.object_name
-        if worker.error is not None:
-            return report_error(self, name, worker.error)
-        if worker.cancel_requested:  # finished before it saw the request: keep nothing
-            return report_error(self, name, native.Cancelled("cancelled"))
+    def _complete(self, context, jobs, outcomes):
+        """Makes the new objects (all or none) and reports on each object. A failed object is
+        an error when nothing was made, else a warning beside the others' results."""
+        failures = list(self._failures)
+        failures += [(job.object_name, out) for job, out in zip(jobs, outcomes)
+                     if isinstance(out, Exception)]
         try:
-            new_obj = api.finish(worker.job, worker.result, view_layer=context.view_layer)
+            made = api.finish_all(jobs, outcomes, view_layer=context.view_layer)
         except Exception as exc:
-            return report_error(self, name, exc)
-        self._report_done(name, new_obj)
-        return {'FINISHED'}
+            self.report({'ERROR'}, "Adding the remeshed objects failed, none was added: "
+                                   f"{type(exc).__name__}: {exc}")
+            return {'CANCELLED'}
+        level = 'WARNING' if made else 'ERROR'
+        for name, exc in failures:
+            report_error(self, name, exc, level)
+        done = [job for job, out in zip(jobs, outcomes) if not isinstance(out, Exception)]
+        for job, new_obj in zip(done, made):
+            self._report_done(job.object_name, new_obj)
+        return {'FINISHED'} if made else {'CANCELLED'}
 
     def _end(self, context):
         timer = getattr(self, "_timer", None)

@@ -1,15 +1,17 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """VIEW3D_PT_esr: the sidebar's "Remesh" tab, and the Object menu entry.
 
-When the native module failed to load, only VIEW3D_PT_esr is registered and it shows the
-reason instead of the settings and the operator.
+The settings are laid out from their definitions (settings.py): draw_basic and draw_advanced
+serve the sidebar and the operator's redo panel alike. When the native module failed to load,
+only VIEW3D_PT_esr is registered and it shows the reason instead of the settings and the
+operator.
 """
 import json
 import textwrap
 
 import bpy
 
-from . import native_loader
+from . import native_loader, settings as spec
 
 OPERATOR_IDNAME = "object.explicit_remesh"  # OBJECT_OT_esr_remesh.bl_idname
 REASON_WRAP = 42                             # characters per label line of the failure reason
@@ -42,6 +44,68 @@ def draw_stats(layout, text):
                    f"mean min {after.get('mean_min_angle_deg', 0.0):.1f}°")
 
 
+# The sidebar's layout, by keyword. The target block shows the value of the chosen target mode;
+# the basic settings follow in these groups, and any basic setting not named here (a new
+# option of the core) after them; the advanced ones are shown in their definition order.
+TARGET_EXTRA = {'RATIO': ("min_vertices",)}  # shown below the mode's own value
+BASIC_GROUPS = (
+    ("feature_angle", "use_sharp_edges", "keep_boundaries", "apply_modifiers"),
+    ("density_group", "density_strength", "painted_density_ratio", "density_contrast"),
+)
+NEEDS_DENSITY_GROUP = {"density_strength", "painted_density_ratio"}
+
+
+def basic_groups():
+    """BASIC_GROUPS, and a last group of the basic settings they do not name."""
+    from . import properties
+    named = set(spec.TARGET_VALUE.values()) | {"target_mode", "min_vertices"}
+    named.update(*BASIC_GROUPS)
+    rest = tuple(s["keyword"] for s in properties.SETTINGS
+                 if s["level"] == "basic" and s["keyword"] not in named)
+    return BASIC_GROUPS + ((rest,) if rest else ())
+
+
+def advanced_keywords():
+    from . import properties
+    return tuple(s["keyword"] for s in properties.SETTINGS if s["level"] == "advanced")
+
+
+def draw_target(layout, data):
+    col = layout.column(align=True)
+    col.prop(data, "target_mode", text="")
+    col.prop(data, spec.TARGET_VALUE[data.target_mode])
+    for keyword in TARGET_EXTRA.get(data.target_mode, ()):
+        col.prop(data, keyword)
+
+
+def draw_basic(layout, data, obj):
+    """The target and the basic settings of `data` (Scene.esr_settings or the operator)."""
+    draw_target(layout, data)
+    for group in basic_groups():
+        col = layout.column(align=True)
+        for keyword in group:
+            row = col.row(align=True)
+            row.active = keyword not in NEEDS_DENSITY_GROUP or bool(data.density_group)
+            if keyword == "density_group" and obj is not None and obj.type == 'MESH':
+                row.prop_search(data, keyword, obj, "vertex_groups", text="Density")
+            else:
+                row.prop(data, keyword)
+
+
+def draw_advanced(layout, data):
+    col = layout.column(align=True)
+    for keyword in advanced_keywords():
+        col.prop(data, keyword)
+
+
+def draw_settings(layout, data, obj, *, advanced):
+    """The operator's redo panel: the sidebar's settings, the advanced ones below a label."""
+    draw_basic(layout, data, obj)
+    if advanced:
+        layout.label(text="Advanced")
+        draw_advanced(layout, data)
+
+
 class VIEW3D_PT_esr(bpy.types.Panel):
     bl_idname = "VIEW3D_PT_esr"
     bl_label = "Explicit Remesh"
@@ -54,35 +118,9 @@ class VIEW3D_PT_esr(bpy.types.Panel):
         if native_loader.native is None:
             draw_unavailable(layout, native_loader.error)
             return
-        settings = context.scene.esr_settings
         obj = context.active_object
-
-        col = layout.column(align=True)
-        col.prop(settings, "target_mode", text="")
-        if settings.target_mode == 'RATIO':
-            col.prop(settings, "target_ratio")
-        else:
-            col.prop(settings, "target_vertex_count")
-
-        col = layout.column(align=True)
-        col.prop(settings, "feature_angle_rad")
-        col.prop(settings, "use_sharp_edges")
-        col.prop(settings, "keep_boundaries")
-        col.prop(settings, "apply_modifiers")
-
-        col = layout.column(align=True)
-        if obj is not None and obj.type == 'MESH':
-            col.prop_search(settings, "density_group", obj, "vertex_groups", text="Density")
-        else:
-            col.prop(settings, "density_group", text="Density")
-        sub = col.column(align=True)
-        sub.active = bool(settings.density_group)
-        sub.prop(settings, "density_strength")
-        sub.prop(settings, "painted_density_ratio")
-        col.prop(settings, "density_contrast")
-
+        draw_basic(layout, context.scene.esr_settings, obj)
         layout.operator(OPERATOR_IDNAME, icon='MOD_REMESH')
-
         if obj is not None and "esr_stats" in obj:
             draw_stats(layout, obj["esr_stats"])
 
@@ -97,25 +135,10 @@ class VIEW3D_PT_esr_advanced(bpy.types.Panel):
     bl_options = {'DEFAULT_CLOSED'}
 
     def draw(self, context):
-        settings = context.scene.esr_settings
         layout = self.layout
         layout.use_property_split = True
         layout.use_property_decorate = False
-        col = layout.column(align=True)
-        col.prop(settings, "smoothness_angle_rad")
-        col.prop(settings, "distance_angle_rad")
-        col = layout.column(align=True)
-        col.prop(settings, "curvature_alpha")
-        col.prop(settings, "density_smoothing_iterations")
-        col = layout.column(align=True)
-        col.prop(settings, "area_steps")
-        col.prop(settings, "area_iterations_per_step")
-        col.prop(settings, "regularize")
-        col.prop(settings, "regularization_rounds")
-        col.prop(settings, "angle_iterations")
-        col = layout.column(align=True)
-        col.prop(settings, "patch_lifetime_factor")
-        col.prop(settings, "random_seed")
+        draw_advanced(layout, context.scene.esr_settings)
 
 
 def menu_entry(self, context):

@@ -30,10 +30,10 @@ bpy.context.view_layer.objects.active = obj
 settings = bpy.context.scene.esr_settings
 if args.target_vertices:
     settings.target_mode = 'COUNT'
-    settings.target_vertex_count = args.target_vertices
+    settings.target_vertices = args.target_vertices
 
 # the three steps the operator runs, timed one by one
-resolved = {name: getattr(settings, name) for name in api.properties.ALL_SETTINGS}
+resolved = api.properties.settings_from(settings)
 t0 = time.perf_counter()
 job = api.prepare(obj, resolved)
 t1 = time.perf_counter()

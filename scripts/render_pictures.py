@@ -245,7 +245,7 @@ def picture_sample(sample, object_name, direction, out_dir, native, conversion):
     bpy.context.view_layer.objects.active = obj
     settings = scene.esr_settings
     settings.target_mode = 'COUNT'
-    settings.target_vertex_count = len(obj.data.vertices)
+    settings.target_vertices = len(obj.data.vertices)
     if bpy.ops.object.explicit_remesh() != {'FINISHED'}:
         raise RuntimeError(f"remeshing {sample} failed")
     new = bpy.context.view_layer.objects.active

@@ -93,11 +93,15 @@ def fake_remesh(native, monkeypatch):
 
 
 def add_mesh_object(name, vertices, faces, collection=None):
+    """A new mesh object, made the active and only selected one (as a click does)."""
     mesh = bpy.data.meshes.new(name)
     mesh.from_pydata([tuple(map(float, v)) for v in vertices], [], [tuple(f) for f in faces])
     mesh.update()
     obj = bpy.data.objects.new(name, mesh)
     (collection or bpy.context.scene.collection).objects.link(obj)
+    for other in list(bpy.context.view_layer.objects.selected):
+        other.select_set(False)
+    obj.select_set(True)
     bpy.context.view_layer.objects.active = obj
     return obj
 
@@ -115,15 +119,14 @@ def active_cube():
 
 # -- properties -----------------------------------------------------------------------------
 
-def test_property_names_are_remesh_options_fields_one_to_one(addon, native):
-    from explicit_remesh import properties
+def test_property_names_are_the_settings_keywords_one_to_one(addon, native):
+    from explicit_remesh import properties, settings
     rna = properties.ESR_PG_settings.bl_rna.properties
     names = [p.identifier for p in rna if p.identifier not in ("rna_type", "name")]
-    fields = list(native.RemeshOptions.field_names())
-    option_props = [n for n in names if n not in properties.UI_SETTINGS]
-    assert sorted(option_props) == sorted(fields)
-    assert set(properties.UI_SETTINGS).isdisjoint(fields)
-    assert set(names) == set(fields) | set(properties.UI_SETTINGS)
+    core = [info["keyword"] for info in native.RemeshOptions.field_info()]
+    own = [s["keyword"] for s in settings.ADDON_SETTINGS]
+    assert names == list(properties.KEYWORDS)
+    assert sorted(names) == sorted(core + own) and set(core).isdisjoint(own)
 
 
 def test_property_defaults_equal_native_defaults(addon, native):
@@ -131,32 +134,35 @@ def test_property_defaults_equal_native_defaults(addon, native):
     defaults = native.RemeshOptions()
     settings = bpy.context.scene.esr_settings
     rna = properties.ESR_PG_settings.bl_rna.properties
-    for name in native.RemeshOptions.field_names():
-        expected = getattr(defaults, name)
-        assert rna[name].default == pytest.approx(expected, rel=FLOAT32_RTOL), name
-        assert getattr(settings, name) == pytest.approx(expected, rel=FLOAT32_RTOL), name
-        if name.endswith("_rad"):
-            assert rna[name].subtype == 'ANGLE', name
-    for name, value in properties.UI_DEFAULTS.items():
-        assert getattr(settings, name) == pytest.approx(value), name
+    for info in native.RemeshOptions.field_info():
+        expected, keyword = getattr(defaults, info["name"]), info["keyword"]
+        assert rna[keyword].default == pytest.approx(expected, rel=FLOAT32_RTOL), keyword
+        assert getattr(settings, keyword) == pytest.approx(expected, rel=FLOAT32_RTOL), keyword
+        if info["name"].endswith("_rad"):
+            assert rna[keyword].subtype == 'ANGLE', keyword
+    from explicit_remesh import settings as spec
+    for s in spec.ADDON_SETTINGS:
+        assert getattr(settings, s["keyword"]) == pytest.approx(s["default"]), s["keyword"]
 
 
-def test_to_options_copies_every_field_and_the_target(addon, native):
+def test_options_from_settings_copies_every_field_and_the_target(addon, native):
+    from explicit_remesh import properties
     settings = bpy.context.scene.esr_settings
     settings.area_steps = 9
     settings.regularize = False
-    settings.feature_angle_rad = math.radians(30.0)
+    settings.feature_angle = math.radians(30.0)
     settings.random_seed = 7
     settings.target_mode = 'RATIO'
     settings.target_ratio = 0.5
-    options = settings.to_options(1000)
+    options = properties.options_from_settings(properties.settings_from(settings), 4000)
     assert isinstance(options, native.RemeshOptions)
     assert (options.area_steps, options.regularize, options.random_seed) == (9, False, 7)
     assert options.feature_angle_rad == pytest.approx(math.radians(30.0), rel=FLOAT32_RTOL)
-    assert options.target_vertex_count == 500
+    assert options.target_vertex_count == 2000
     settings.target_mode = 'COUNT'
-    settings.target_vertex_count = 1234
-    assert settings.to_options(1000).target_vertex_count == 1234
+    settings.target_vertices = 1234
+    assert properties.options_from_settings(properties.settings_from(settings),
+                                            4000).target_vertex_count == 1234
 
 
 def test_invalid_settings_raise_value_error_naming_the_field(addon):
@@ -332,16 +338,23 @@ def test_operator_is_registered_with_undo(addon):
     assert {'REGISTER', 'UNDO'} <= operators.OBJECT_OT_esr_remesh.bl_options
 
 
+def _deselect_all():
+    for obj in list(bpy.context.view_layer.objects.selected):
+        obj.select_set(False)
+
+
 def test_poll_explains_a_non_mesh_active_object(addon):
+    _deselect_all()
     bpy.context.view_layer.objects.active = bpy.data.objects["Camera"]
     assert not bpy.ops.object.explicit_remesh.poll()
-    with pytest.raises(RuntimeError, match="Needs an active mesh object.*'Camera' is a camera"):
+    with pytest.raises(RuntimeError, match="Needs a selected mesh object.*'Camera' is a camera"):
         bpy.ops.object.explicit_remesh()
 
 
 def test_poll_explains_no_active_object(addon):
+    _deselect_all()
     bpy.context.view_layer.objects.active = None
-    with pytest.raises(RuntimeError, match="Needs an active mesh object"):
+    with pytest.raises(RuntimeError, match="Needs a selected mesh object"):
         bpy.ops.object.explicit_remesh()
 
 
@@ -393,7 +406,7 @@ def test_operator_calls_remesh_as_specified_and_adds_a_new_object(addon, native,
     settings = bpy.context.scene.esr_settings
     settings.density_group = "density"
     settings.target_mode = 'COUNT'
-    settings.target_vertex_count = 100
+    settings.target_vertices = 100
     before = [tuple(v.co) for v in obj.data.vertices]
 
     assert bpy.ops.object.explicit_remesh() == {'FINISHED'}
@@ -416,7 +429,7 @@ def test_operator_calls_remesh_as_specified_and_adds_a_new_object(addon, native,
 def test_operator_and_api_give_the_same_call(addon, api, native, fake_remesh):
     obj = active_cube()
     bpy.ops.object.explicit_remesh()
-    new_api = api.remesh_object(obj, **api.properties.settings_from_group(
+    new_api = api.remesh_object(obj, **api.properties.settings_from(
         bpy.context.scene.esr_settings))
     first, second = fake_remesh
     for key in ("vertices", "faces"):
@@ -427,8 +440,8 @@ def test_operator_and_api_give_the_same_call(addon, api, native, fake_remesh):
 
 def test_api_rejects_unknown_settings(api):
     obj = active_cube()
-    with pytest.raises(TypeError, match="unknown setting.*feature_angle\\b"):
-        api.remesh_object(obj, feature_angle=0.5)
+    with pytest.raises(TypeError, match="unknown setting.*feature_angle_rad"):
+        api.remesh_object(obj, feature_angle_rad=0.5)  # the module's field, not a keyword
 
 
 def test_worker_thread_reports_progress_and_cancels(addon, api, native, fake_remesh):
@@ -437,7 +450,7 @@ def test_worker_thread_reports_progress_and_cancels(addon, api, native, fake_rem
     job = api.prepare(obj, properties.default_settings(),
                       depsgraph=bpy.context.evaluated_depsgraph_get())
     objects_before = _scene_snapshot()
-    worker = operators.RemeshWorker(job).start()
+    worker = operators.RemeshWorker([job]).start()
     for _ in range(500):
         if worker.fraction > 0.0:
             break
@@ -445,7 +458,7 @@ def test_worker_thread_reports_progress_and_cancels(addon, api, native, fake_rem
     assert worker.stage == "area" and worker.fraction > 0.0
     worker.cancel()
     assert worker.join(timeout=5.0), "the worker did not stop after cancel()"
-    assert isinstance(worker.error, native.Cancelled) and worker.result is None
+    assert isinstance(worker.error, native.Cancelled) and worker.outcomes is None
     assert fake_remesh[0]["thread"] is not threading.main_thread()
     assert _scene_snapshot() == objects_before
 
@@ -527,6 +540,8 @@ def test_panel_draws_settings_and_operator_when_loaded(addon):
         def column(self, **kwargs):
             return self
 
+        row = column
+
     fake = type("PanelSelf", (), {})()
     fake.layout = Layout()
     panels.VIEW3D_PT_esr.draw(fake, bpy.context)
@@ -591,8 +606,9 @@ def test_operator_equals_a_direct_native_call_on_the_cow(addon, api, native):
     bpy.context.view_layer.objects.active = obj
     settings = bpy.context.scene.esr_settings
     settings.target_mode = 'COUNT'
-    settings.target_vertex_count = 1500
-    job = api.prepare(obj, settings.to_settings(), depsgraph=bpy.context.evaluated_depsgraph_get())
+    settings.target_vertices = 1500
+    job = api.prepare(obj, api.properties.settings_from(settings),
+                      depsgraph=bpy.context.evaluated_depsgraph_get())
     direct = native.remesh(job.mesh_input.vertices, job.mesh_input.faces,
                            feature_edges=job.mesh_input.feature_edges,
                            density_weights=job.mesh_input.density_weights, options=job.options)
@@ -705,16 +721,38 @@ class _FakeContext:
         return getattr(bpy.context, name)
 
 
-def _fake_operator(operators):
+class _FakeOperatorProperties:
+    def __init__(self):
+        self.assigned = set()
+
+    def is_property_set(self, keyword):
+        return keyword in self.assigned
+
+
+def _fake_operator(operators, **passed):
+    """The operator's own functions on a plain object (bpy operators cannot be instantiated),
+    with its properties at their defaults and `passed` as a caller's keywords. As in RNA, a
+    property counts as set once assigned, by the caller or by the operator itself."""
+    from explicit_remesh import properties
     cls = operators.OBJECT_OT_esr_remesh
     methods = {name: cls.__dict__[name] for name in
-               ("invoke", "modal", "execute", "_complete", "_end", "_status", "_report_done")}
+               ("invoke", "modal", "execute", "draw", "settings", "_prepare", "_complete",
+                "_end", "_status", "_report_done")}
 
     def report(self, kinds, message):
         self.reports.append((set(kinds), message))
 
-    # The operator's own functions on a plain object (bpy operators cannot be instantiated).
-    fake = type("FakeOperator", (), {**methods, "report": report})()
+    def assign(self, name, value):
+        if name in properties.KEYWORDS:
+            self.properties.assigned.add(name)
+        object.__setattr__(self, name, value)
+
+    fake = type("FakeOperator", (), {**methods, "report": report, "__setattr__": assign})()
+    object.__setattr__(fake, "properties", _FakeOperatorProperties())
+    for keyword, value in properties.default_settings().items():
+        object.__setattr__(fake, keyword, value)
+    for keyword, value in passed.items():
+        setattr(fake, keyword, value)
     fake.reports = []
     return fake
 
@@ -821,7 +859,7 @@ def test_worker_cancels_the_real_remesh_within_a_second(addon, api):
     job = api.prepare(obj, properties.default_settings(),
                       depsgraph=bpy.context.evaluated_depsgraph_get())
     before = _scene_snapshot()
-    worker = operators.RemeshWorker(job).start()
+    worker = operators.RemeshWorker([job]).start()
     for _ in range(3000):  # until the native side reported progress once
         if worker.fraction > 0.0 or worker.done():
             break

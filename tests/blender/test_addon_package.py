@@ -94,6 +94,7 @@ try:
         res["operator_result"] = sorted(bpy.ops.object.explicit_remesh())
         new = bpy.context.view_layer.objects.active
         res["new_object"] = [new.name, len(new.data.vertices)]
+        res["package_remesh_object"] = len(explicit_remesh.remesh_object(obj, target_vertices=300).data.vertices)
     res["disable"] = sorted(bpy.ops.preferences.addon_disable(module="explicit_remesh"))
     res["operator_after_disable"] = hasattr(bpy.types, "OBJECT_OT_explicit_remesh")
     res["panel_after_disable"] = hasattr(bpy.types, "VIEW3D_PT_esr")
@@ -206,6 +207,7 @@ def test_installed_operator_remeshes(installed):
     assert report["operator_result"] == ["FINISHED"]
     name, vertex_count = report["new_object"]
     assert name == "Icosphere_remeshed" and vertex_count > 0
+    assert abs(report["package_remesh_object"] - 300) <= 6  # explicit_remesh.remesh_object
 
 
 # -- batch_remesh.py ------------------------------------------------------------------------

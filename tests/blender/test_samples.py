@@ -84,7 +84,7 @@ def _fingerprint(mesh):
 def _set_target(count):
     settings = bpy.context.scene.esr_settings
     settings.target_mode = 'COUNT'
-    settings.target_vertex_count = count
+    settings.target_vertices = count
 
 
 def _assert_manifold(native, conversion, vertices, faces):

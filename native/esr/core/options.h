@@ -106,86 +106,86 @@ constexpr OptionSpec<T> option(const char* name, T RemeshOptions::*member, const
 /// Calls `visit(spec)` with the OptionSpec of every field, in declaration order. validate(), the
 /// Python bindings and the CLI use it: a field without a definition here would be neither
 /// checked nor reachable from Python, Blender or the CLI (Options.EveryFieldIsDefinedOnce...
-/// counts them).
+/// counts the struct's fields).
 template <class Visitor>
 void for_each_option(Visitor&& visit)
 {
     using O = RemeshOptions;
     constexpr std::int64_t kMaxCount = std::numeric_limits<std::int64_t>::max();
     visit(option("target_vertex_count", &O::target_vertex_count, "target_vertices", "Vertices",
-                 "Number of output vertices (N_target, paper 3.4); 0 keeps the input's count.")
+                 "Number of output vertices (N_target, paper 3.4); 0 keeps the input's count")
               .count(0, kMaxCount)
               .slider(0, 1'000'000)
               .basic());
     visit(option("feature_angle_rad", &O::feature_angle_rad, "feature_angle", "Feature Angle",
                  "An edge is a crease, kept sharp, when its two face normals differ by more "
-                 "(paper 2).")
+                 "(paper 2)")
               .degrees(1.0, 180.0)
               .basic());
     visit(option("keep_boundaries", &O::keep_boundaries, "keep_boundaries", "Keep Boundary Corners",
                  "Open boundaries are always kept; with this on, their turns sharper than 45 "
-                 "degrees stay fixed corners, off, a boundary is smoothed as one curve.")
+                 "degrees stay fixed corners, off, a boundary is smoothed as one curve")
               .basic());
     visit(option("smoothness_angle_rad", &O::smoothness_angle_rad, "smoothness_angle",
                  "Smoothness Angle",
                  "theta_smth of Eq. 1 (paper 2.2): the largest angle between a new face's normal "
-                 "and the surface normals at its corners.")
+                 "and the surface normals at its corners")
               .degrees(1.0, 179.0));
     visit(option("distance_angle_rad", &O::distance_angle_rad, "distance_angle", "Distance Angle",
                  "theta_dist of Eq. 2 (paper 2.2): the largest angle between the surface normals "
-                 "at a new face's corners.")
+                 "at a new face's corners")
               .degrees(1.0, 179.0));
     visit(option("curvature_alpha", &O::curvature_alpha, "curvature_alpha", "Curvature Alpha",
                  "alpha in Psi = 1/(alpha|K| + (1-alpha)H^2) (paper 3.3.3): the weight of Gaussian "
-                 "against mean curvature in the density.")
+                 "against mean curvature in the density")
               .plain(0.0, 1.0));
     visit(option("density_contrast", &O::density_contrast, "density_contrast", "Density Contrast",
                  "gamma, the contrast Psi^gamma (paper 3.3.3): 0 samples uniformly, 0.5-1.5 puts "
-                 "more vertices where the surface is curved.")
+                 "more vertices where the surface is curved")
               .plain(0.0, 4.0)
               .slider(0.0, 1.5)
               .basic());
     visit(option("painted_density_ratio", &O::painted_density_ratio, "painted_density_ratio",
                  "Painted Density",
                  "Vertex density where the painted weight (Blender: the density group) is 1, "
-                 "relative to weight 0.")
+                 "relative to weight 0")
               .plain(1.0, 100.0)
               .slider(1.0, 16.0)
               .basic());
     visit(option("density_smoothing_iterations", &O::density_smoothing_iterations,
                  "density_smoothing_iterations", "Density Smoothing",
-                 "k_smooth, Laplacian smoothing passes over the density Psi (paper 3.3.3).")
+                 "k_smooth, Laplacian smoothing passes over the density Psi (paper 3.3.3)")
               .count(0, 1000)
               .slider(0, 50));
     visit(option("area_steps", &O::area_steps, "area_steps", "Area Steps",
                  "n_step, alternations of area equalization and Delaunay flips (paper 3.3.1, "
-                 "5-10).")
+                 "5-10)")
               .count(1, 1000)
               .slider(1, 20));
     visit(option("area_iterations_per_step", &O::area_iterations_per_step, "area_iterations_per_step",
-                 "Area Iterations", "n_area, area-relocation passes per step (paper 3.3.1, 1-3).")
+                 "Area Iterations", "n_area, area-relocation passes per step (paper 3.3.1, 1-3)")
               .count(1, 1000)
               .slider(1, 10));
     visit(option("regularize", &O::regularize, "regularize", "Regularize",
-                 "Make almost every vertex valence 6 by the connectivity regularization of paper 5."));
+                 "Make almost every vertex valence 6 by the connectivity regularization of paper 5"));
     visit(option("angle_iterations", &O::angle_iterations, "angle_iterations", "Angle Iterations",
-                 "m_step, final angle-based smoothing passes (paper 3, 5-10).")
+                 "m_step, final angle-based smoothing passes (paper 3, 5-10)")
               .count(0, 1000)
               .slider(0, 20));
     visit(option("regularization_rounds", &O::regularization_rounds, "regularization_rounds",
                  "Regularization Rounds",
                  "Rounds of connectivity regularization, each followed by angle smoothing; the "
-                 "paper does one, later ones find the easy and drifting edges smoothing uncovered.")
+                 "paper does one, later ones find the easy and drifting edges smoothing uncovered")
               .count(1, 20)
               .slider(1, 6));
     visit(option("patch_lifetime_factor", &O::patch_lifetime_factor, "patch_lifetime_factor",
                  "Patch Lifetime",
                  "tau of paper 4.4: a parameterized patch unused for tau x (result face count) "
-                 "look-ups is freed.")
+                 "look-ups is freed")
               .plain(0.001, 10.0)
               .slider(0.01, 2.0));
     visit(option("random_seed", &O::random_seed, "random_seed", "Seed",
-                 "Seed of every random choice: equal seeds give equal results.")
+                 "Seed of every random choice: equal seeds give equal results")
               .plain(0, std::numeric_limits<std::uint64_t>::max()));
 }
 

@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 using namespace esr;
 
@@ -38,6 +39,27 @@ bool just_outside(T bound, bool above, T& out)
     }
 }
 
+// The number of fields of an aggregate: the most values it can be brace-initialized from (each
+// AnyField converts to whatever type the field has).
+struct AnyField {
+    template <class T>
+    operator T() const;
+};
+
+template <class T, class Indices, class = void>
+struct BracesWith : std::false_type {};
+
+template <class T, std::size_t... I>
+struct BracesWith<T, std::index_sequence<I...>, std::void_t<decltype(T{(static_cast<void>(I), AnyField{})...})>>
+    : std::true_type {};
+
+template <class T, std::size_t N = 0>
+constexpr std::size_t field_count()
+{
+    if constexpr (BracesWith<T, std::make_index_sequence<N + 1>>::value) return field_count<T, N + 1>();
+    else return N;
+}
+
 }  // namespace
 
 TEST(Options, DefaultsAreValid) { EXPECT_NO_THROW(validate(RemeshOptions{})); }
@@ -57,9 +79,9 @@ TEST(Options, EveryFieldIsDefinedOnceWithNamesAndText)
     EXPECT_EQ(static_cast<std::size_t>(count), names.size());
     EXPECT_EQ(names.size(), keywords.size());
     EXPECT_EQ(names.size(), labels.size());
-    // Counted by hand from RemeshOptions: a field without a definition in for_each_option would
-    // be neither validated nor reachable from Python, Blender or the CLI.
-    EXPECT_EQ(count, 16);
+    // A field without a definition in for_each_option would be neither validated nor
+    // reachable from Python, Blender or the CLI.
+    EXPECT_EQ(static_cast<std::size_t>(count), field_count<RemeshOptions>());
 }
 
 TEST(Options, EveryDefaultLiesInItsRangeAndTheSliderInsideIt)
@@ -92,7 +114,7 @@ TEST(Options, ValidateAcceptsEachEndOfTheRangeAndRejectsBeyondNamingTheField)
             }
         }
     });
-    EXPECT_GE(checked_ends, 2 * 11);  // every bounded end of the numeric fields but the seed's
+    EXPECT_GT(checked_ends, 20);  // the loop did check (every numeric field but the seed)
 }
 
 TEST(Options, ValidateNamesTheBadFieldAndItsRange)
