@@ -31,6 +31,7 @@ struct RemeshOptions {
     int regularization_rounds = 3;       // stage 3 + stage 4 alternations (paper: one; README)
     double patch_lifetime_factor = 1.0;  // tau, §4.4: x result face count (paper 0.1-0.3; 1 measured 2x faster)
     std::uint64_t random_seed = 42;      // walks and visiting orders are reproducible
+    double corner_angle_rad = 0.7853981633974483;  // theta_corner 45 deg: a feature curve turning more has a corner
 };
 
 constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
@@ -123,8 +124,8 @@ void for_each_option(Visitor&& visit)
               .degrees(1.0, 180.0)
               .basic());
     visit(option("keep_boundaries", &O::keep_boundaries, "keep_boundaries", "Keep Boundary Corners",
-                 "Open boundaries are always kept; with this on, their turns sharper than 45 "
-                 "degrees stay fixed corners, off, a boundary is smoothed as one curve")
+                 "Open boundaries are always kept; with this on, their turns sharper than the "
+                 "corner angle stay fixed corners, off, a boundary is smoothed as one curve")
               .basic());
     visit(option("smoothness_angle_rad", &O::smoothness_angle_rad, "smoothness_angle",
                  "Smoothness Angle",
@@ -187,6 +188,10 @@ void for_each_option(Visitor&& visit)
     visit(option("random_seed", &O::random_seed, "random_seed", "Seed",
                  "Seed of every random choice: equal seeds give equal results")
               .plain(0, std::numeric_limits<std::uint64_t>::max()));
+    visit(option("corner_angle_rad", &O::corner_angle_rad, "corner_angle", "Corner Angle",
+                 "A vertex where a feature curve (a crease or a boundary) turns by more stays a "
+                 "fixed corner; gentler bends are smoothed along the curve (paper 2)")
+              .degrees(1.0, 180.0));
 }
 
 /// Throws InvalidInputError naming the first field out of its range, e.g.

@@ -177,6 +177,7 @@ FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& orig
 {
     FeatureOptions f;
     f.feature_angle_rad = options.feature_angle_rad;
+    f.corner_angle_rad = options.corner_angle_rad;
     f.boundary_corners = options.keep_boundaries;
     // the edge length of equilateral triangles covering the surface with the target's 2N faces
     double area = 0.0;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "esr/core/mesh.h"
+#include "esr/core/options.h"
 #include "esr/core/progress.h"
 
 #include <cstddef>
@@ -48,8 +49,9 @@ struct Features {
 };
 
 struct FeatureOptions {
-    double feature_angle_rad = 1.0471975511965976;  // theta_feat: crease if normals differ more
-    double corner_angle_rad = 0.7853981633974483;   // theta_corner: curve turning angle => corner
+    // theta_feat: crease if normals differ more; theta_corner: a curve turning more => corner
+    double feature_angle_rad = RemeshOptions{}.feature_angle_rad;
+    double corner_angle_rad = RemeshOptions{}.corner_angle_rad;
     /// Detected creases that end in the open after at most this many edges are dropped: on
     /// scanned and sculpted meshes they are folds of single slivers, not creases.
     int max_noise_chain_edges = 4;

@@ -102,6 +102,18 @@ TEST(Remesh, DiskKeepsItsBoundaryAndCorners)
     EXPECT_GE(measure_quality(r.mesh).mean_min_angle_deg, 45.0);
 }
 
+TEST(Remesh, TheCornerAngleOptionDecidesWhichBoundaryTurnsAreCorners)
+{
+    const TriMesh disk = mesh_of(grid(8, 8));
+    const auto corners_at = [&](double degrees) {
+        RemeshOptions o;
+        o.corner_angle_rad = degrees * kRadiansPerDegree;
+        return detect_features(disk, feature_options(o, disk)).corner_count;
+    };
+    EXPECT_EQ(corners_at(45.0), 4u);   // the square's 90-degree turns
+    EXPECT_EQ(corners_at(100.0), 2u);  // only the two corners with a single face stay
+}
+
 TEST(Remesh, CubeKeepsCreasesAndCorners)
 {
     const TriMesh cube = mesh_of(cube_grid(4));
