@@ -18,7 +18,7 @@ from test_samples import addon  # noqa: F401  (the staged add-on, reused when re
 
 FLOAT32_RTOL = 1e-6
 INT32_MAX = 2**31 - 1
-# Blender's redo gives a result within this fraction of the target (the bound).
+# A keyword call and Blender's redo give a result within this fraction of their target.
 REDO_COUNT_TOLERANCE = 0.02
 
 
