@@ -31,7 +31,7 @@ PACKAGE = "explicit_remesh"
 # The cow sample remeshed by the installed add-on, with its density group: the operator's count
 # is within this ratio of the target (measured 2008 in each of Blender 3.4.1, 4.3.2, 4.5.18 and
 # 5.2.4, +0.4 %).
-COW_TARGET = 2000
+COW_TARGETS = (2000, 1500)
 COUNT_TOLERANCE_RATIO = 0.02
 
 sys.path.insert(0, str(BUILD / "python"))
@@ -75,7 +75,7 @@ def run_script(script, args, env, user_preferences=False):
 REPORT_SCRIPT = r"""
 import json, pathlib, sys, traceback
 import bpy
-zip_path, out_path, cow_path, cow_target, install_here, helper = sys.argv[sys.argv.index("--") + 1:]
+zip_path, out_path, cow_path, cow_targets, install_here, helper = sys.argv[sys.argv.index("--") + 1:]
 sys.path.insert(0, helper)
 import blender_install
 res = {}
@@ -105,16 +105,26 @@ try:
         res["operator_result"] = sorted(bpy.ops.object.explicit_remesh())
         new = bpy.context.view_layer.objects.active
         res["new_object"] = [new.name, len(new.data.vertices)]
-        # the cow sample with its density group, as a user would remesh it
+        made = package.remesh_object(obj, target_vertices=300)  # explicit_remesh.remesh_object
+        res["package_remesh_object"] = len(made.data.vertices)
+        # the cow sample with its density group, as a script would remesh it (keywords), then
+        # once more with another target, as the redo panel would after an undo
         bpy.ops.wm.open_mainfile(filepath=cow_path)
         cow = bpy.data.objects["cow"]
         bpy.context.view_layer.objects.active = cow
-        settings = bpy.context.scene.esr_settings
-        settings.target_mode = 'COUNT'
-        settings.target_vertex_count = int(cow_target)
-        res["cow_density_group"] = settings.density_group
-        res["cow_result"] = sorted(bpy.ops.object.explicit_remesh())
-        res["cow_vertices"] = len(bpy.context.view_layer.objects.active.data.vertices)
+        cow.select_set(True)
+        res["cow_density_group"] = bpy.context.scene.esr_settings.density_group
+        res["cow"] = []
+        for target in map(int, cow_targets.split(",")):
+            result = sorted(bpy.ops.object.explicit_remesh(target_vertices=target,
+                                                           density_group="density"))
+            new = bpy.context.view_layer.objects.active
+            res["cow"].append([target, result, len(new.data.vertices)])
+            mesh = new.data
+            bpy.data.objects.remove(new)
+            bpy.data.meshes.remove(mesh)
+            cow.select_set(True)
+            bpy.context.view_layer.objects.active = cow
     res["disable"] = blender_install.disable()
     res["operator_after_disable"] = hasattr(bpy.types, "OBJECT_OT_explicit_remesh")
     res["panel_after_disable"] = hasattr(bpy.types, "VIEW3D_PT_esr")
@@ -147,7 +157,8 @@ def installed(zip_path, tmp_path_factory):
     script = root / "report.py"
     script.write_text(REPORT_SCRIPT)
     out = root / "report.json"
-    proc = run_script(script, [zip_path, out, ROOT / "blend_samples" / "cow.blend", COW_TARGET,
+    proc = run_script(script, [zip_path, out, ROOT / "blend_samples" / "cow.blend",
+                               ",".join(map(str, COW_TARGETS)),
                                install_here, ROOT / "scripts"], env,
                       user_preferences=install_here == "0")
     assert out.exists(), f"Blender wrote no report (exit {proc.returncode}):\n{proc.stdout}"
@@ -294,15 +305,17 @@ def test_installed_operator_remeshes(installed):
     assert report["operator_result"] == ["FINISHED"]
     name, vertex_count = report["new_object"]
     assert name == "Icosphere_remeshed" and vertex_count > 0
+    assert abs(report["package_remesh_object"] - 300) <= 6  # explicit_remesh.remesh_object
 
 
 @requires_remesh
 def test_installed_operator_remeshes_the_cow_with_its_density_group(installed):
     report, _ = installed
     assert report["cow_density_group"] == "density"
-    assert report["cow_result"] == ["FINISHED"]
-    assert abs(report["cow_vertices"] - COW_TARGET) <= COUNT_TOLERANCE_RATIO * COW_TARGET, \
-        report["cow_vertices"]
+    assert [target for target, _, _ in report["cow"]] == list(COW_TARGETS)
+    for target, result, vertex_count in report["cow"]:
+        assert result == ["FINISHED"]
+        assert abs(vertex_count - target) <= COUNT_TOLERANCE_RATIO * target, report["cow"]
 
 
 # -- batch_remesh.py ------------------------------------------------------------------------
