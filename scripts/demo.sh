@@ -19,4 +19,6 @@ shift || true
 PROFILE=$(mktemp -d)
 trap 'rm -rf "$PROFILE"' EXIT
 BLENDER_USER_SCRIPTS="$PROFILE/scripts" BLENDER_USER_CONFIG="$PROFILE/config" \
-  BLENDER_USER_EXTENSIONS="$PROFILE/extensions" blender -b "$SAMPLE" -noaudio --python scripts/demo_blender.py -- "$ZIP" "$@" 2>&1 | grep -v "^Blender quit$"
+  BLENDER_USER_EXTENSIONS="$PROFILE/extensions" \
+  blender -b "$SAMPLE" -noaudio --python scripts/demo_blender.py -- "$ZIP" "$@" 2>&1 \
+  | grep -v "^Blender quit$"

@@ -13,7 +13,8 @@
 set -euo pipefail
 source "$(dirname "$0")/matrix_common.sh"
 [ $# -gt 0 ] || matrix_fail "usage: in_root.sh COMMAND [ARGS...]"
-[ -f "$OTHER_ROOT/.esr-root-complete" ] || matrix_fail "no $OTHER_CODENAME root in $OTHER_ROOT: run scripts/setup_root.sh"
+[ -f "$OTHER_ROOT/.esr-root-complete" ] \
+  || matrix_fail "no $OTHER_CODENAME root in $OTHER_ROOT: run scripts/setup_root.sh"
 
 if [ -z "${ESR_IN_MOUNT_NAMESPACE:-}" ]; then
   exec env ESR_IN_MOUNT_NAMESPACE=1 unshare --mount --propagation private -- bash "$0" "$@"
@@ -77,6 +78,6 @@ done < <(env)
 cwd=$PWD
 case "$cwd" in "$REPO"*) ;; *) cwd=$REPO ;; esac
 status=0
-chroot "$OTHER_ROOT" /usr/bin/env -i "${passed[@]}" /bin/bash -c 'cd "$0" && exec "$@"' "$cwd" "$@" \
-  || status=$?
+chroot "$OTHER_ROOT" /usr/bin/env -i "${passed[@]}" \
+  /bin/bash -c 'cd "$0" && exec "$@"' "$cwd" "$@" || status=$?
 exit "$status"

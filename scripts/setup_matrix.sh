@@ -13,6 +13,7 @@ bash "$REPO/scripts/setup_deps.sh" >&2
 bash "$REPO/scripts/setup_root.sh" >&2
 host_bpy=$(bash "$REPO/scripts/setup_bpy.sh")
 root_bpy=$(bash "$REPO/scripts/in_root.sh" bash scripts/setup_bpy.sh)
-echo "setup_matrix: $HOST_CODENAME host and $OTHER_CODENAME root ready in $(( $(date +%s) - start )) s" >&2
+echo "setup_matrix: $HOST_CODENAME host and $OTHER_CODENAME root ready" \
+  "in $(( $(date +%s) - start )) s" >&2
 echo "HOST_BPY=$host_bpy"
 echo "ROOT_BPY=$root_bpy"

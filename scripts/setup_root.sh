@@ -2,9 +2,9 @@
 # Makes the other Debian release's root directory (see matrix_common.sh: a trixie root on a
 # Debian 12 host, a bookworm root on a Debian 13 host) with debootstrap, then installs into it,
 # through `scripts/setup_deps.sh --root` run inside it, its Blender, compiler, OpenMesh,
-# pybind11 and Python. Idempotent: a finished root is reused, and
-# setup_deps.sh does nothing when every package is there. The .debs are kept in
-# $ESR_CACHE/apt/<codename>, so a root made again downloads nothing.
+# pybind11 and Python. Idempotent: a finished root is reused, and setup_deps.sh does nothing
+# when every package is there. The .debs are kept in $ESR_CACHE/apt/<codename>, so a root made
+# again downloads nothing.
 #
 # The mirror is the one the host's own apt sources use (ESR_DEBIAN_MIRROR overrides it).
 set -euo pipefail
@@ -27,7 +27,8 @@ debs="$ESR_CACHE/apt/$OTHER_CODENAME"
 mkdir -p "$debs" "$ESR_CACHE/roots"
 if [ ! -f "$OTHER_ROOT/.esr-root-complete" ]; then
   mirror=${ESR_DEBIAN_MIRROR:-$(host_mirror)}
-  [ -n "$mirror" ] || matrix_fail "no Debian mirror in the host's apt sources; set ESR_DEBIAN_MIRROR"
+  [ -n "$mirror" ] \
+    || matrix_fail "no Debian mirror in the host's apt sources; set ESR_DEBIAN_MIRROR"
   command -v debootstrap >/dev/null || {
     echo "setup_root: installing debootstrap"
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends debootstrap \
@@ -55,6 +56,7 @@ fi
 # downloading into the cache.
 log="$ESR_CACHE/roots/setup_deps-$OTHER_CODENAME.log"
 ESR_APT_ARCHIVES="$debs" bash "$REPO/scripts/in_root.sh" bash scripts/setup_deps.sh --root \
-  > "$log" 2>&1 || { tail -20 "$log" >&2; matrix_fail "installing packages in the root failed (log: $log)"; }
+  > "$log" 2>&1 \
+  || { tail -20 "$log" >&2; matrix_fail "installing packages in the root failed (log: $log)"; }
 grep '^setup_deps:' "$log"
 echo "setup_root: $OTHER_CODENAME root ready in $OTHER_ROOT"

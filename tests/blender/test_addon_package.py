@@ -29,8 +29,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ESR_BUILD_DIR", ROOT / "build"))
 PACKAGE = "explicit_remesh"
 # The cow sample remeshed by the installed add-on, with its density group: the operator's count
-# is within this ratio of the target (measured 2008 in each of Blender 3.4.1, 4.3.2, 4.5.18 and
-# 5.2.4, +0.4 %).
+# is within this ratio of the target (measured in each of Blender 3.4.1, 4.3.2, 4.5.18 and
+# 5.2.4: 2008 for 2000, 1506 for 1500, +0.4 %).
 COW_TARGETS = (2000, 1500)
 COUNT_TOLERANCE_RATIO = 0.02
 
