@@ -10,7 +10,6 @@ command line). BLENDER_USER_* point at temporary folders: this process has alrea
 build/python's esr_native and the system libOpenMeshCore, so only a fresh process shows which
 library the installed add-on really loads.
 """
-import importlib.util
 import json
 import os
 import pathlib
@@ -24,6 +23,7 @@ import bpy
 import pytest
 
 import blender_process
+import source_files
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("ESR_BUILD_DIR", ROOT / "build"))
@@ -41,15 +41,8 @@ requires_remesh = pytest.mark.skipif(not hasattr(esr_native, "remesh"),
                                      reason="esr_native.remesh() is not built yet")
 
 
-def _load(name, path):
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-build_addon = _load("esr_build_addon", ROOT / "build_addon.py")
-batch = _load("esr_batch_remesh", ROOT / "addon" / "batch_remesh.py")
+build_addon = source_files.load("esr_build_addon", "build_addon.py")
+batch = source_files.load("esr_batch_remesh", "addon/batch_remesh.py")
 THIS_ABI = f"cp{sys.version_info[0]}{sys.version_info[1]}"
 
 

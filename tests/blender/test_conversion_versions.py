@@ -4,15 +4,13 @@ edges marked sharp in Edit Mode (mesh.mark_sharp) and smooth or flat shading
 MeshPolygon.use_smooth, 4.1+ in the boolean attributes "sharp_edge" (EDGE) and "sharp_face"
 (FACE); every Blender of the test matrix runs these, so each branch is tested on its side.
 """
-import importlib.util
-import pathlib
-
 import bmesh
 import bpy
 import numpy as np
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+import source_files
+
 ATTRIBUTES = tuple(bpy.app.version) >= (4, 1, 0)  # sharp edges and faces as attributes
 MARKED = [0, 5, 9]  # cube edges marked sharp
 
@@ -20,11 +18,7 @@ MARKED = [0, 5, 9]  # cube edges marked sharp
 @pytest.fixture(scope="module")
 def conversion():
     """addon/conversion.py on its own (it needs bpy and numpy only)."""
-    spec = importlib.util.spec_from_file_location("esr_conversion_under_test",
-                                                  ROOT / "addon" / "conversion.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return source_files.load("esr_conversion_under_test", "addon/conversion.py")
 
 
 def _cube():

@@ -8,13 +8,12 @@ test_addon_package.py (the installed module is this Python's build), and the pan
 `error` in full by test_addon_inprocess.py.
 """
 import importlib.machinery
-import importlib.util
-import pathlib
 import sys
 
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+import source_files
+
 THIS_ABI = f"cp{sys.version_info[0]}{sys.version_info[1]}"
 THIS_PYTHON = f"{sys.version_info[0]}.{sys.version_info[1]}"
 OTHER_ABI = "cp311" if THIS_ABI != "cp311" else "cp313"
@@ -22,11 +21,7 @@ OTHER_ABI = "cp311" if THIS_ABI != "cp311" else "cp313"
 
 @pytest.fixture
 def loader():
-    name = "esr_native_loader_under_test"
-    spec = importlib.util.spec_from_file_location(name, ROOT / "addon" / "native_loader.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return source_files.load("esr_native_loader_under_test", "addon/native_loader.py")
 
 
 def _fake_build(folder, tag, content=b"not an ELF file" * 64):
