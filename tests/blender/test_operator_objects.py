@@ -8,6 +8,8 @@ import bpy
 import numpy as np
 import pytest
 
+import float32
+
 from test_addon_inprocess import (_FakeContext, _drive, _event, _fake_operator,  # noqa: F401
                                   _scene_snapshot, add_mesh_object, fake_result, requires_remesh)
 from test_samples import addon  # noqa: F401  (the staged add-on, reused when registered)
@@ -71,7 +73,7 @@ def test_each_selected_object_becomes_its_own_new_object(addon, slow_remesh):
     assert set(layer.objects.selected) == set(made)
     assert layer.objects.active == bpy.data.objects["b_remeshed"]  # the active one's result
     for original, new in zip((a, b, c), made):
-        assert np.allclose(np.array(new.matrix_world), np.array(original.matrix_world))
+        float32.assert_close(new.matrix_world, original.matrix_world)
 
 
 def test_a_bad_object_among_several_is_reported_by_name_and_the_others_are_remeshed(
