@@ -15,6 +15,10 @@ PACKAGES=(
   blender
   # X libraries PyPI's bpy links to that Debian's blender does not pull in (scripts/setup_bpy.sh)
   libx11-6 libxi6 libxrender1 libxfixes3 libxkbcommon0 libsm6 libice6
+  # Blender's window in the window test (tests/blender/test_window.py): a virtual X server,
+  # input (xdotool), the screen's pixels (xwd, in x11-apps); xauth for xvfb-run
+  # (blend_samples/make_samples.py)
+  xvfb xauth xdotool x11-apps
 )
 case "$HOST_CODENAME" in  # the 64-bit time_t transition renamed some libraries in trixie
   bookworm) PACKAGES+=(libxt6) ;;
