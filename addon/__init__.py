@@ -35,8 +35,8 @@ def register():
     if native_loader.load() is None:
         modules = [panels]
     else:
-        from . import properties, operators
-        modules = [properties, operators, panels]
+        from . import properties, operators, preview, viewport
+        modules = [properties, operators, viewport, preview, panels]
     try:
         for module in modules:
             module.register()

@@ -13,12 +13,17 @@ object, with step 2 on a worker thread in the UI, so all give identical results:
 1. `prepare(obj, settings, ...)` copies everything out of Blender into a RemeshJob and checks
    it (main thread; raises ValueError for input the user can fix);
 2. `run(job, progress)` calls esr_native.remesh; it touches no bpy data;
-3. `finish(job, result, ...)` writes the result as a new object beside the original.
+3. `finish(job, result, ...)` writes the result as a new object beside the original, and
+   `hide_original` hides the original (the setting Hide Original, on by default).
 
 Nothing in the scene changes before step 3, that is before the native call succeeded. For
 several objects, `prepare_all`, `run_all` and `finish_all` do the same: an object with bad
 input is set aside with its error and the others go on; the new objects are made only once
-every native call has ended, all of them or (when one cannot be made) none.
+every native call has ended, all of them or (when one cannot be made) none, and the originals
+are hidden only then.
+
+A setting that names data of an object (the density group) may be None in the settings given
+to `prepare_all`: each object then uses its own (Object.esr_settings, what the sidebar shows).
 """
 import json
 from dataclasses import dataclass, field
@@ -55,6 +60,14 @@ def resolve_settings(base=None, **given):
     if mode is not None:
         resolved["target_mode"] = mode
     return resolved
+
+
+def own_settings(obj, settings):
+    """`settings` with each None among the object's own settings (properties.OBJECT_KEYWORDS:
+    the density group) replaced by the value `obj` keeps."""
+    return {keyword: (getattr(obj.esr_settings, keyword)
+                      if value is None and keyword in properties.OBJECT_KEYWORDS else value)
+            for keyword, value in settings.items()}
 
 
 def prepare(obj, settings, *, depsgraph=None):
@@ -115,11 +128,12 @@ def finish(job, result, *, original=None, view_layer=None):
 # -- several objects ------------------------------------------------------------------------
 
 def prepare_all(objects, settings, *, depsgraph=None):
-    """A RemeshJob for each object that can be remeshed, and (name, error) for the others."""
+    """A RemeshJob for each object that can be remeshed, and (name, error) for the others. A
+    None among the object settings is each object's own (`own_settings`)."""
     jobs, failures = [], []
     for obj in objects:
         try:
-            jobs.append(prepare(obj, settings, depsgraph=depsgraph))
+            jobs.append(prepare(obj, own_settings(obj, settings), depsgraph=depsgraph))
         except ValueError as exc:
             failures.append((getattr(obj, "name", "?"), exc))
     return jobs, failures
@@ -143,9 +157,22 @@ def run_all(jobs, progress=None):
     return outcomes
 
 
+def hide_original(original, settings, *, view_layer=None):
+    """Hides `original` in the view layer (as H does; the outliner's eye shows it again) when
+    `settings` ask for it (Hide Original): the result lies exactly on the original, and with
+    both shown the viewport mixes the two meshes."""
+    if not settings.get("hide_original", False):
+        return
+    try:
+        original.hide_set(True, view_layer=view_layer or bpy.context.view_layer)
+    except RuntimeError:  # not in this view layer: nothing shows it here
+        pass
+
+
 def finish_all(jobs, outcomes, *, view_layer=None):
-    """The new objects of the jobs that succeeded, all selected, the first one active. If one
-    cannot be made, the ones made are removed and the error raised: all or nothing."""
+    """The new objects of the jobs that succeeded, all selected, the first one active, and
+    their originals hidden when the settings ask for it. If one cannot be made, the ones made
+    are removed and the error raised: all or nothing, the originals as they were."""
     made = []
     try:
         for job, outcome in zip(jobs, outcomes):
@@ -157,14 +184,19 @@ def finish_all(jobs, outcomes, *, view_layer=None):
             bpy.data.objects.remove(obj)
             bpy.data.meshes.remove(mesh)
         raise
+    layer = view_layer or bpy.context.view_layer
     if len(made) > 1:
-        layer = view_layer or bpy.context.view_layer
         for obj in made:
             try:
                 obj.select_set(True, view_layer=layer)
             except RuntimeError:  # its collections are excluded from this view layer
                 pass
         layer.objects.active = made[0]
+    done = [job for job, outcome in zip(jobs, outcomes) if not isinstance(outcome, Exception)]
+    for job in done:
+        original = bpy.data.objects.get(job.object_name)
+        if original is not None:
+            hide_original(original, job.settings, view_layer=layer)
     return made
 
 
@@ -201,12 +233,14 @@ def summary(stats):
 
 def remesh_object(obj, *, progress=None, **settings):
     """Remeshes `obj` (a mesh object in Object Mode) into a new object "<name>_remeshed" and
-    returns it; `obj` is not changed. `settings` are the keywords of
-    bpy.ops.object.explicit_remesh (settings.py: target_vertices, target_ratio,
-    target_edge_length, feature_angle in radians, density_group, ...); the others keep their
-    defaults, and a target value given alone chooses its target mode. Raises ValueError for bad
-    input, esr_native.RemeshError when remeshing fails and esr_native.Cancelled when
-    `progress(stage, fraction)` returned True."""
+    returns it; `obj`'s data is not changed, and it is hidden unless hide_original=False.
+    `settings` are the keywords of bpy.ops.object.explicit_remesh (settings.py:
+    target_vertices, target_ratio, target_edge_length, feature_angle in radians,
+    density_group, ...); the others keep their defaults, and a target value given alone
+    chooses its target mode. Raises ValueError for bad input, esr_native.RemeshError when
+    remeshing fails and esr_native.Cancelled when `progress(stage, fraction)` returned True."""
     job = prepare(obj, resolve_settings(**settings))
     result = run(job, progress)
-    return finish(job, result, original=obj)
+    new_obj = finish(job, result, original=obj)
+    hide_original(obj, job.settings)
+    return new_obj

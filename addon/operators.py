@@ -11,8 +11,10 @@ them as keywords:
 
 Angles are radians, as in all of Blender's Python API. A setting the caller did not pass is
 taken from the sidebar's (Scene.esr_settings), in invoke() and in execute() alike; one it
-passed is used as given. A target value passed alone (target_vertices, target_ratio,
-target_edge_length) chooses its target mode.
+passed is used as given. A setting that names data of an object (the density group) and was
+not passed is each object's own (Object.esr_settings, which the sidebar shows for the active
+object). A target value passed alone (target_vertices, target_ratio, target_edge_length)
+chooses its target mode.
 
 execute() is synchronous (scripts, `blender -b`, redo). invoke() in the UI runs the same native
 calls on a worker thread, with a modal timer showing progress over all objects; Esc stops the
@@ -142,20 +144,31 @@ class OBJECT_OT_esr_remesh(bpy.types.Operator):
         return True
 
     def draw(self, context):
-        panels.draw_settings(self.layout, self, context.active_object, advanced=True)
+        panels.draw_settings(self.layout, self, advanced=True)
 
     def settings(self, context):
         """Every setting: as the caller passed it, else the sidebar's. A target value passed
-        alone chooses its mode. Filled into the properties, so that redo runs the same."""
+        alone chooses its mode. Filled into the properties, so that redo runs the same; an
+        object's own setting only when every object has the same value (then redo, and the
+        redo panel, show it), else it is None: each object's own (api.prepare_all)."""
         given = {k for k in properties.KEYWORDS if self.properties.is_property_set(k)}
         mode = spec.target_mode_of(given, self.target_mode if "target_mode" in given else None)
         scene = context.scene.esr_settings
-        for keyword in properties.KEYWORDS:
+        for keyword in properties.SCENE_KEYWORDS:
             if keyword not in given:
                 setattr(self, keyword, getattr(scene, keyword))
+        each_own = []
+        for keyword in properties.OBJECT_KEYWORDS:
+            if keyword in given:
+                continue
+            values = {getattr(obj.esr_settings, keyword) for obj in remesh_targets(context)}
+            if len(values) == 1:
+                setattr(self, keyword, values.pop())
+            else:
+                each_own.append(keyword)
         if mode is not None:
             self.target_mode = mode
-        return properties.settings_from(self)
+        return {**properties.settings_from(self), **dict.fromkeys(each_own)}
 
     def _prepare(self, context):
         """The jobs, or None after reporting why there are none."""

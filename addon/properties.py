@@ -1,6 +1,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The settings as Blender properties: ESR_PG_settings (Scene.esr_settings, what the sidebar
-shows) and the operator's own properties, both made here from settings.all_settings().
+shows), ESR_PG_object_settings (Object.esr_settings: the settings that name data of one object,
+such as its density group, which follow that object) and the operator's own properties (every
+setting), all made here from settings.all_settings().
 
 Each setting is defined once (settings.py; the core's in native/esr/core/options.h): name,
 label, description, default and range all come from there. The scene's properties are limited
@@ -25,6 +27,9 @@ SETTINGS = spec.all_settings(native.RemeshOptions.field_info())
 BY_KEYWORD = {s["keyword"]: s for s in SETTINGS}
 KEYWORDS = tuple(BY_KEYWORD)
 OPTIONS = tuple(s for s in SETTINGS if "name" in s)  # the RemeshOptions fields
+# Kept on each object, as they name its data (settings.py: `names`); the others on the scene.
+OBJECT_KEYWORDS = tuple(s["keyword"] for s in SETTINGS if "names" in s)
+SCENE_KEYWORDS = tuple(k for k in KEYWORDS if k not in OBJECT_KEYWORDS)
 
 _SUBTYPES = {"angle": 'ANGLE', "length": 'DISTANCE', "factor": 'FACTOR'}
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
@@ -36,8 +41,18 @@ def default_settings():
 
 
 def settings_from(data):
-    """{keyword: value} of every setting, read from ESR_PG_settings or the operator."""
+    """{keyword: value} of every setting, read from the operator."""
     return {keyword: getattr(data, keyword) for keyword in KEYWORDS}
+
+
+def sidebar_settings(scene, obj=None):
+    """{keyword: value} of every setting as the sidebar shows them for `obj`: the scene's, and
+    the object's own (the defaults when `obj` is None)."""
+    def value(keyword):
+        if keyword in SCENE_KEYWORDS:
+            return getattr(scene.esr_settings, keyword)
+        return BY_KEYWORD[keyword]["default"] if obj is None else getattr(obj.esr_settings, keyword)
+    return {keyword: value(keyword) for keyword in KEYWORDS}
 
 
 def checked_settings(settings):
@@ -96,7 +111,11 @@ def blender_property(setting, *, hard_range, options=frozenset({'ANIMATABLE'})):
 
 
 def scene_annotations():
-    return {s["keyword"]: blender_property(s, hard_range=True) for s in SETTINGS}
+    return {k: blender_property(BY_KEYWORD[k], hard_range=True) for k in SCENE_KEYWORDS}
+
+
+def object_annotations():
+    return {k: blender_property(BY_KEYWORD[k], hard_range=True) for k in OBJECT_KEYWORDS}
 
 
 def operator_annotations():
@@ -111,16 +130,23 @@ ESR_PG_settings = type("ESR_PG_settings", (bpy.types.PropertyGroup,), {
     "__annotations__": scene_annotations(),
 })
 
-_classes = (ESR_PG_settings,)
+ESR_PG_object_settings = type("ESR_PG_object_settings", (bpy.types.PropertyGroup,), {
+    "__doc__": "Parameters of Explicit Remesh that name data of one object, stored on it",
+    "__annotations__": object_annotations(),
+})
+
+_classes = (ESR_PG_settings, ESR_PG_object_settings)
 
 
 def register():
     for cls in _classes:
         bpy.utils.register_class(cls)
     bpy.types.Scene.esr_settings = PointerProperty(type=ESR_PG_settings)
+    bpy.types.Object.esr_settings = PointerProperty(type=ESR_PG_object_settings)
 
 
 def unregister():
+    del bpy.types.Object.esr_settings
     del bpy.types.Scene.esr_settings
     for cls in reversed(_classes):
         bpy.utils.unregister_class(cls)

@@ -10,8 +10,11 @@ and scripts/settings_table.py writes the README's settings table from them.
 Each dict: keyword (the Blender property, the bpy.ops and api.remesh_object keyword), label,
 description, type ('bool', 'int', 'float', 'enum', 'string'), unit ('plain', 'count', 'angle',
 'length', 'factor'), level ('basic', 'advanced'), default, min, max, soft_min, soft_max; a
-core option has `name` (its RemeshOptions field), an enum has `items`. Angles are radians, as
-everywhere in Blender's Python API; interfaces show them in degrees.
+core option has `name` (its RemeshOptions field), an enum has `items`. A setting that names
+data of one object (a vertex group) has `names`, the object's collection it names an item of:
+it is kept on each object (Object.esr_settings), not on the scene, so that it follows the
+object it was chosen for. Angles are radians, as everywhere in Blender's Python API;
+interfaces show them in degrees.
 """
 import math
 
@@ -63,9 +66,9 @@ INPUT_SETTINGS = (
          description="Keep the edges marked sharp as feature curves, in addition to the creases "
                      "found by the feature angle"),
     dict(keyword="density_group", label="Density Group", type="string", unit="plain",
-         level="basic", default="",
+         level="basic", default="", names="vertex_groups",
          description="Vertex group whose weights ask for more vertices (weight 1 = Painted "
-                     "Density times denser); empty for none"),
+                     "Density times denser); empty for none. Each object keeps its own"),
     dict(keyword="density_strength", label="Strength", type="float", unit="factor",
          level="basic", default=1.0, min=0.0, max=1.0, soft_min=0.0, soft_max=1.0,
          description="Scales the density group's weights"),
@@ -74,13 +77,22 @@ INPUT_SETTINGS = (
          description="Remesh the mesh with its modifiers applied (as displayed), not the "
                      "original data"),
 )
-ADDON_SETTINGS = TARGET_SETTINGS + INPUT_SETTINGS
+# What happens in the scene once the result is made. The result lies exactly on the original,
+# so with both shown the viewport mixes the two meshes (z-fighting).
+OUTPUT_SETTINGS = (
+    dict(keyword="hide_original", label="Hide Original", type="bool", unit="plain",
+         level="basic", default=True,
+         description="Hide each original once its result is made (it stays in the outliner, "
+                     "where its eye shows it again; undo brings it back)"),
+)
+ADDON_SETTINGS = TARGET_SETTINGS + INPUT_SETTINGS + OUTPUT_SETTINGS
 
 
 def all_settings(field_info):
     """Every setting: how the target is given, the core's options (`field_info`:
-    RemeshOptions.field_info()), then the Blender data that feed the remesher."""
-    return [dict(s) for s in (*TARGET_SETTINGS, *field_info, *INPUT_SETTINGS)]
+    RemeshOptions.field_info()), the Blender data that feed the remesher, then what is done
+    with the result."""
+    return [dict(s) for s in (*TARGET_SETTINGS, *field_info, *INPUT_SETTINGS, *OUTPUT_SETTINGS)]
 
 
 def target_mode_of(given, mode=None):

@@ -69,7 +69,7 @@ def measure(package, obj, floor, seed):
     over the bbox diagonal, and whether the topology was kept."""
     from explicit_remesh import api, conversion
     v0, f0 = conversion.read_positions(obj.data), conversion.read_triangles(obj.data)
-    group = bpy.context.scene.esr_settings.density_group  # the cow's painted head, as the panel
+    group = obj.esr_settings.density_group  # the cow's painted head, as the panel shows it
     new = package.remesh_object(obj, target_vertices=max(len(v0), floor), density_group=group,
                                 random_seed=seed)
     v1, f1 = conversion.read_positions(new.data), conversion.read_triangles(new.data)

@@ -1,12 +1,13 @@
-"""Builds the sample scenes of blend_samples/ from the paper's models.
+"""Builds the sample scenes of blend_samples/ from the paper's models, in Blender's window.
 
-    blender -b --factory-startup --python blend_samples/make_samples.py [-- OUT_DIR]
+    xvfb-run -a -s "-screen 0 1280x800x24" \
+        blender --factory-startup --python blend_samples/make_samples.py [-- OUT_DIR]
 
 Reads OFF files from ../shared/models (beside the repository; ESR_MODELS_DIR overrides) and
 writes, compressed, into blend_samples/ (or OUT_DIR):
 
 - cow.blend: the cow with a vertex group "density" painted on its head (weight 1 on the head,
-  a ramp over the neck, vertices elsewhere are not in the group); the scene's Explicit Remesh
+  a ramp over the neck, vertices elsewhere are not in the group); the cow's Explicit Remesh
   settings already name that group;
 - fandisk.blend: the fandisk with every edge whose face normals differ by more than 45 degrees
   marked sharp;
@@ -15,6 +16,12 @@ writes, compressed, into blend_samples/ (or OUT_DIR):
 The cow and the fandisk are Y-up in their files: those objects are rotated +90 degrees about X
 so they stand upright in Blender (the mushroom is Z-up already). Mesh data keeps the files'
 coordinates exactly.
+
+Each is saved as a newcomer should find it: the object selected and active, framed in the 3D
+view, the sidebar open on the Remesh tab. A file keeps its open tab by name, and only a click
+(or Ctrl+Tab) opens a tab in Blender 3.4, so this runs in a window (an X server: Xvfb, with
+xdotool and xwd) and clicks it, with a stand-in panel giving the tab while the add-on is not
+loaded (scripts/blender_window.py drives the window).
 """
 import importlib.util
 import math
@@ -24,10 +31,21 @@ import sys
 
 import bpy
 import numpy as np
+from bpy_extras import view3d_utils
+from mathutils import Vector
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent
 MODELS = pathlib.Path(os.environ.get("ESR_MODELS_DIR", ROOT.parent / "shared" / "models"))
+sys.path.insert(0, str(ROOT / "scripts"))
+import blender_window  # noqa: E402
+from blender_window import Until  # noqa: E402
+
+REMESH_TAB = "Remesh"  # the add-on's sidebar tab: VIEW3D_PT_esr.bl_category (addon/panels.py)
+# The object's bounding box fills this much of the part of the 3D view the sidebar leaves
+# free (the sidebar is drawn over the view); reached by a few steps of pan and zoom.
+FILL = 0.75
+FIT_STEPS = 8
 
 SHARP_ANGLE_DEG = 45.0            # fandisk: crease when face normals differ by more
 HEAD_RAMP_X = (0.22, 0.30)        # cow: weight 0 -> 1 along +x (the long axis; head at +x)
@@ -61,6 +79,7 @@ def read_off(path):
 
 
 def new_object(name, vertices, faces, scene, *, y_up):
+    """A mesh object of the file's data, the scene's active and only selected object."""
     mesh = bpy.data.meshes.new(name)
     mesh.from_pydata(vertices.tolist(), [], faces)
     mesh.update()
@@ -68,6 +87,11 @@ def new_object(name, vertices, faces, scene, *, y_up):
     scene.collection.objects.link(obj)
     if y_up:  # Y-up file, Z-up Blender: stand it upright without touching the mesh data
         obj.rotation_euler = (math.pi / 2, 0.0, 0.0)
+    layer = bpy.context.view_layer
+    for other in list(layer.objects.selected):
+        other.select_set(False)
+    obj.select_set(True)
+    layer.objects.active = obj
     return obj
 
 
@@ -108,8 +132,72 @@ def boundary_loop_count(triangles):
 
 
 def reset():
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+    """An empty scene in the factory startup's screens (the preferences stay as they are)."""
+    bpy.ops.wm.read_homefile(use_empty=True, use_factory_startup=True)
     return bpy.context.scene
+
+
+class VIEW3D_PT_esr_sample_tab(bpy.types.Panel):
+    """Stands in for the add-on's panel while the samples are made, so that its tab exists and
+    can be opened; it counts its draws, which tell that its tab is the open one."""
+    bl_label = "Explicit Remesh"
+    bl_space_type = 'VIEW_3D'
+    bl_region_type = 'UI'
+    bl_category = REMESH_TAB
+    draws = 0
+
+    def draw(self, context):
+        VIEW3D_PT_esr_sample_tab.draws += 1
+        self.layout.label(text="Install the Explicit Remesh add-on")
+
+
+def frame_beside_the_sidebar(window, area, obj):
+    """Pans and zooms the 3D view of `area` until `obj`'s bounding box is centred in the part
+    the sidebar leaves free and fills FILL of it (view_selected centres it in the whole view,
+    partly under the sidebar). The view's matrices are those of its last draw, so each step
+    waits for one. Yield from it."""
+    region = window.region(area, 'WINDOW')
+    sidebar = window.region(area, 'UI')
+    view = area.spaces.active.region_3d
+    free = Vector((region.width - sidebar.width, region.height))
+    corners = [obj.matrix_world @ Vector(c) for c in obj.bound_box]
+    for _ in range(FIT_STEPS):
+        region.tag_redraw()
+        yield from window.redrawn("VIEW_3D WINDOW", "moving the view")
+        points = [view3d_utils.location_3d_to_region_2d(region, view, c) for c in corners]
+        if any(p is None for p in points):  # a corner behind the eye: step back first
+            view.view_distance *= 2.0
+            continue
+        low = Vector((min(p.x for p in points), min(p.y for p in points)))
+        high = Vector((max(p.x for p in points), max(p.y for p in points)))
+        here = view3d_utils.region_2d_to_location_3d(region, view, (low + high) / 2,
+                                                     view.view_location)
+        there = view3d_utils.region_2d_to_location_3d(region, view, free / 2, view.view_location)
+        view.view_location += here - there
+        size = high - low
+        view.view_distance *= max(size.x / (FILL * free.x), size.y / (FILL * free.y))
+
+
+def as_found(window, obj):
+    """Frames `obj` in the 3D view and opens the sidebar on the Remesh tab, by clicking each
+    tab until the stand-in panel is drawn. Yield from it."""
+    area = window.area('VIEW_3D')
+    space = area.spaces.active
+    space.show_region_ui = True
+    with window.context(area, window.region(area, 'WINDOW')):
+        bpy.ops.view3d.view_selected()
+    yield from frame_beside_the_sidebar(window, area, obj)
+    sidebar = window.region(area, 'UI')
+    yield from window.redrawn("VIEW_3D UI", "opening the sidebar")
+    tabs = window.tabs(sidebar)
+    for tab in reversed(tabs):  # an add-on's tab comes after Blender's own
+        drawn = VIEW3D_PT_esr_sample_tab.draws
+        window.click(*blender_window.tab_center(tab))
+        yield from window.sync("clicking a tab")
+        yield from window.redrawn("VIEW_3D UI", "clicking a tab")
+        if VIEW3D_PT_esr_sample_tab.draws > drawn:
+            return
+    raise RuntimeError(f"no tab of the {len(tabs)} found ({tabs}) opens the {REMESH_TAB} tab")
 
 
 def save(out_dir, name):
@@ -119,7 +207,7 @@ def save(out_dir, name):
     print(f"make_samples: wrote {path} ({path.stat().st_size / 1024:.0f} KiB)")
 
 
-def make_cow(out_dir):
+def make_cow():
     scene = reset()
     v, f = read_off(MODELS / "cow.off")
     obj = new_object("cow", v, f, scene, y_up=True)
@@ -127,24 +215,23 @@ def make_cow(out_dir):
     group = obj.vertex_groups.new(name=DENSITY_GROUP)
     for value in np.unique(weights[weights > 0]):
         group.add(np.flatnonzero(weights == value).tolist(), float(value), 'REPLACE')
-    # The add-on's settings (Scene.esr_settings) read this ID property group once registered.
-    scene["esr_settings"] = {"density_group": DENSITY_GROUP}
+    # The add-on's settings of the object (Object.esr_settings) read this ID property group
+    # once registered.
+    obj["esr_settings"] = {"density_group": DENSITY_GROUP}
     print(f"make_samples: cow: {int((weights > 0).sum())} of {len(v)} vertices in "
           f"'{DENSITY_GROUP}', {int((weights == 1).sum())} at weight 1")
-    save(out_dir, "cow")
 
 
-def make_fandisk(out_dir):
+def make_fandisk():
     scene = reset()
     v, f = read_off(MODELS / "fandisk.off")
     obj = new_object("fandisk", v, f, scene, y_up=True)
     mask = crease_mask(obj.data, SHARP_ANGLE_DEG)
     conversion.write_sharp_edges(obj.data, mask)
     print(f"make_samples: fandisk: {int(mask.sum())} of {len(mask)} edges marked sharp")
-    save(out_dir, "fandisk")
 
 
-def make_open_mushroom(out_dir):
+def make_open_mushroom():
     scene = reset()
     v, f = read_off(MODELS / "mushroom.off")
     obj = new_object("mushroom", v, f, scene, y_up=False)
@@ -152,7 +239,29 @@ def make_open_mushroom(out_dir):
     if loops != 1:
         raise ValueError(f"mushroom.off: expected one boundary loop, found {loops}")
     print(f"make_samples: mushroom: {len(v)} vertices, {loops} boundary loop")
-    save(out_dir, "open_mushroom")
+
+
+SAMPLES = {"cow": make_cow, "fandisk": make_fandisk, "open_mushroom": make_open_mushroom}
+
+
+def steps(out_dir):
+    blender_window.install()
+    bpy.utils.register_class(VIEW3D_PT_esr_sample_tab)
+    for name, make in SAMPLES.items():
+        make()
+        window = blender_window.Window()
+        yield from window.redrawn("VIEW_3D WINDOW", f"making the {name} scene")
+        yield from as_found(window, bpy.context.view_layer.objects.active)
+        save(out_dir, name)
+
+
+def finish(error):
+    if error is not None:
+        import traceback
+        traceback.print_exception(error)
+        print(f"make_samples: error: {error}", file=sys.stderr, flush=True)
+        os._exit(1)  # quit_blender would exit 0
+    bpy.ops.wm.quit_blender()
 
 
 def main():
@@ -161,16 +270,19 @@ def main():
     out_dir.mkdir(parents=True, exist_ok=True)
     if not (MODELS / "cow.off").exists():
         raise SystemExit(f"make_samples: models not found in {MODELS}")
-    make_cow(out_dir)
-    make_fandisk(out_dir)
-    make_open_mushroom(out_dir)
+    if bpy.app.background:
+        raise SystemExit("make_samples: needs Blender's window (the Remesh tab is opened by a "
+                         "click): run it under xvfb-run, as the docstring says")
+    bpy.context.preferences.view.show_splash = False
+    bpy.context.preferences.view.smooth_view = 0  # framing at once, not animated
+    blender_window.run_steps(steps(out_dir), finish)
 
 
 if __name__ == "__main__":
     try:
         main()
-    except Exception as exc:  # Blender would exit 0 on an exception in --python
+    except BaseException as exc:  # Blender would go on, and exit 0, after an error in --python
         import traceback
         traceback.print_exc()
-        print(f"make_samples: error: {exc}", file=sys.stderr)
-        sys.exit(1)
+        print(f"make_samples: error: {exc}", file=sys.stderr, flush=True)
+        os._exit(1)

@@ -36,7 +36,7 @@ if args.target_vertices:
     settings.target_vertices = args.target_vertices
 
 # the three steps the operator runs, timed one by one
-resolved = api.properties.settings_from(settings)
+resolved = api.properties.sidebar_settings(bpy.context.scene, obj)
 t0 = time.perf_counter()
 job = api.prepare(obj, resolved)
 t1 = time.perf_counter()
@@ -50,8 +50,9 @@ stats = result["stats"]
 before = native.mesh_stats(job.mesh_input.vertices, job.mesh_input.faces,
                            result["vertices"], result["faces"])
 print(f"sample: {bpy.data.filepath}  object: {obj.name} -> {new_obj.name}")
+sharp = "used" if settings.use_sharp_edges else "ignored"
 print(f"settings: target {job.options.target_vertex_count} vertices, density group "
-      f"'{settings.density_group}', sharp edges {'used' if settings.use_sharp_edges else 'ignored'}")
+      f"'{resolved['density_group']}', sharp edges {sharp}")
 print("report:", api.summary(stats))
 report = {
     "vertices": before["other"]["vertices"],

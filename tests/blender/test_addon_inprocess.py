@@ -122,14 +122,24 @@ def active_cube():
 
 # -- properties -----------------------------------------------------------------------------
 
+def _names(property_group):
+    return [p.identifier for p in property_group.bl_rna.properties
+            if p.identifier not in ("rna_type", "name")]
+
+
 def test_property_names_are_the_settings_keywords_one_to_one(addon, native):
+    """The scene keeps every setting but those naming an object's data, which each object
+    keeps (the density group)."""
     from explicit_remesh import properties, settings
-    rna = properties.ESR_PG_settings.bl_rna.properties
-    names = [p.identifier for p in rna if p.identifier not in ("rna_type", "name")]
+    scene = _names(properties.ESR_PG_settings)
+    per_object = _names(properties.ESR_PG_object_settings)
     core = [info["keyword"] for info in native.RemeshOptions.field_info()]
     own = [s["keyword"] for s in settings.ADDON_SETTINGS]
-    assert names == list(properties.KEYWORDS)
-    assert sorted(names) == sorted(core + own) and set(core).isdisjoint(own)
+    assert per_object == ["density_group"] == list(properties.OBJECT_KEYWORDS)
+    assert scene == list(properties.SCENE_KEYWORDS)
+    assert sorted(scene + per_object) == sorted(properties.KEYWORDS) == sorted(core + own)
+    assert set(core).isdisjoint(own)
+    assert hasattr(bpy.types.Object, "esr_settings") and hasattr(bpy.types.Scene, "esr_settings")
 
 
 def test_property_defaults_equal_native_defaults(addon, native):
@@ -144,8 +154,9 @@ def test_property_defaults_equal_native_defaults(addon, native):
         if info["name"].endswith("_rad"):
             assert rna[keyword].subtype == 'ANGLE', keyword
     from explicit_remesh import settings as spec
+    sidebar = properties.sidebar_settings(bpy.context.scene, active_cube())
     for s in spec.ADDON_SETTINGS:
-        assert getattr(settings, s["keyword"]) == pytest.approx(s["default"]), s["keyword"]
+        assert sidebar[s["keyword"]] == pytest.approx(s["default"]), s["keyword"]
 
 
 def test_options_from_settings_copies_every_field_and_the_target(addon, native):
@@ -157,14 +168,15 @@ def test_options_from_settings_copies_every_field_and_the_target(addon, native):
     settings.random_seed = 7
     settings.target_mode = 'RATIO'
     settings.target_ratio = 0.5
-    options = properties.options_from_settings(properties.settings_from(settings), 4000)
+    options = properties.options_from_settings(properties.sidebar_settings(bpy.context.scene),
+                                                4000)
     assert isinstance(options, native.RemeshOptions)
     assert (options.area_steps, options.regularize, options.random_seed) == (9, False, 7)
     assert options.feature_angle_rad == pytest.approx(math.radians(30.0), rel=FLOAT32_RTOL)
     assert options.target_vertex_count == 2000
     settings.target_mode = 'COUNT'
     settings.target_vertices = 1234
-    assert properties.options_from_settings(properties.settings_from(settings),
+    assert properties.options_from_settings(properties.sidebar_settings(bpy.context.scene),
                                             4000).target_vertex_count == 1234
 
 
@@ -374,7 +386,9 @@ def test_poll_explains_edit_mode(addon):
 
 
 def _scene_snapshot():
-    return sorted((o.name, o.data.name if o.data else None) for o in bpy.data.objects)
+    """Every object with its data and whether it is hidden (Hide Original hides originals)."""
+    return sorted((o.name, o.data.name if o.data else None, o.hide_get())
+                  for o in bpy.data.objects)
 
 
 def test_mesh_without_faces_reports_error_and_changes_nothing(addon, fake_remesh):
@@ -409,8 +423,8 @@ def test_operator_calls_remesh_as_specified_and_adds_a_new_object(addon, native,
     conversion.write_sharp_edges(obj.data, sharp)  # the edge flag on 3.x, the attribute on 4.1+
     group = obj.vertex_groups.new(name="density")
     group.add([0, 1, 2], 1.0, 'REPLACE')
+    obj.esr_settings.density_group = "density"  # the object's own, as the sidebar sets it
     settings = bpy.context.scene.esr_settings
-    settings.density_group = "density"
     settings.target_mode = 'COUNT'
     settings.target_vertices = 100
     before = [tuple(v.co) for v in obj.data.vertices]
@@ -435,8 +449,7 @@ def test_operator_calls_remesh_as_specified_and_adds_a_new_object(addon, native,
 def test_operator_and_api_give_the_same_call(addon, api, native, fake_remesh):
     obj = active_cube()
     bpy.ops.object.explicit_remesh()
-    new_api = api.remesh_object(obj, **api.properties.settings_from(
-        bpy.context.scene.esr_settings))
+    new_api = api.remesh_object(obj, **api.properties.sidebar_settings(bpy.context.scene, obj))
     first, second = fake_remesh
     for key in ("vertices", "faces"):
         assert np.array_equal(first[key], second[key])
@@ -578,7 +591,7 @@ def test_cow_sample_has_a_density_group_on_the_head(addon, conversion):
     assert np.all(weights[head] == 1.0)
     assert np.all(weights[v[:, 0] < 0.22] == 0.0)
     assert 0.1 < (weights > 0).mean() < 0.5
-    assert bpy.context.scene.esr_settings.density_group == "density"
+    assert obj.esr_settings.density_group == "density"  # the cow's own setting names it
     assert sum(os.path.getsize(p) for p in SAMPLES.glob("*.blend")) < 2_000_000
 
 
@@ -617,7 +630,7 @@ def test_operator_equals_a_direct_native_call_on_the_cow(addon, api, native):
     settings = bpy.context.scene.esr_settings
     settings.target_mode = 'COUNT'
     settings.target_vertices = 1500
-    job = api.prepare(obj, api.properties.settings_from(settings),
+    job = api.prepare(obj, api.properties.sidebar_settings(bpy.context.scene, obj),
                       depsgraph=bpy.context.evaluated_depsgraph_get())
     direct = native.remesh(job.mesh_input.vertices, job.mesh_input.faces,
                            feature_edges=job.mesh_input.feature_edges,

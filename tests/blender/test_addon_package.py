@@ -106,7 +106,7 @@ try:
         cow = bpy.data.objects["cow"]
         bpy.context.view_layer.objects.active = cow
         cow.select_set(True)
-        res["cow_density_group"] = bpy.context.scene.esr_settings.density_group
+        res["cow_density_group"] = cow.esr_settings.density_group
         res["cow"] = []
         for target in map(int, cow_targets.split(",")):
             result = sorted(bpy.ops.object.explicit_remesh(target_vertices=target,

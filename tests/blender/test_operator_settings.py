@@ -27,6 +27,13 @@ def _scene_rna():
     return properties.ESR_PG_settings.bl_rna.properties
 
 
+def _sidebar_rna():
+    """The properties of every setting the sidebar shows: the scene's and the object's."""
+    from explicit_remesh import properties
+    return {**{p.identifier: p for p in properties.ESR_PG_object_settings.bl_rna.properties},
+            **{p.identifier: p for p in _scene_rna()}}
+
+
 def _operator_rna():
     return bpy.ops.object.explicit_remesh.get_rna_type().properties
 
@@ -66,7 +73,8 @@ def test_every_scene_property_at_either_end_is_accepted_by_the_core(addon, nativ
         keyword = info["keyword"]
         for end in ("hard_min", "hard_max"):
             setattr(settings, keyword, getattr(rna[keyword], end))
-            properties.options_from_settings(properties.settings_from(settings), 1000)
+            properties.options_from_settings(properties.sidebar_settings(bpy.context.scene),
+                                             1000)
         setattr(settings, keyword, info["default"])
 
 
@@ -74,7 +82,7 @@ def test_operator_properties_are_the_settings_with_the_ranges_as_sliders(addon, 
     """The redo panel and scripts see every setting; the range bounds the slider and the check
     in execute(), not the value itself (Blender would clamp it silently)."""
     from explicit_remesh import properties
-    rna, scene = _operator_rna(), _scene_rna()
+    rna, scene = _operator_rna(), _sidebar_rna()
     names = [p.identifier for p in rna if p.identifier != "rna_type"]
     assert names == list(properties.KEYWORDS)
     for keyword in properties.KEYWORDS:
@@ -192,7 +200,7 @@ def test_redo_with_a_changed_target_runs_with_the_operators_own_settings(addon, 
     assert abs(len(first.data.vertices) - 1500) <= REDO_COUNT_TOLERANCE * 1500
 
     bpy.context.scene.esr_settings.target_vertices = 777    # the sidebar changes...
-    bpy.context.scene.esr_settings.density_group = ""
+    cow.esr_settings.density_group = ""
     mesh = first.data                                         # ...the result is undone...
     bpy.data.objects.remove(first)
     bpy.data.meshes.remove(mesh)
@@ -249,7 +257,7 @@ def test_panels_draw_every_setting_once_for_each_target_mode(addon):
     for mode, value in spec.TARGET_VALUE.items():
         sidebar.target_mode = mode
         basic, advanced = _RecordingLayout(), _RecordingLayout()
-        panels.draw_basic(basic, sidebar, obj)
+        panels.draw_sidebar(basic, bpy.context, obj)
         panels.draw_advanced(advanced, sidebar)
         drawn = basic.drawn + advanced.drawn
         hidden = set(spec.TARGET_VALUE.values()) - {value}
@@ -263,7 +271,8 @@ def test_panels_draw_every_setting_once_for_each_target_mode(addon):
 def test_redo_panel_draws_the_settings_and_the_advanced_ones(addon):
     from explicit_remesh import operators, properties
     active_cube()
-    op = _fake_operator(operators, target_mode='COUNT')
+    # after a run on one object, which fills in its density group
+    op = _fake_operator(operators, target_mode='COUNT', density_group="")
     layout = _RecordingLayout()
     op.layout = layout
     op.draw(bpy.context)

@@ -183,7 +183,7 @@ PAINTED_GAIN_MIN = 1.5  # painted ratio / unpainted ratio; measured 1.83-2.18
 @requires_remesh
 def test_painted_density_group_puts_more_vertices_on_the_cows_head(addon, api, conversion):
     obj = _open_active("cow")
-    assert bpy.context.scene.esr_settings.density_group == "density"
+    assert obj.esr_settings.density_group == "density"
     v0, f0 = conversion.read_positions(obj.data), conversion.read_triangles(obj.data)
     weights = conversion.read_vertex_weights(obj, obj.data, "density")
     corner = v0[f0]
@@ -259,7 +259,7 @@ def _flip_first_face(obj):
 
 
 @pytest.mark.parametrize("sample, spoil, message", [
-    ("cow", lambda obj: setattr(bpy.context.scene.esr_settings, "density_group", "missing"),
+    ("cow", lambda obj: setattr(obj.esr_settings, "density_group", "missing"),
      "has no vertex group 'missing'"),
     ("open_mushroom", _flip_first_face, "orientation"),
 ], ids=["cow-missing-density-group", "mushroom-one-face-flipped"])
