@@ -7,7 +7,8 @@
 #     system's and, in the root, the other release's, each with its own build;
 #   - the add-on tests (tests/blender) in four Blenders, each installing the same zip: both
 #     Debian releases' Blender programs (3.4 and 4.3, `blender -b`) and PyPI's bpy modules
-#     (4.5 LTS on CPython 3.11, 5.2 LTS on CPython 3.13).
+#     (4.5 LTS on CPython 3.11, 5.2 LTS on CPython 3.13); the programs also open their window
+#     on a virtual X server and are clicked through the samples (test_window.py).
 # Every Blender suite runs even when one before it failed; the last lines name each Blender
 # with its counts. Exits non-zero when any suite fails or is empty.
 set -euo pipefail

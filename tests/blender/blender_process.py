@@ -39,6 +39,15 @@ def script_command(script, args=(), user_preferences=False):
     return [bpy.app.binary_path, "-b", *startup, "-noaudio", "--python", str(script), *tail]
 
 
+def window_command(script, args=(), user_preferences=False):
+    """`script_command` for the program with its window (no -b): on the X display of the
+    environment it is run with."""
+    assert not IS_MODULE, "the bpy module has no window"
+    startup = [] if user_preferences else ["--factory-startup"]
+    return [bpy.app.binary_path, *startup, "-noaudio", "--python", str(script),
+            "--", *map(str, args)]
+
+
 def program_command(args):
     """`blender <args>` for the program (its --command sub-commands have no module form)."""
     assert not IS_MODULE, "the bpy module has no command line"

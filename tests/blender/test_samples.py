@@ -271,3 +271,18 @@ def test_bad_input_on_a_sample_reports_error_and_changes_nothing(sample, spoil, 
         bpy.ops.object.explicit_remesh()
     assert _scene_snapshot() == objects_before
     assert _fingerprint(obj.data) == before
+
+
+# -- 5. as a newcomer finds them --------------------------------------------------------------
+
+@pytest.mark.parametrize("sample", list(SAMPLE_OBJECTS))
+def test_sample_opens_with_its_object_selected_active_and_the_sidebar_open(sample, addon):
+    """What a background Blender can see of it; test_window.py looks at the window itself
+    (the view framing it, the Remesh tab open)."""
+    _open_sample(sample)
+    name = SAMPLE_OBJECTS[sample]
+    layer = bpy.context.view_layer
+    assert layer.objects.active.name == name
+    assert [o.name for o in layer.objects.selected] == [name]
+    views = [a.spaces.active for a in bpy.data.screens["Layout"].areas if a.type == 'VIEW_3D']
+    assert views and all(view.show_region_ui for view in views)
