@@ -286,23 +286,18 @@ class Window:
 
         edge = region.x + region.width
         columns = range(max(region.x, edge - TAB_STRIP_SEARCH_PX), edge)
-        best = max(columns, key=lambda x: int(is_color(strip[:, x], active).sum()
-                                              + is_color(strip[:, x], inactive).sum()))
-        on_active, on_inactive = is_color(strip[:, best], active), is_color(strip[:, best],
-                                                                           inactive)
-        found, row = [], 0
-        while row < region.height:
-            kind = on_active[row] or on_inactive[row]
-            if not kind:
-                row += 1
-                continue
-            start, is_active = row, bool(on_active[row])
-            marks = on_active if is_active else on_inactive
-            while row < region.height and marks[row]:
-                row += 1
-            if row - start >= tab_strip_width() // 2:  # a tab, not a stray pixel of its color
-                y_top = region.y + region.height - 1 - start
-                found.append((best, y_top, y_top - (row - start - 1), is_active))
+        x = max(columns, key=lambda c: int(is_color(strip[:, c], active).sum()
+                                           + is_color(strip[:, c], inactive).sum()))
+        on_active = is_color(strip[:, x], active)
+        on_tab = on_active | is_color(strip[:, x], inactive)
+        # the runs of tab pixels, from the top: [start, end) rows; tabs have gaps between
+        bounds = np.flatnonzero(np.diff(np.concatenate([[0], on_tab.view(np.int8), [0]])))
+        found = []
+        for start, end in zip(bounds[::2], bounds[1::2]):
+            if end - start >= tab_strip_width() // 2:  # a tab, not a stray pixel of its color
+                y_top = region.y + region.height - 1 - int(start)
+                found.append((x, y_top, y_top - int(end - start - 1),
+                              bool(on_active[start:end].mean() > 0.5)))
         return found
 
 
