@@ -21,12 +21,19 @@ add_library(esr_core STATIC
   esr/tracking/patch_pool.cpp
   esr/tracking/work_mesh.cpp
   esr/tracking/surface_map.cpp
-  # pipeline: local operations, relocation, the four stages and the driver
+  # pipeline: local operations, relocation and its lanes, the four stages, the final repair and
+  # the driver
   esr/pipeline/local_ops.cpp
   esr/pipeline/relocation.cpp
-  esr/pipeline/area_remeshing.cpp
+  esr/pipeline/relocation_lanes.cpp
+  esr/pipeline/delaunay_flips.cpp
   esr/pipeline/vertex_count.cpp
+  esr/pipeline/area_remeshing.cpp
   esr/pipeline/regularization.cpp
+  esr/pipeline/angle_smoothing.cpp
+  esr/pipeline/final_repair.cpp
+  esr/pipeline/memory_guard.cpp
+  esr/pipeline/remesh_stats.cpp
   esr/pipeline/remesh.cpp
 )
 target_include_directories(esr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

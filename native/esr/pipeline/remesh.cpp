@@ -1,67 +1,24 @@
 #include "esr/pipeline/remesh.h"
 
-#include "esr/pipeline/area_remeshing.h"
-#include "esr/surface/density.h"
 #include "esr/core/errors.h"
-#include "esr/surface/features.h"
+#include "esr/pipeline/angle_smoothing.h"
+#include "esr/pipeline/area_remeshing.h"
+#include "esr/pipeline/final_repair.h"
+#include "esr/pipeline/memory_guard.h"
+#include "esr/surface/density.h"
 #include "esr/surface/pn_triangles.h"
-#include "esr/metrics/stats_report.h"
-
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
-#include <iomanip>
-#include <sstream>
-#include <string>
+#include <utility>
 
 namespace esr {
 
 namespace {
 
-// Triangles with a smallest angle below this are repaired at the end.
-constexpr double kSliverAngleRad = 10.0 * M_PI / 180.0;
-// Stage-4 Delaunay passes flip an edge that raises R only to repair a face with a smaller angle.
-// In the smoothing rounds 10 deg: at 15 they undid much of the regularization (triceratops R
-// 330 -> 458 over the last round; 3 seeds each: triceratops 14.4 -> 13.2 % irregular, helmet
-// 7.7 -> 7.5, cow and horse within 0.1). In the last passes 13.5 deg: fandisk's min angle is
-// 13.2 deg with 10 or 12 there and 18.0 with 13.5 or more, while triceratops (3 seeds) has 13.2 %
-// irregular with 10, 13.6 with 12, 13.9 with 13.5, 14.2 with 14 and 14.4 with 15. Without
-// slivers to remove, one Delaunay pass does it (flips, no moves).
+// Stage-4 Delaunay passes of the regularization rounds flip an edge that raises R only to
+// repair a face with a smallest angle under this (the final repair's passes use a larger one).
 constexpr double kRoundRepairAngleRad = 10.0 * M_PI / 180.0;
-constexpr double kFinalRepairAngleRad = 13.5 * M_PI / 180.0;
-// Faces below this smallest angle have their vertices moved for it at the very end.
-constexpr double kImproveAngleRad = 20.0 * M_PI / 180.0;
-// Passes that move each vertex to the best of a few points by its star's sum of smallest angles
-// (best_angle_target), before the sliver moves. Two, over seeds 1-3: mean min angle +0.6 deg on
-// cow, helmet, triceratops, horse, fandisk and feline (one pass +0.4), irregular share unchanged,
-// Hausdorff within the seeds' spread (cow over seeds 1-8: 5.65 -> 5.70e-3), 5-6 % more time.
-// Three since session 6, over seeds 1-8: +0.15-0.23 deg more on those six, helmet and blobby_3cc
-// (helmet 51.6 -> 51.8, blobby 51.5 -> 51.7, both now above CGAL's 51.7 / 51.6), errors within
-// 0.07e-3 but blobby's 5.0 -> 5.4e-3, about 2.5 % more time. Five since session 7 (the flip
-// search had cost 0.1-0.3 deg): seeds 1-8, cow 49.74 -> 49.84 (four) -> 49.90 (CGAL 49.8),
-// helmet 52.23 -> 52.40, horse 53.29 -> 53.46, feline (four) 51.38 -> 51.47; errors unchanged.
-constexpr int kBestAnglePasses = 5;
-// In those passes a move may lower its star's smallest angle while it stays at or above this.
-// Strictly monotone passes refused most of their moves: over seeds 1-6 this raised the mean min
-// angle by 0.4-0.5 deg (cow 49.8 -> 50.2, helmet 51.6 -> 52.0, triceratops 49.0 -> 49.5, horse
-// 52.3 -> 52.8, feline 50.9 -> 51.3) with the same Hausdorff errors (within 0.1e-3) and
-// irregular share; seeds 1-3 on fandisk, camel, elephant, mushroom and blobby +0.25-0.5 deg
-// (fandisk's error +0.2e-3 there, at CGAL's). Curve vertices keep the strict rule (try_move).
-// No floor at all gave
-// +0.6-0.8 deg but min angles 0.4-1.8 deg lower and blobby's error 7.6e-3 on seed 2; 30 deg the
-// same error; 45 and 50 deg +0.3 and +0.15 deg.
-constexpr double kBestAngleFloorRad = 40.0 * M_PI / 180.0;
-// The sliver moves' second call lets each face of a star that already fails the fidelity test
-// end up to this fraction worse than the star's worst (MoveOptions::no_worse_tolerance), its gap
-// to M_O still bounded. The helmet's worst faces were caps at input vertices of sharp rounded
-// rims (one-ring normals 90-150 deg apart) whose every move made one face a little worse (1.918
-// -> 1.938 at a step of 1 % of the star). Seeds 1-8, min angle: helmet 11.8 -> 16.6 deg (paper
-// 14.8; seeds 9-16 13.7), cow 11.9 -> 12.8, triceratops 6.1 -> 7.5, horse 9.4 -> 11.6, feline
-// 9.3 -> 10.7; Hausdorff errors and the irregular share unchanged (within 0.05e-3 and 0.05
-// points). 0.15 gave 16.5 deg on the helmet, 0.6 and 1.0 no more than 0.3. In one phase with
-// the tolerance from the start the greedy moves blocked each other (cow seed 1: 14.2 -> 12.3).
-constexpr double kSliverWorseningTolerance = 0.3;
 // Stage 1 splits edges longer than this times the size field's length before decimating.
 constexpr double kLongEdgeRatio = 4.0 / 3.0;
 
@@ -79,24 +36,148 @@ constexpr double kMinIsolatedCreaseEdges = 2.0;
 // triceratops, elephant and horse unchanged.
 constexpr double kConeTipSpacingEdges = 0.5;
 
-// Bytes of memory one output vertex needs, measured generously (mesh, properties, queues).
-constexpr double kBytesPerVertex = 2048.0;
-// Bytes one input face needs: M_O, its PN patches (408 bytes), features, the work mesh's copy
-// and both lanes' patch lists. The 1.6-million-face feline remeshed to 50,000 vertices peaked
-// at 1.73 GB, its file and soup included: about 1,000 bytes a face.
-constexpr double kBytesPerInputFace = 1000.0;
-
-double physical_memory()
+std::int64_t target_vertex_count(const RemeshOptions& options, const TriMesh& original)
 {
-    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-    return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8e9;
+    return options.target_vertex_count > 0 ? options.target_vertex_count : static_cast<std::int64_t>(original.n_vertices());
 }
 
-std::string gigabytes(double bytes)
+// Times the stages into RemeshStats::stage_seconds, one at a time, and announces each to the
+// progress as it starts.
+class StageClock {
+public:
+    StageClock(Progress& progress, double* seconds) : progress_(progress), seconds_(seconds) {}
+    ~StageClock() { stop(); }
+    void start(Stage stage)
+    {
+        stop();
+        start_ = std::chrono::steady_clock::now();
+        progress_.stage_begin(stage);
+        stage_ = stage;
+        running_ = true;
+    }
+    void stop()
+    {
+        if (!running_) return;
+        seconds_[static_cast<int>(stage_)] +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        running_ = false;
+    }
+
+private:
+    Progress& progress_;
+    double* seconds_;
+    Stage stage_ = Stage::Preparation;
+    bool running_ = false;
+    std::chrono::steady_clock::time_point start_;
+};
+
+// M_O as a surface (paper §2): its features, its PN triangles and the density Psi over it.
+struct Reference {
+    Features features;
+    PnSurface pn;
+    Density density;
+};
+
+Reference prepare_reference(const TriMesh& original, const RemeshOptions& options,
+                            const std::vector<std::pair<int, int>>& marked_edges,
+                            const std::vector<double>& density_weights, Progress& progress)
 {
-    std::ostringstream s;
-    s << std::fixed << std::setprecision(1) << bytes / 1e9 << " GB";
-    return s.str();
+    Features features = detect_features(original, feature_options(options, original), marked_edges, &progress);
+    PnSurface pn(original, features, {}, &progress);
+    DensityOptions density_options;
+    density_options.curvature_alpha = options.curvature_alpha;
+    density_options.contrast = options.density_contrast;
+    density_options.smoothing_iterations = options.density_smoothing_iterations;
+    density_options.painted_density_ratio = options.painted_density_ratio;
+    Density density(original, features, density_options, density_weights);
+    progress.poll(Stage::Preparation);
+    return {std::move(features), std::move(pn), std::move(density)};
+}
+
+// T = tau x the result's face count (paper §4.4)
+std::size_t patch_lifetime(const RemeshOptions& options, std::int64_t target)
+{
+    return static_cast<std::size_t>(options.patch_lifetime_factor * 2.0 * static_cast<double>(target)) + 1;
+}
+
+FidelityThresholds fidelity_thresholds(const RemeshOptions& options)
+{
+    return FidelityThresholds::from_angles(options.smoothness_angle_rad, options.distance_angle_rad);
+}
+
+// M and its maps onto M_O (paper §3.2, §4), and the local operations on M. Two relocation lanes,
+// each with its own surface map (patch pool and walk state), because we measure on two cores; a
+// fixed number keeps results machine-independent (feline: area remeshing 0.75 -> 0.49 s, angle
+// smoothing 0.59 -> 0.37 s).
+struct Tracking {
+    Tracking(const TriMesh& original, const Reference& reference, const RemeshOptions& options, std::int64_t target,
+             Progress& progress)
+        : map(original, reference.features, reference.pn, patch_lifetime(options, target), options.random_seed),
+          lane_map(original, reference.features, reference.pn, patch_lifetime(options, target),
+                   options.random_seed ^ 0x9e3779b97f4a7c15ull),
+          work(original, reference.features, reference.pn, &progress),
+          ops(work, map, fidelity_thresholds(options))
+    {
+    }
+
+    // What the stages work on; lane 0 relocates with `map`, lane 1 with `lane_map`.
+    StageContext context(const Density& density, const RemeshOptions& options, Progress& progress)
+    {
+        MoveOptions move;
+        move.fidelity = fidelity_thresholds(options);
+        StageContext ctx{work, map, density, ops, move, options, progress, {}, Stage::Preparation, {}, true};
+        ctx.lane_maps.push_back(&lane_map);
+        return ctx;
+    }
+
+    SurfaceMap map, lane_map;
+    WorkMesh work;
+    LocalOps ops;
+};
+
+// Starts `stage`: timed from here, announced to the progress, named by the stages' polls.
+void begin(Stage stage, StageClock& clock, StageContext& ctx)
+{
+    clock.start(stage);
+    ctx.stage = stage;
+}
+
+// Stage 1 (paper §3.4): refine what violates the fidelity criteria, then reach the vertex count.
+void reach_vertex_count(StageContext& ctx, std::int64_t target, VertexCountStats& stats)
+{
+    refine_violating_regions(ctx, stats);
+    const SizeField size(ctx.map.original(), ctx.density, target);
+    // Decimation alone would keep the input's long edges (triceratops: three times the target
+    // length), so where the input has more vertices than the target those over 4/3 of it
+    // (CGAL's threshold) are split first, and decimation takes the extra vertices away where
+    // edges are short. Seeds 4-8: triceratops 13.5 -> 12.6 % irregular and 46.9 -> 48.6 deg
+    // mean min angle, camel 7.4 -> 6.9 % and +0.6 deg, horse 7.0 -> 6.7 %, elephant 10.5 ->
+    // 9.5 %; Hausdorff errors +0.3-0.75e-3 (still under the paper's and CGAL's). When refining,
+    // the splits are the count's own, longest first; forcing them beyond the target made the
+    // cow's dense, curved regions give up vertices (error 5.7 -> 7.2e-3).
+    if (static_cast<std::int64_t>(ctx.work.live_vertex_count()) > target)
+        split_long_edges(ctx, size, kLongEdgeRatio, stats);
+    adjust_vertex_count(ctx, size, target, stats);
+    ctx.work.mesh.garbage_collection();
+}
+
+// Stages 3 and 4: connectivity regularization, then angle-based smoothing. A second round finds
+// the easy and drifting edges the smoothing uncovered (measured on the paper's models: 0.5-1.8
+// points fewer irregular vertices for about 30 % more time).
+void regularize_and_smooth(StageContext& ctx, std::int64_t target, RegularizationStats& stats, StageClock& clock)
+{
+    for (int round = 0; round < ctx.options.regularization_rounds; ++round) {
+        if (ctx.options.regularize) {
+            begin(Stage::Regularization, clock, ctx);
+            RegularizationStats pass;
+            regularize_connectivity(ctx, target, pass);
+            accumulate(stats, pass, round == 0);
+            ctx.work.mesh.garbage_collection();
+        }
+        begin(Stage::AngleSmoothing, clock, ctx);
+        angle_based_smoothing(ctx, ctx.options.angle_iterations, false, kRoundRepairAngleRad);
+        if (!ctx.options.regularize) break;  // more smoothing rounds would change nothing new
+    }
 }
 
 // A clean mesh of the live elements of M, positions only.
@@ -117,61 +198,18 @@ TriMesh extract(const TriMesh& work)
     return out;
 }
 
-// Adds a regularization pass's counts to the stage's; the energy runs from the first pass's
-// start to the last pass's end.
-void accumulate(RegularizationStats& total, const RegularizationStats& pass, bool first)
+// The counts of the run's operations, moves, lifts and patches, both lanes together.
+void count_work(const Tracking& tracking, const StageContext& ctx, RemeshStats& stats)
 {
-    total.easy_flips += pass.easy_flips;
-    total.long_splits += pass.long_splits;
-    total.short_collapses += pass.short_collapses;
-    total.drift_walks += pass.drift_walks;
-    total.drift_flips += pass.drift_flips;
-    total.drift_failures += pass.drift_failures;
-    total.isolated_moves += pass.isolated_moves;
-    total.searched_flips += pass.searched_flips;
-    total.corner_collapses += pass.corner_collapses;
-    total.refused += pass.refused;
-    total.pops += pass.pops;
-    if (first) total.energy_before = pass.energy_before;
-    total.energy_after = pass.energy_after;
-    total.stopped_by_budget = total.stopped_by_budget || pass.stopped_by_budget;
-    total.stopped_by_vertex_drift = total.stopped_by_vertex_drift || pass.stopped_by_vertex_drift;
+    stats.operations = tracking.ops.stats();
+    stats.moves = ctx.moves;
+    stats.tracking = tracking.map.stats();
+    stats.tracking += tracking.lane_map.stats();
+    stats.patches = tracking.map.pool_stats();
+    stats.patches += tracking.lane_map.pool_stats();
 }
-
-class StageTimer {
-public:
-    StageTimer(Progress& progress, double* seconds, Stage stage) : seconds_(seconds), stage_(stage)
-    {
-        progress.stage_begin(stage);
-    }
-    ~StageTimer() { seconds_[static_cast<int>(stage_)] += elapsed(); }
-    double elapsed() const
-    {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    }
-
-private:
-    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-    double* seconds_;
-    Stage stage_;
-};
 
 }  // namespace
-
-void check_memory(std::size_t input_faces, std::int64_t target, double machine_bytes)
-{
-    const double for_target = static_cast<double>(target) * kBytesPerVertex;
-    if (for_target > machine_bytes || target >= (std::int64_t(1) << 30))
-        throw InvalidInputError("target_vertex_count = " + std::to_string(target) +
-                                " is more than this machine can hold (about " +
-                                std::to_string(static_cast<long long>(machine_bytes / kBytesPerVertex)) + " vertices)");
-    // A run past physical memory would swap for hours or be killed, and Blender with it.
-    const double needed = static_cast<double>(input_faces) * kBytesPerInputFace + for_target;
-    if (needed > machine_bytes)
-        throw InvalidInputError("remeshing " + std::to_string(input_faces) + " faces needs about " + gigabytes(needed) +
-                                ", more than this machine's " + gigabytes(machine_bytes) +
-                                " of memory: reduce the input first (e.g. Blender's Decimate modifier)");
-}
 
 FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& original)
 {
@@ -202,206 +240,37 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     Progress& progress = progress_in ? *progress_in : no_progress;
     RemeshResult result;
     RemeshStats& stats = result.stats;
-    const std::int64_t target =
-        options.target_vertex_count > 0 ? options.target_vertex_count : static_cast<std::int64_t>(original.n_vertices());
+    const std::int64_t target = target_vertex_count(options, original);
     check_memory(original.n_faces(), target, physical_memory());
     stats.target_vertex_count = target;
+    StageClock clock(progress, stats.stage_seconds);
 
-    // preparation: features, PN surface, density, tracking
-    std::optional<StageTimer> timer;
-    timer.emplace(progress, stats.stage_seconds, Stage::Preparation);
+    clock.start(Stage::Preparation);
     stats.quality_before = measure_quality(original, &progress);
     progress.poll(Stage::Preparation);
-    const Features features = detect_features(original, feature_options(options, original), marked_edges, &progress);
-    stats.feature_edges = features.feature_edge_count;
-    stats.corners = features.corner_count;
-    stats.curves = features.curves.size();
-    const PnSurface pn(original, features, {}, &progress);
-    DensityOptions density_options;
-    density_options.curvature_alpha = options.curvature_alpha;
-    density_options.contrast = options.density_contrast;
-    density_options.smoothing_iterations = options.density_smoothing_iterations;
-    density_options.painted_density_ratio = options.painted_density_ratio;
-    const Density density(original, features, density_options, density_weights);
-    progress.poll(Stage::Preparation);
-    // T = tau x the result's face count (paper §4.4)
-    const auto lifetime = static_cast<std::size_t>(options.patch_lifetime_factor * 2.0 * static_cast<double>(target)) + 1;
-    SurfaceMap map(original, features, pn, lifetime, options.random_seed);
-    progress.poll(Stage::Preparation);
-    WorkMesh work(original, features, pn, &progress);
-    const FidelityThresholds fidelity =
-        FidelityThresholds::from_angles(options.smoothness_angle_rad, options.distance_angle_rad);
-    LocalOps ops(work, map, fidelity);
-    MoveOptions move;
-    move.fidelity = fidelity;
-    StageContext ctx{work, map, density, ops, move, options, progress, {}, Stage::Preparation, {}, true};
-    // A second relocation lane with its own patch pool and walk state (relocation_pass). Two
-    // lanes because we measure on two cores; a fixed number keeps results machine-independent.
-    // Feline: area remeshing 0.75 -> 0.49 s, angle smoothing 0.59 -> 0.37 s.
-    SurfaceMap lane_map(original, features, pn, lifetime, options.random_seed ^ 0x9e3779b97f4a7c15ull);
-    ctx.lane_maps.push_back(&lane_map);
+    const Reference reference = prepare_reference(original, options, marked_edges, density_weights, progress);
+    stats.feature_edges = reference.features.feature_edge_count;
+    stats.corners = reference.features.corner_count;
+    stats.curves = reference.features.curves.size();
+    Tracking tracking(original, reference, options, target, progress);
+    StageContext ctx = tracking.context(reference.density, options, progress);
     progress.checkpoint(Stage::Preparation, 1.0);
-    timer.reset();
 
-    // stage 1: refine what violates the fidelity criteria, then reach the vertex count
-    timer.emplace(progress, stats.stage_seconds, Stage::VertexCount);
-    ctx.stage = Stage::VertexCount;
-    refine_violating_regions(ctx, stats.vertex_count);
-    const SizeField size(original, density, target);
-    // Decimation alone would keep the input's long edges (triceratops: three times the target
-    // length), so where the input has more vertices than the target those over 4/3 of it
-    // (CGAL's threshold) are split first, and decimation takes the extra vertices away where
-    // edges are short. Seeds 4-8: triceratops 13.5 -> 12.6 % irregular and 46.9 -> 48.6 deg
-    // mean min angle, camel 7.4 -> 6.9 % and +0.6 deg, horse 7.0 -> 6.7 %, elephant 10.5 ->
-    // 9.5 %; Hausdorff errors +0.3-0.75e-3 (still under the paper's and CGAL's). When refining,
-    // the splits are the count's own, longest first; forcing them beyond the target made the
-    // cow's dense, curved regions give up vertices (error 5.7 -> 7.2e-3).
-    if (static_cast<std::int64_t>(work.live_vertex_count()) > target)
-        split_long_edges(ctx, size, kLongEdgeRatio, stats.vertex_count);
-    adjust_vertex_count(ctx, size, target, stats.vertex_count);
-    work.mesh.garbage_collection();
-    timer.reset();
-
-    // stage 2: area-based remeshing
-    timer.emplace(progress, stats.stage_seconds, Stage::AreaRemeshing);
-    ctx.stage = Stage::AreaRemeshing;
+    begin(Stage::VertexCount, clock, ctx);
+    reach_vertex_count(ctx, target, stats.vertex_count);
+    begin(Stage::AreaRemeshing, clock, ctx);
     area_based_remeshing(ctx, options.area_steps, options.area_iterations_per_step, Stage::AreaRemeshing);
-    timer.reset();
+    regularize_and_smooth(ctx, target, stats.regularization, clock);
+    begin(Stage::AngleSmoothing, clock, ctx);
+    final_repair(ctx);
 
-    // stages 3 and 4: connectivity regularization, then angle-based smoothing. A second round
-    // finds the easy and drifting edges the smoothing uncovered (measured on the paper's models:
-    // 0.5-1.8 points fewer irregular vertices for about 30 % more time).
-    for (int round = 0; round < options.regularization_rounds; ++round) {
-        if (options.regularize) {
-            timer.emplace(progress, stats.stage_seconds, Stage::Regularization);
-            ctx.stage = Stage::Regularization;
-            RegularizationStats pass;
-            regularize_connectivity(ctx, target, pass);
-            accumulate(stats.regularization, pass, round == 0);
-            work.mesh.garbage_collection();
-            timer.reset();
-        }
-        timer.emplace(progress, stats.stage_seconds, Stage::AngleSmoothing);
-        ctx.stage = Stage::AngleSmoothing;
-        angle_based_smoothing(ctx, options.angle_iterations, false, kRoundRepairAngleRad);
-        timer.reset();
-        if (!options.regularize) break;  // more smoothing rounds would change nothing new
-    }
-    // last, the slivers that smoothing and flips left (a little: cow min angle 1.5 -> 1.9 deg)
-    timer.emplace(progress, stats.stage_seconds, Stage::AngleSmoothing);
-    // valence-3 vertices that fidelity kept through regularization (3 seeds: feline min angle
-    // 5.2 -> 5.9 deg, the rest unchanged)
-    const std::size_t threes = remove_valence_three(ctx);
-    if (remove_slivers(ctx, kSliverAngleRad) + threes > 0) {
-        work.mesh.garbage_collection();
-        angle_based_smoothing(ctx, 2, true, kFinalRepairAngleRad);
-    } else {
-        delaunay_flip_pass(ctx, true, kFinalRepairAngleRad);
-    }
-    // then every vertex to the best of a few nearby points by its star's angles (kBestAnglePasses)
-    MoveOptions monotone = ctx.move;
-    monotone.keep_min_angle = true;  // the star's smallest angle never falls below 40 deg
-    monotone.min_angle_floor_rad = kBestAngleFloorRad;
-    for (int i = 0; i < kBestAnglePasses; ++i) relocation_pass(ctx, RelocationMode::BestAngle, monotone);
-    // and last the vertices of the faces still under 20 deg move where their smallest angle grows
-    // (3 seeds: fandisk min angle 14.8 -> 19.8 deg, horse 9.0 -> 10.8, feline 4.1 -> 5.2,
-    // blobby 14.1 -> 20.2; irregular share and Hausdorff error unchanged)
-    // (kSliverWorseningTolerance: first strict, then loosened)
-    for (double tolerance : {0.0, kSliverWorseningTolerance})
-        if (improve_slivers(ctx, kImproveAngleRad, 3, tolerance) > 0) delaunay_flip_pass(ctx, true, kFinalRepairAngleRad);
-    timer.reset();
-
-    timer.emplace(progress, stats.stage_seconds, Stage::Output);
-    result.mesh = extract(work.mesh);
+    begin(Stage::Output, clock, ctx);
+    result.mesh = extract(tracking.work.mesh);
     stats.quality_after = measure_quality(result.mesh);
-    stats.operations = ops.stats();
-    stats.moves = ctx.moves;
-    stats.tracking = map.stats();
-    stats.tracking += lane_map.stats();
-    stats.patches = map.pool_stats();
-    stats.patches += lane_map.pool_stats();
-    timer.reset();
+    count_work(tracking, ctx, stats);
+    clock.stop();
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
-}
-
-Record remesh_stats_record(const RemeshStats& s)
-{
-    auto counts = [](const OpCounts& c) {
-        Record r = Record::object();
-        r.set("applied", c.applied);
-        r.set("refused_topology", c.topology);
-        r.set("refused_feature", c.feature);
-        r.set("refused_geometry", c.geometry);
-        r.set("refused_no_gain", c.no_gain);
-        r.set("refused_patch", c.patch_failed);
-        r.set("refused_fidelity", c.inadmissible);
-        return r;
-    };
-    Record r = Record::object();
-    r.set("quality_before", quality_record(s.quality_before));
-    r.set("quality_after", quality_record(s.quality_after));
-    r.set("target_vertex_count", s.target_vertex_count);
-    r.set("seconds", s.seconds);
-    Record stages = Record::object();
-    for (int i = 0; i < 6; ++i) stages.set(to_string(static_cast<Stage>(i)), s.stage_seconds[i]);
-    r.set("stage_seconds", std::move(stages));
-    Record features = Record::object();
-    features.set("feature_edges", s.feature_edges);
-    features.set("corners", s.corners);
-    features.set("curves", s.curves);
-    r.set("features", std::move(features));
-    Record vc = Record::object();
-    vc.set("rounds", s.vertex_count.rounds);
-    vc.set("splits", s.vertex_count.splits);
-    vc.set("collapses", s.vertex_count.collapses);
-    vc.set("refinement_splits", s.vertex_count.refinement_splits);
-    vc.set("long_splits", s.vertex_count.long_splits);
-    vc.set("inadmissible_faces_before", s.vertex_count.inadmissible_faces_before);
-    vc.set("inadmissible_faces_after", s.vertex_count.inadmissible_faces_after);
-    vc.set("reached", s.vertex_count.reached);
-    r.set("vertex_count", std::move(vc));
-    Record rg = Record::object();
-    rg.set("easy_flips", s.regularization.easy_flips);
-    rg.set("long_splits", s.regularization.long_splits);
-    rg.set("short_collapses", s.regularization.short_collapses);
-    rg.set("drift_walks", s.regularization.drift_walks);
-    rg.set("drift_flips", s.regularization.drift_flips);
-    rg.set("drift_failures", s.regularization.drift_failures);
-    rg.set("isolated_moves", s.regularization.isolated_moves);
-    rg.set("searched_flips", s.regularization.searched_flips);
-    rg.set("corner_collapses", s.regularization.corner_collapses);
-    rg.set("refused", s.regularization.refused);
-    rg.set("energy_before", s.regularization.energy_before);
-    rg.set("energy_after", s.regularization.energy_after);
-    rg.set("stopped_by_budget", s.regularization.stopped_by_budget);
-    rg.set("stopped_by_vertex_drift", s.regularization.stopped_by_vertex_drift);
-    r.set("regularization", std::move(rg));
-    Record ops = Record::object();
-    ops.set("flips", counts(s.operations.flips));
-    ops.set("splits", counts(s.operations.splits));
-    ops.set("collapses", counts(s.operations.collapses));
-    r.set("operations", std::move(ops));
-    Record mv = Record::object();
-    mv.set("moved", s.moves.moved);
-    mv.set("refused_outside_kernel", s.moves.outside_kernel);
-    mv.set("refused_patch", s.moves.patch_failed);
-    mv.set("refused_fold_over", s.moves.fold_over);
-    mv.set("refused_fidelity", s.moves.inadmissible);
-    mv.set("refused_min_angle", s.moves.no_gain);
-    r.set("moves", std::move(mv));
-    Record tr = Record::object();
-    tr.set("lifts", s.tracking.lifts);
-    tr.set("same_face_lifts", s.tracking.same_face_lifts);
-    tr.set("patch_lifts", s.tracking.patch_lifts);
-    tr.set("walk_faces_visited", s.tracking.walk_faces_visited);
-    tr.set("patch_failures", s.tracking.patch_failures);
-    tr.set("patches_built", s.patches.built);
-    tr.set("patch_hits", s.patches.hits);
-    tr.set("patches_peak", s.patches.peak_alive);
-    tr.set("patch_peak_bytes", s.patches.peak_bytes);
-    r.set("tracking", std::move(tr));
-    return r;
 }
 
 }  // namespace esr

@@ -1,6 +1,9 @@
 // End to end on meshes built in code (ALGORITHM.md §20): topology kept, counts reached,
 // features kept, good triangles, determinism, cancellation.
+#include "esr/pipeline/angle_smoothing.h"
 #include "esr/pipeline/area_remeshing.h"
+#include "esr/pipeline/final_repair.h"
+#include "esr/pipeline/memory_guard.h"
 #include "esr/surface/features.h"
 #include "esr/metrics/metrics.h"
 #include "esr/pipeline/regularization.h"
