@@ -134,6 +134,11 @@ def run_best_of(cmd, timeout_s, repeats):
     return best
 
 
+def set_arguments(args):
+    """--set NAME=VALUE for every --set given to the benchmark (options and tuning values)."""
+    return [a for item in args.set for a in ("--set", item)]
+
+
 def first_line(text, fallback="no message"):
     for line in text.splitlines():
         if line.strip():
@@ -271,7 +276,7 @@ def bench_model(args, name, target, out_dir):
     for seed in args.seeds:
         ours_path.unlink(missing_ok=True)  # a kept file from an earlier run must not be measured
         cmd = [str(args.esr), str(model_path), str(ours_path),
-               "--target-vertices", str(target), "--seed", str(seed)]
+               "--target-vertices", str(target), "--seed", str(seed), *set_arguments(args)]
         run = run_timed(cmd, args.timeout)
         if run.returncode != 0 or not ours_path.exists():
             reason = (first_line(run.stderr, f"exit status {run.returncode}")
@@ -322,7 +327,7 @@ def bench_model(args, name, target, out_dir):
         # together (until session 5 the two were timed minutes apart)
         timing_path = out_dir / f"{name}.timing.off"
         ours_cmd = [str(args.esr), str(model_path), str(timing_path),
-                    "--target-vertices", str(target), "--seed", str(args.seeds[0])]
+                    "--target-vertices", str(target), "--seed", str(args.seeds[0]), *set_arguments(args)]
         ours_runs, cgal_runs = [], []
         try:
             for _ in range(args.repeats):
@@ -483,6 +488,9 @@ def parse_args(argv):
                         help="timed runs per remesher, alternating ours and CGAL's; the fastest "
                              "of each counts (default 1)")
     parser.add_argument("--timeout", type=float, default=1800.0, help="seconds per process")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="passed to every run of ours: an option or a tuning value "
+                             "(native/esr/core/tuning.h), e.g. --set best_angle_passes=3")
     parser.add_argument("--seeds", default="1,2,3,4,5,6,7,8",
                         help="our runs, one per seed; quality is their mean (default 1-8: a run "
                              "depends on its visiting order, which the seed picks, by up to a "

@@ -8,6 +8,7 @@ target_include_directories(esr_test_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 # Unit tests: meshes built in code, seconds in all. One file per module, in the layers of native/esr.
 add_executable(esr_unit_tests
   cpp/core/options_test.cpp
+  cpp/core/tuning_test.cpp
   cpp/core/record_test.cpp
   cpp/io/mesh_io_test.cpp
   cpp/metrics/metrics_test.cpp

@@ -42,7 +42,8 @@ const char* kUsage =
     "  --features-out FILE.obj   write the creases and corners found in INPUT (OBJ lines and\n"
     "                            points over its vertices; Blender imports it) to check them\n"
     "  --set NAME=VALUE          any field of RemeshOptions (angles in radians), e.g.\n"
-    "                            --set angle_iterations=10\n"
+    "                            --set angle_iterations=10, or a tuning value of\n"
+    "                            esr/core/tuning.h (angles in degrees)\n"
     "\n"
     "  --stats ORIGINAL [OTHER]  print the quality of ORIGINAL, or of OTHER against ORIGINAL\n"
     "                            (with Hausdorff and RMS distances over ORIGINAL's bbox diagonal)\n"
@@ -98,8 +99,31 @@ std::vector<double> read_weights(const std::string& path)
     return w;
 }
 
-// --set NAME=VALUE for any RemeshOptions field (the names of RemeshOptions.field_names()).
-void set_option(esr::RemeshOptions& options, const std::string& assignment)
+// `text` read into `field` (a bool, a number or an integer), for --set NAME=VALUE.
+template <class T>
+void assign(T& field, const std::string& name, const std::string& text)
+{
+    if constexpr (std::is_same_v<T, bool>) {
+        if (text != "true" && text != "false" && text != "1" && text != "0")
+            throw UsageError("--set " + name + " needs true or false, got '" + text + "'");
+        field = text == "true" || text == "1";
+    } else if constexpr (std::is_floating_point_v<T>) {
+        field = parse_real("--set " + name, text);
+    } else {
+        try {
+            std::size_t used = 0;
+            const long long v = std::stoll(text, &used);
+            if (used != text.size()) throw std::invalid_argument(text);
+            field = static_cast<T>(v);
+        } catch (const std::exception&) {
+            throw UsageError("--set " + name + " needs an integer, got '" + text + "'");
+        }
+    }
+}
+
+// --set NAME=VALUE for any RemeshOptions field (the names of RemeshOptions.field_names()) or
+// any tuning value (esr/core/tuning.h: not user options, but a benchmark may measure others).
+void set_option(esr::RemeshOptions& options, esr::Tuning& tuning, const std::string& assignment)
 {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos) throw UsageError("--set needs NAME=VALUE, got '" + assignment + "'");
@@ -108,32 +132,22 @@ void set_option(esr::RemeshOptions& options, const std::string& assignment)
     esr::for_each_option([&](const char* field, auto member, const char*) {
         if (name != field) return;
         found = true;
-        using T = std::remove_reference_t<decltype(options.*member)>;
-        if constexpr (std::is_same_v<T, bool>) {
-            if (text != "true" && text != "false" && text != "1" && text != "0")
-                throw UsageError("--set " + name + " needs true or false, got '" + text + "'");
-            options.*member = text == "true" || text == "1";
-        } else if constexpr (std::is_floating_point_v<T>) {
-            options.*member = parse_real("--set " + name, text);
-        } else {
-            try {
-                std::size_t used = 0;
-                const long long v = std::stoll(text, &used);
-                if (used != text.size()) throw std::invalid_argument(text);
-                options.*member = static_cast<T>(v);
-            } catch (const std::exception&) {
-                throw UsageError("--set " + name + " needs an integer, got '" + text + "'");
-            }
-        }
+        assign(options.*member, name, text);
     });
-    if (!found) throw UsageError("--set: no option named '" + name + "'");
+    esr::for_each_tuning([&](const char* field, auto member) {
+        if (name != field) return;
+        found = true;
+        assign(tuning.*member, name, text);
+    });
+    if (!found) throw UsageError("--set: no option or tuning value named '" + name + "'");
 }
 
 // The features remesh() will keep, for the eye: every vertex of the input as read, each feature
 // edge as an OBJ line, each corner as an OBJ point.
-void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options, const std::string& path)
+void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options, const esr::Tuning& tuning,
+                    const std::string& path)
 {
-    const esr::Features features = esr::detect_features(mesh, esr::feature_options(options, mesh));
+    const esr::Features features = esr::detect_features(mesh, esr::feature_options(options, mesh, tuning));
     std::ofstream out(path);
     if (!out) throw esr::RemeshError("cannot write '" + path + "'");
     out << "# esr-remesh features: " << features.feature_edge_count << " feature edges, " << features.corner_count
@@ -153,15 +167,17 @@ void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options,
     if (!out) throw esr::RemeshError("cannot write '" + path + "'");
 }
 
-int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options, bool target_given,
-               const std::string& weights_path, const std::string& stats_path, const std::string& features_path)
+int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options, const esr::Tuning& tuning,
+               bool target_given, const std::string& weights_path, const std::string& stats_path,
+               const std::string& features_path)
 {
     if (files.size() != 2) throw UsageError("remeshing takes INPUT and OUTPUT");
     if (!target_given) throw UsageError("give --target-vertices N");
     if (options.target_vertex_count <= 0)
         throw esr::InvalidInputError("--target-vertices must be > 0, got " + std::to_string(options.target_vertex_count));
+    esr::validate(tuning);
     const esr::InputMesh input = esr::read_mesh(files[0]);
-    if (!features_path.empty()) write_features(input.mesh, options, features_path);
+    if (!features_path.empty()) write_features(input.mesh, options, tuning, features_path);
     std::vector<double> weights;
     if (!weights_path.empty()) {
         const std::vector<double> given = read_weights(weights_path);
@@ -171,7 +187,7 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
                                          " input vertices");
         for (auto i : input.input_vertex_of) weights.push_back(given[static_cast<std::size_t>(i)]);
     }
-    const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights);
+    const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights, nullptr, tuning);
     esr::write_mesh(result.mesh, files[1]);
     const esr::Record record = esr::remesh_stats_record(result.stats);
     if (!stats_path.empty()) {
@@ -192,6 +208,7 @@ int run(const std::vector<std::string>& args)
     bool stats = false, compact = false, target_given = false;
     esr::DistanceOptions distance;
     esr::RemeshOptions options;
+    esr::Tuning tuning;
     std::string weights_path, stats_path, features_path;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
@@ -234,7 +251,7 @@ int run(const std::vector<std::string>& args)
         } else if (a == "--no-regularize") {
             options.regularize = false;
         } else if (a == "--set") {
-            set_option(options, value());
+            set_option(options, tuning, value());
         } else if (a == "--compact") {
             compact = true;
         } else if (!a.empty() && a[0] == '-') {
@@ -243,7 +260,7 @@ int run(const std::vector<std::string>& args)
             files.push_back(a);
         }
     }
-    if (!stats) return run_remesh(files, options, target_given, weights_path, stats_path, features_path);
+    if (!stats) return run_remesh(files, options, tuning, target_given, weights_path, stats_path, features_path);
     if (files.empty() || files.size() > 2) throw UsageError("--stats takes one or two mesh files");
 
     const esr::InputMesh original = esr::read_mesh(files[0]);

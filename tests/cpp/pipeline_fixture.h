@@ -16,6 +16,7 @@ namespace esr::test {
 struct Pipeline {
     TriMesh original;
     RemeshOptions options;
+    Tuning tuning;
     Features features;
     std::unique_ptr<PnSurface> pn;
     std::unique_ptr<Density> density;
@@ -38,7 +39,7 @@ struct Pipeline {
         ops = std::make_unique<LocalOps>(*work, *map, fidelity);
         MoveOptions move;
         move.fidelity = fidelity;
-        ctx = std::make_unique<StageContext>(StageContext{*work, *map, *density, *ops, move, options, progress, {}, Stage::Preparation, {}, true});
+        ctx = std::make_unique<StageContext>(StageContext{*work, *map, *density, *ops, move, options, tuning, progress, {}, Stage::Preparation, {}, true});
     }
 };
 

@@ -81,3 +81,23 @@ def test_features_out_lists_the_detected_creases_and_corners(cli, models, tmp_pa
     assert len(corners) == expected["corners"] > 0
     assert all(1 <= i <= n_vertices for e in edges for i in e) and all(1 <= i <= n_vertices for i in corners)
     assert lines[0].startswith("# esr-remesh features: %d feature edges" % expected["feature_edges"])
+
+
+def test_set_reaches_options_and_tuning_values(cli, models, tmp_path):
+    def remesh(name, *sets):
+        out = tmp_path / name
+        r = run(cli, models / "helmet.off", out, "--target-vertices", 800,
+                *[a for s in sets for a in ("--set", s)])
+        return r, out
+    r, default = remesh("default.off")
+    assert r.returncode == 0, r.stderr
+    r, same = remesh("same.off", "corner_angle_deg=45", "angle_iterations=6")  # the defaults, spelt out
+    assert r.returncode == 0, r.stderr
+    assert same.read_bytes() == default.read_bytes()
+    r, other = remesh("other.off", "best_angle_passes=0")
+    assert r.returncode == 0, r.stderr
+    assert other.read_bytes() != default.read_bytes()
+    r, _ = remesh("nope.off", "nope=1")
+    assert r.returncode == 2 and "'nope'" in r.stderr
+    r, _ = remesh("bad.off", "corner_angle_deg=200")
+    assert r.returncode == 2 and "corner_angle_deg" in r.stderr and "200" in r.stderr

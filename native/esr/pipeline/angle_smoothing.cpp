@@ -2,12 +2,6 @@
 
 namespace esr {
 
-namespace {
-// Stage 4's gap for moves refused for fidelity (MoveOptions::relaxed_gap_fraction): 0.01 and 0.03 gave the same quality, 0.1 raised the
-// cow's error to 6.0e-3 (seeds 1-6).
-constexpr double kSmoothingGapFraction = 0.01;
-}  // namespace
-
 void angle_based_smoothing(StageContext& ctx, int passes, bool monotone, double repair_angle_rad)
 {
     MoveOptions move = ctx.move;
@@ -19,7 +13,7 @@ void angle_based_smoothing(StageContext& ctx, int passes, bool monotone, double 
     // (triceratops 5.8 -> 5.5), Hausdorff errors within 0.08e-3 (cow 5.65 -> 5.63, helmet 6.58 ->
     // 6.52, feline 3.64 -> 3.70). All stages with 0.1 (the sliver moves' value) raised the errors
     // by 0.2-0.5e-3 (cow 6.2e-3); stage 2 as well, at 0.03: cow and helmet 0.3 points more irregular.
-    move.relaxed_gap_fraction = kSmoothingGapFraction;
+    move.relaxed_gap_fraction = ctx.tuning.smoothing_gap_fraction;
     for (int p = 0; p < passes; ++p) {
         relocation_pass(ctx, p % 2 == 0 ? RelocationMode::Angle : RelocationMode::Centroid, move);
         delaunay_flip_pass(ctx, true, repair_angle_rad);

@@ -25,7 +25,7 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
     std::vector<char> raises(m.n_edges(), 0), changed(m.n_edges(), 0);
     std::vector<double> before_tan(m.n_edges(), 0.0);  // the faces' smallest angle, as min_angle_tan
     auto angle_rule = [&](TriMesh::EdgeHandle e) {
-        return !m.is_boundary(e) && flip_raises_min_angle(m, e, kDelaunayMinGainRad, &before_tan[e.idx()]);
+        return !m.is_boundary(e) && flip_raises_min_angle(m, e, ctx.tuning.delaunay_min_gain_rad, &before_tan[e.idx()]);
     };
     auto rule_range = [&](std::size_t from, std::size_t to) {
         for (std::size_t i = from; i < to; ++i) {
@@ -61,7 +61,7 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
             repair = before_tan[e.idx()] < repair_tan;
             if (!repair && flip_valence_energy_change(ctx.work, e) > 0) continue;
         }
-        if (ctx.ops.flip(e, true, kDelaunayMinGainRad, repair) != OpRefusal::None) continue;
+        if (ctx.ops.flip(e, true, ctx.tuning.delaunay_min_gain_rad, repair) != OpRefusal::None) continue;
         ++flips;
         changed[e.idx()] = 1;  // the new diagonal
         // the four edges of the quad may now be flippable

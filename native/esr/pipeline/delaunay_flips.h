@@ -8,11 +8,8 @@
 
 namespace esr {
 
-/// A Delaunay flip must raise the smallest angle by more than this (LocalOps::flip).
-inline constexpr double kDelaunayMinGainRad = 1e-3;
-
-/// Flips every non-feature edge whose flip raises the smallest of its six angles (§11.3), until
-/// none does; bounded by 20 x the edge count. With `keep_regularity`, flips that raise the
+/// Flips every non-feature edge whose flip raises the smallest of its six angles by more than
+/// Tuning::delaunay_min_gain_rad (§11.3), until none does; bounded by 20 x the edge count. With `keep_regularity`, flips that raise the
 /// valence energy R (§5) are made only to repair a triangle whose smallest angle is below
 /// `repair_angle_rad`, so the pass does not undo the regularization.
 /// Returns the number of flips.

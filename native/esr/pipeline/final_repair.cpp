@@ -10,55 +10,6 @@ namespace esr {
 
 namespace {
 
-// Triangles with a smallest angle below this are repaired at the end.
-constexpr double kSliverAngleRad = 10.0 * M_PI / 180.0;
-// Stage-4 Delaunay passes flip an edge that raises R only to repair a face with a smaller angle.
-// In the smoothing rounds 10 deg: at 15 they undid much of the regularization (triceratops R
-// 330 -> 458 over the last round; 3 seeds each: triceratops 14.4 -> 13.2 % irregular, helmet
-// 7.7 -> 7.5, cow and horse within 0.1). In the last passes 13.5 deg: fandisk's min angle is
-// 13.2 deg with 10 or 12 there and 18.0 with 13.5 or more, while triceratops (3 seeds) has 13.2 %
-// irregular with 10, 13.6 with 12, 13.9 with 13.5, 14.2 with 14 and 14.4 with 15. Without
-// slivers to remove, one Delaunay pass does it (flips, no moves).
-constexpr double kFinalRepairAngleRad = 13.5 * M_PI / 180.0;
-// Faces below this smallest angle have their vertices moved for it at the very end.
-constexpr double kImproveAngleRad = 20.0 * M_PI / 180.0;
-// Passes that move each vertex to the best of a few points by its star's sum of smallest angles
-// (best_angle_target), before the sliver moves. Two, over seeds 1-3: mean min angle +0.6 deg on
-// cow, helmet, triceratops, horse, fandisk and feline (one pass +0.4), irregular share unchanged,
-// Hausdorff within the seeds' spread (cow over seeds 1-8: 5.65 -> 5.70e-3), 5-6 % more time.
-// Three since session 6, over seeds 1-8: +0.15-0.23 deg more on those six, helmet and blobby_3cc
-// (helmet 51.6 -> 51.8, blobby 51.5 -> 51.7, both now above CGAL's 51.7 / 51.6), errors within
-// 0.07e-3 but blobby's 5.0 -> 5.4e-3, about 2.5 % more time. Five since session 7 (the flip
-// search had cost 0.1-0.3 deg): seeds 1-8, cow 49.74 -> 49.84 (four) -> 49.90 (CGAL 49.8),
-// helmet 52.23 -> 52.40, horse 53.29 -> 53.46, feline (four) 51.38 -> 51.47; errors unchanged.
-constexpr int kBestAnglePasses = 5;
-// In those passes a move may lower its star's smallest angle while it stays at or above this.
-// Strictly monotone passes refused most of their moves: over seeds 1-6 this raised the mean min
-// angle by 0.4-0.5 deg (cow 49.8 -> 50.2, helmet 51.6 -> 52.0, triceratops 49.0 -> 49.5, horse
-// 52.3 -> 52.8, feline 50.9 -> 51.3) with the same Hausdorff errors (within 0.1e-3) and
-// irregular share; seeds 1-3 on fandisk, camel, elephant, mushroom and blobby +0.25-0.5 deg
-// (fandisk's error +0.2e-3 there, at CGAL's). Curve vertices keep the strict rule (try_move).
-// No floor at all gave
-// +0.6-0.8 deg but min angles 0.4-1.8 deg lower and blobby's error 7.6e-3 on seed 2; 30 deg the
-// same error; 45 and 50 deg +0.3 and +0.15 deg.
-constexpr double kBestAngleFloorRad = 40.0 * M_PI / 180.0;
-// The sliver moves' second call lets each face of a star that already fails the fidelity test
-// end up to this fraction worse than the star's worst (MoveOptions::no_worse_tolerance), its gap
-// to M_O still bounded. The helmet's worst faces were caps at input vertices of sharp rounded
-// rims (one-ring normals 90-150 deg apart) whose every move made one face a little worse (1.918
-// -> 1.938 at a step of 1 % of the star). Seeds 1-8, min angle: helmet 11.8 -> 16.6 deg (paper
-// 14.8; seeds 9-16 13.7), cow 11.9 -> 12.8, triceratops 6.1 -> 7.5, horse 9.4 -> 11.6, feline
-// 9.3 -> 10.7; Hausdorff errors and the irregular share unchanged (within 0.05e-3 and 0.05
-// points). 0.15 gave 16.5 deg on the helmet, 0.6 and 1.0 no more than 0.3. In one phase with
-// the tolerance from the start the greedy moves blocked each other (cow seed 1: 14.2 -> 12.3).
-constexpr double kSliverWorseningTolerance = 0.3;
-
-constexpr double kSliverErrorBudget = 0.5;
-// The sliver moves' second try (MoveOptions::relaxed_gap_fraction): 0.1 keeps every Hausdorff
-// error of seeds 1-6 on the paper models as it was; 0.2 raised the cow's to 6.4e-3 on seed 2
-// (5.9 before).
-constexpr double kRelaxedGapFraction = 0.1;
-
 // The smallest angle of the star's triangles with the centre at c, in the map; -1 if one folds.
 double star_min_angle(const StarMap& star, const Eigen::Vector2d& c)
 {
@@ -107,7 +58,7 @@ std::size_t improve_sliver_round(StageContext& ctx, double max_angle_rad, const 
         if (ranked.empty()) continue;  // nothing to try: spare the star's fidelity errors
         std::stable_sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
         // The star's worst fidelity error (err of §4.1, admissible up to 1) may grow only up to
-        // kSliverErrorBudget: admissible moves chosen by angle alone raised triceratops'
+        // Tuning::sliver_error_budget: admissible moves chosen by angle alone raised triceratops'
         // Hausdorff error from 4.7 to 7.4e-3 (seed 1); never raising it kept fandisk's min
         // angle at 16.8 deg (3 seeds), this budget 19.8 with the same errors.
         auto worst_error = [&] {
@@ -116,7 +67,7 @@ std::size_t improve_sliver_round(StageContext& ctx, double max_angle_rad, const 
             return e;
         };
         const double allowed =
-            std::max(worst_error() * (1.0 + move.no_worse_tolerance), kSliverErrorBudget);
+            std::max(worst_error() * (1.0 + move.no_worse_tolerance), ctx.tuning.sliver_error_budget);
         for (const auto& candidate : ranked) {
             const SurfacePoint old_point = ctx.work.surface(v);
             const Vec3 old_normal = ctx.work.surface_normal(v), old_x = m.point(v);
@@ -173,7 +124,7 @@ std::size_t remove_slivers(StageContext& ctx, double max_angle_rad)
         std::vector<std::pair<double, TriMesh::EdgeHandle>> edges;
         for (auto h : m.fh_range(f)) edges.emplace_back(m.calc_edge_sqr_length(m.edge_handle(h)), m.edge_handle(h));
         std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
-        if (ctx.ops.flip(edges.front().second, true, kDelaunayMinGainRad, true) == OpRefusal::None ||
+        if (ctx.ops.flip(edges.front().second, true, ctx.tuning.delaunay_min_gain_rad, true) == OpRefusal::None ||
             ctx.ops.collapse_edge(edges.back().second, true) == OpRefusal::None)
             ++done;
     }
@@ -191,7 +142,7 @@ std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds,
     // 10.2, triceratops 5.1 -> 5.8, horse 10.9 -> 11.1, feline 5.8 -> 5.9; irregular share and
     // Hausdorff errors unchanged (within 0.07 points and 0.04e-3); fandisk, camel, elephant,
     // mushroom and the open meshes within 0.3 deg.
-    move.relaxed_gap_fraction = kRelaxedGapFraction;
+    move.relaxed_gap_fraction = ctx.tuning.sliver_gap_fraction;
     move.no_worse_tolerance = worsening_tolerance;
     MoveStats stats;
     for (int round = 0; round < rounds; ++round)
@@ -205,24 +156,26 @@ void final_repair(StageContext& ctx)
     // valence-3 vertices that fidelity kept through regularization (3 seeds: feline min angle
     // 5.2 -> 5.9 deg, the rest unchanged); then the slivers that smoothing and flips left (a
     // little: cow min angle 1.5 -> 1.9 deg)
+    const Tuning& tuning = ctx.tuning;
+    const double repair_angle_rad = radians(tuning.final_repair_angle_deg);
     const std::size_t threes = remove_valence_three(ctx);
-    if (remove_slivers(ctx, kSliverAngleRad) + threes > 0) {
+    if (remove_slivers(ctx, radians(tuning.sliver_angle_deg)) + threes > 0) {
         ctx.work.mesh.garbage_collection();
-        angle_based_smoothing(ctx, 2, true, kFinalRepairAngleRad);
+        angle_based_smoothing(ctx, tuning.final_smoothing_passes, true, repair_angle_rad);
     } else {
-        delaunay_flip_pass(ctx, true, kFinalRepairAngleRad);
+        delaunay_flip_pass(ctx, true, repair_angle_rad);
     }
-    // then every vertex to the best of a few nearby points by its star's angles (kBestAnglePasses)
+    // then every vertex to the best of a few nearby points by its star's angles, its star's
+    // smallest angle never falling below the floor
     MoveOptions monotone = ctx.move;
-    monotone.keep_min_angle = true;  // the star's smallest angle never falls below 40 deg
-    monotone.min_angle_floor_rad = kBestAngleFloorRad;
-    for (int i = 0; i < kBestAnglePasses; ++i) relocation_pass(ctx, RelocationMode::BestAngle, monotone);
-    // and last the vertices of the faces still under 20 deg move where their smallest angle grows
-    // (3 seeds: fandisk min angle 14.8 -> 19.8 deg, horse 9.0 -> 10.8, feline 4.1 -> 5.2,
-    // blobby 14.1 -> 20.2; irregular share and Hausdorff error unchanged)
-    // (kSliverWorseningTolerance: first strict, then loosened)
-    for (double tolerance : {0.0, kSliverWorseningTolerance})
-        if (improve_slivers(ctx, kImproveAngleRad, 3, tolerance) > 0) delaunay_flip_pass(ctx, true, kFinalRepairAngleRad);
+    monotone.keep_min_angle = true;
+    monotone.min_angle_floor_rad = radians(tuning.best_angle_floor_deg);
+    for (int i = 0; i < tuning.best_angle_passes; ++i) relocation_pass(ctx, RelocationMode::BestAngle, monotone);
+    // and last the vertices of the faces still under the sliver-move angle move where their
+    // smallest angle grows: first strict, then with the worsening tolerance
+    for (double tolerance : {0.0, tuning.sliver_worsening_tolerance})
+        if (improve_slivers(ctx, radians(tuning.sliver_move_angle_deg), tuning.sliver_move_rounds, tolerance) > 0)
+            delaunay_flip_pass(ctx, true, repair_angle_rad);
 }
 
 }  // namespace esr

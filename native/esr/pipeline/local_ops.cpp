@@ -24,10 +24,6 @@ void OpCounts::count(OpRefusal r)
 
 namespace {
 
-// An edge shorter than this times the mean of its removed end's other edges is "tiny" (see
-// check_collapse): no edge of a remesh is, only the seams of the input.
-constexpr double kTinyEdgeRatio = 0.05;
-
 Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c)
 {
     Vec3 n = (b - a) % (c - a);
@@ -311,7 +307,7 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
                     others += (m.point(w) - m.point(a)).norm();
                     ++n;
                 }
-            tiny_state = n > 0 && (xb - m.point(a)).norm() < kTinyEdgeRatio * others / n;
+            tiny_state = n > 0 && (xb - m.point(a)).norm() < tiny_edge_ratio_ * others / n;
         }
         return tiny_state == 1;
     };

@@ -5,6 +5,7 @@
 // A refused operation leaves M exactly as it was and is counted by reason, never thrown.
 #pragma once
 
+#include "esr/core/tuning.h"
 #include "esr/surface/fidelity.h"
 #include "esr/metrics/metrics.h"
 #include "esr/tracking/surface_map.h"
@@ -36,8 +37,9 @@ bool flip_raises_min_angle(const TriMesh& m, TriMesh::EdgeHandle e, double min_g
 
 class LocalOps {
 public:
-    LocalOps(WorkMesh& work, SurfaceMap& map, FidelityThresholds fidelity)
-        : work_(work), map_(map), fidelity_(fidelity)
+    /// `tuning`: the tiny-edge ratio of check_collapse (docs/DESIGN.md#tiny-edges).
+    LocalOps(WorkMesh& work, SurfaceMap& map, FidelityThresholds fidelity, const Tuning& tuning = {})
+        : work_(work), map_(map), fidelity_(fidelity), tiny_edge_ratio_(tuning.tiny_edge_ratio)
     {
     }
 
@@ -49,7 +51,8 @@ public:
     /// `repair`: for removing caps and needles. The new faces need only be no worse (in
     /// fidelity error) than the two they replace, or else face the surface with the new edge
     /// near it (edge_near_surface).
-    OpRefusal flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad = 1e-3, bool repair = false);
+    OpRefusal flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad = Tuning{}.delaunay_min_gain_rad,
+                   bool repair = false);
 
     //  split(e):  c          c       the new vertex m lies on the surface at the midpoint:
     //           a---b  =>  a-m-b     lifted through the hinge (a, b, c), or at the arc-length
@@ -105,6 +108,7 @@ private:
     WorkMesh& work_;
     SurfaceMap& map_;
     FidelityThresholds fidelity_;
+    double tiny_edge_ratio_;
     LocalOpStats stats_;
 };
 

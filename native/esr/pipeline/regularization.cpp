@@ -12,21 +12,13 @@ namespace esr {
 
 namespace {
 
-constexpr int kFlipSearchDepth = 5;  // flip_search: 4 and 6 measured (README)
-// Checked flips one search may try: the depth alone bounds it only exponentially. The most any
-// search tried on cow, helmet, triceratops, feline and elephant-with-holes was 95.
-constexpr int kFlipSearchBudget = 500;
-
 enum class EdgeKind { None = -1, Easy = 0, Long = 1, Short = 2, Drifting = 3 };
 
-// A corner should have at most (its angle sum) / kCornerFanAngleRad faces (thin_corner_fans).
-// 20 deg changed the same runs as 24 on the cow and camel (seeds 1-8); 30 raised the cow's
-// error 5.37 -> 5.55e-3.
-constexpr double kCornerFanAngleRad = 24.0 * M_PI / 180.0;
-
-int corner_face_cap(const TriMesh& m, TriMesh::VertexHandle v)
+// A corner should have at most (its angle sum) / fan_angle_rad faces (thin_corner_fans,
+// Tuning::corner_fan_angle_deg).
+int corner_face_cap(const TriMesh& m, TriMesh::VertexHandle v, double fan_angle_rad)
 {
-    return std::max(m.is_boundary(v) ? 1 : 3, static_cast<int>(std::floor(angle_sum(m, v) / kCornerFanAngleRad)));
+    return std::max(m.is_boundary(v) ? 1 : 3, static_cast<int>(std::floor(angle_sum(m, v) / fan_angle_rad)));
 }
 
 class Regularizer {
@@ -76,7 +68,7 @@ private:
         if (flip_energy_change(e) < 0 && flip_possible(e)) return EdgeKind::Easy;
         const int da = delta(a), db = delta(b);
         // splits and collapses only while they keep |V| within half a percent of the target
-        const double slack = 0.005 * static_cast<double>(target_);
+        const double slack = ctx_.tuning.regularization_count_slack * static_cast<double>(target_);
         if (da > 0 && db > 0 && static_cast<double>(live_) < static_cast<double>(target_) + slack) return EdgeKind::Long;
         if (da < 0 && db < 0 && static_cast<double>(live_) > static_cast<double>(target_) - slack) return EdgeKind::Short;
         if ((da > 0 && db < 0) || (da < 0 && db > 0)) return EdgeKind::Drifting;
@@ -434,8 +426,9 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
         default: break;
         }
     }
-    search_budget_ = kFlipSearchBudget;
-    return flip_search(near, energy, kFlipSearchDepth, touched);
+    // the depth alone bounds the search only exponentially, hence the budget of checked flips
+    search_budget_ = ctx_.tuning.flip_search_budget;
+    return flip_search(near, energy, ctx_.tuning.flip_search_depth, touched);
 }
 
 // One side of a drifting-edge walk (ALGORITHM.md §14.4). The pair (white, black) moves across
@@ -555,7 +548,7 @@ bool Regularizer::isolated(TriMesh::VertexHandle v) const
 // else the walk and the flip are undone.
 bool Regularizer::move_isolated(TriMesh::VertexHandle v)
 {
-    constexpr std::size_t kWalkSteps = 12;
+    const auto walk_steps = static_cast<std::size_t>(ctx_.tuning.isolated_walk_steps);
     std::vector<TriMesh::EdgeHandle> candidates;
     for (auto h : m_.voh_range(v)) {
         if (delta(v) > 0) candidates.push_back(m_.edge_handle(h));
@@ -595,7 +588,7 @@ bool Regularizer::move_isolated(TriMesh::VertexHandle v)
                 const auto third = m_.to_vertex_handle(m_.next_halfedge_handle(g));
                 if (third == pair.back) continue;
                 std::vector<TriMesh::VertexHandle> touched;
-                if (drift_side(pair.white, pair.black, third, touched, energy0, kWalkSteps)) {
+                if (drift_side(pair.white, pair.black, third, touched, energy0, walk_steps)) {
                     ++stats_.isolated_moves;
                     touched.insert(touched.end(), {v, s, t});
                     after_change(touched);
@@ -623,14 +616,15 @@ std::size_t Regularizer::move_isolated_vertices()
 
 void Regularizer::drain_queue(std::size_t start_count)
 {
-    const std::size_t budget = 10 * start_count;  // kappa |V| accepted operations
+    // kappa |V| accepted operations
+    const std::size_t budget = static_cast<std::size_t>(ctx_.tuning.regularization_budget_per_vertex) * start_count;
     const std::size_t max_pops = 100 * m_.n_edges() + 1000;
     while (!queue_.empty()) {
         if (stats_.pops++ > max_pops || spent_ >= budget) {
             stats_.stopped_by_budget = true;
             break;
         }
-        if (std::abs(static_cast<double>(live_) - static_cast<double>(start_count)) > 0.02 * start_count) {
+        if (std::abs(static_cast<double>(live_) - static_cast<double>(start_count)) > ctx_.tuning.regularization_max_drift * static_cast<double>(start_count)) {
             stats_.stopped_by_vertex_drift = true;
             break;
         }
@@ -745,7 +739,7 @@ std::size_t thin_corner_fans(StageContext& ctx)
     for (std::size_t i = 0; i < n; ++i) {
         const TriMesh::VertexHandle c(static_cast<int>(i));
         if (m.status(c).deleted() || ctx.work.type(c) != VertexType::Corner) continue;
-        const int cap = corner_face_cap(m, c);
+        const int cap = corner_face_cap(m, c, radians(ctx.tuning.corner_fan_angle_deg));
         // each pass takes one face away, so the valence bounds the passes
         for (int pass = valence(m, c); pass > 0; --pass) {
             if (valence(m, c) - (m.is_boundary(c) ? 1 : 0) <= cap) break;

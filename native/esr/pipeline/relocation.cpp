@@ -35,11 +35,6 @@ MoveStats& MoveStats::operator+=(const MoveStats& o)
 namespace {
 
 constexpr double kMinScaledAngle = 1e-6;
-// Largest distance of the input curve from a curve edge, over the edge's length (a circular arc
-// turning 45 deg, the corner angle, has 0.1). Seeds 1-8: blobby_3cc's error 5.4 -> 3.8e-3,
-// mushroom's 4.6 -> 4.0; fandisk unchanged. The same test on collapses along curves raised
-// fandisk's and elephant-with-holes' errors and was not kept.
-constexpr double kCurveChordGap = 0.1;
 
 Eigen::Vector2d polar(double r, double phi) { return {r * std::cos(phi), r * std::sin(phi)}; }
 
@@ -229,14 +224,15 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
         // Its two curve edges must stay near the curve they stand for: face normals do not see
         // a chord cutting across a bend of a boundary spread over a few input edges (blobby_3cc,
         // seed 42: 9.1e-3 of the diagonal off a boundary turning 100 deg over four edges). A
-        // move may make a gap over kCurveChordGap x the edge only where it shrinks one.
+        // move may make a gap over options.curve_chord_gap x the edge only where it shrinks one
+        // (docs/DESIGN.md#curve-chords).
         const Vec3 moved = map.position(new_point);
         for (int side : {star.curve_forward, star.curve_backward}) {
             const auto u = star.ring[side];
             const double su = work.arc(v) + map.arc_offset(work, v, u);
             const Vec3& xu = m.point(u);
             const double gap = map.curve_chord_gap(work.curve(v), unwrapped, su, moved, xu);
-            if (gap > kCurveChordGap * (xu - moved).norm() &&
+            if (gap > options.curve_chord_gap * (xu - moved).norm() &&
                 gap > map.curve_chord_gap(work.curve(v), work.arc(v), su, m.point(v), xu))
                 return MoveRefusal::Inadmissible;
         }

@@ -3,6 +3,7 @@
 // (§3.2, ALGORITHM.md §6.4-6.5, §7).
 #pragma once
 
+#include "esr/core/tuning.h"
 #include "esr/surface/fidelity.h"
 #include "esr/tracking/surface_map.h"
 #include "esr/tracking/work_mesh.h"
@@ -63,11 +64,13 @@ struct MoveStats {
 
 struct MoveOptions {
     FidelityThresholds fidelity;
-    int max_halvings = 4;          // §6.5 back-off: try p + tau (p_new - p), tau = 1/2, 1/4, ...
+    int max_halvings = Tuning{}.kernel_halvings;  // back-off: try p + tau (p_new - p), tau = 1/2, 1/4, ...
     double kernel_epsilon = 1e-6;  // orient(p_new, p_j, p_j+1) > eps * mean_radius^2
     bool keep_min_angle = false;   // refuse moves that lower the star's smallest 3-D angle (§15)
     double min_angle_floor_rad = HUGE_VAL;  // ... unless it stays at or above this (smooth vertices)
-    int refused_step_halvings = 2; // a move refused for fidelity or angle is retried this often at half length
+    int refused_step_halvings = Tuning{}.refused_step_halvings;  // a move refused for fidelity or angle is retried this often at half length
+    /// A curve edge may pass at most this fraction of its length from its input curve.
+    double curve_chord_gap = Tuning{}.curve_chord_gap;
     /// When > 0, a move refused for fidelity is tried again accepting, where the star already
     /// fails the fidelity test, faces no worse (in fidelity error) than its worst, and kept if
     /// the star's gap to M_O (star_gap) stays under max(its gap before, this x mean radius).

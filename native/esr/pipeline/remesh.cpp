@@ -16,26 +16,6 @@ namespace esr {
 
 namespace {
 
-// Stage-4 Delaunay passes of the regularization rounds flip an edge that raises R only to
-// repair a face with a smallest angle under this (the final repair's passes use a larger one).
-constexpr double kRoundRepairAngleRad = 10.0 * M_PI / 180.0;
-// Stage 1 splits edges longer than this times the size field's length before decimating.
-constexpr double kLongEdgeRatio = 4.0 / 3.0;
-
-// Detected creases touching no other crease and shorter than this many result edges are not
-// kept (FeatureOptions::min_isolated_crease_length). Seeds 1-8: feline min angle 4.1 -> 7.9 deg,
-// 8.2 -> 8.1 % irregular, error 3.6 -> 3.5e-3 (its 56 detected edges are folds a few input
-// edges long: a chain of seven across 1.5 result edges made a cap of three corners at 2.2 deg,
-// 3-edge loops ran round single faces); triceratops 5.3 -> 5.8 deg, 11.8 -> 11.6 %; horse error 3.85 -> 3.56e-3; cow,
-// camel, fandisk unchanged. Open chains alone left the feline at 7.4 deg and 8.5 %.
-constexpr double kMinIsolatedCreaseEdges = 2.0;
-// Cone tips closer than this many result edges to another corner are not kept
-// (FeatureOptions::min_cone_tip_spacing). Seeds 1-8, feline (two pairs of claw tips 0.12 and
-// 0.24 edges apart): min angle 13.1 -> 14.2 deg, error 3.24 -> 3.11e-3, mean min angle +0.06;
-// at 1 edge (two more pairs 0.66 and 0.83 apart) its error rose to 3.54e-3. Cow, camel,
-// triceratops, elephant and horse unchanged.
-constexpr double kConeTipSpacingEdges = 0.5;
-
 std::int64_t target_vertex_count(const RemeshOptions& options, const TriMesh& original)
 {
     return options.target_vertex_count > 0 ? options.target_vertex_count : static_cast<std::int64_t>(original.n_vertices());
@@ -78,18 +58,36 @@ struct Reference {
     Density density;
 };
 
-Reference prepare_reference(const TriMesh& original, const RemeshOptions& options,
+PnOptions pn_options(const Tuning& tuning)
+{
+    PnOptions pn;
+    pn.max_bulge_over_diagonal = tuning.pn_max_bulge_over_diagonal;
+    pn.max_tilt_rad = radians(tuning.pn_max_tilt_deg);
+    pn.straight_edge_angle_rad = radians(tuning.pn_straight_edge_deg);
+    return pn;
+}
+
+DensityOptions density_options(const RemeshOptions& options, const Tuning& tuning)
+{
+    DensityOptions density;
+    density.curvature_alpha = options.curvature_alpha;
+    density.contrast = options.density_contrast;
+    density.smoothing_iterations = options.density_smoothing_iterations;
+    density.painted_density_ratio = options.painted_density_ratio;
+    density.smoothing_step = tuning.density_smoothing_step;
+    density.low_percentile = tuning.density_low_percentile;
+    density.high_percentile = tuning.density_high_percentile;
+    density.max_ratio = tuning.density_max_ratio;
+    return density;
+}
+
+Reference prepare_reference(const TriMesh& original, const RemeshOptions& options, const Tuning& tuning,
                             const std::vector<std::pair<int, int>>& marked_edges,
                             const std::vector<double>& density_weights, Progress& progress)
 {
-    Features features = detect_features(original, feature_options(options, original), marked_edges, &progress);
-    PnSurface pn(original, features, {}, &progress);
-    DensityOptions density_options;
-    density_options.curvature_alpha = options.curvature_alpha;
-    density_options.contrast = options.density_contrast;
-    density_options.smoothing_iterations = options.density_smoothing_iterations;
-    density_options.painted_density_ratio = options.painted_density_ratio;
-    Density density(original, features, density_options, density_weights);
+    Features features = detect_features(original, feature_options(options, original, tuning), marked_edges, &progress);
+    PnSurface pn(original, features, pn_options(tuning), &progress);
+    Density density(original, features, density_options(options, tuning), density_weights);
     progress.poll(Stage::Preparation);
     return {std::move(features), std::move(pn), std::move(density)};
 }
@@ -110,22 +108,26 @@ FidelityThresholds fidelity_thresholds(const RemeshOptions& options)
 // fixed number keeps results machine-independent (feline: area remeshing 0.75 -> 0.49 s, angle
 // smoothing 0.59 -> 0.37 s).
 struct Tracking {
-    Tracking(const TriMesh& original, const Reference& reference, const RemeshOptions& options, std::int64_t target,
-             Progress& progress)
-        : map(original, reference.features, reference.pn, patch_lifetime(options, target), options.random_seed),
+    Tracking(const TriMesh& original, const Reference& reference, const RemeshOptions& options, const Tuning& tuning,
+             std::int64_t target, Progress& progress)
+        : map(original, reference.features, reference.pn, patch_lifetime(options, target), options.random_seed,
+              PatchOptions{tuning.patch_max_faces}),
           lane_map(original, reference.features, reference.pn, patch_lifetime(options, target),
-                   options.random_seed ^ 0x9e3779b97f4a7c15ull),
+                   options.random_seed ^ 0x9e3779b97f4a7c15ull, PatchOptions{tuning.patch_max_faces}),
           work(original, reference.features, reference.pn, &progress),
-          ops(work, map, fidelity_thresholds(options))
+          ops(work, map, fidelity_thresholds(options), tuning)
     {
     }
 
     // What the stages work on; lane 0 relocates with `map`, lane 1 with `lane_map`.
-    StageContext context(const Density& density, const RemeshOptions& options, Progress& progress)
+    StageContext context(const Density& density, const RemeshOptions& options, const Tuning& tuning, Progress& progress)
     {
         MoveOptions move;
         move.fidelity = fidelity_thresholds(options);
-        StageContext ctx{work, map, density, ops, move, options, progress, {}, Stage::Preparation, {}, true};
+        move.max_halvings = tuning.kernel_halvings;
+        move.refused_step_halvings = tuning.refused_step_halvings;
+        move.curve_chord_gap = tuning.curve_chord_gap;
+        StageContext ctx{work, map, density, ops, move, options, tuning, progress, {}, Stage::Preparation, {}, true};
         ctx.lane_maps.push_back(&lane_map);
         return ctx;
     }
@@ -156,7 +158,7 @@ void reach_vertex_count(StageContext& ctx, std::int64_t target, VertexCountStats
     // the splits are the count's own, longest first; forcing them beyond the target made the
     // cow's dense, curved regions give up vertices (error 5.7 -> 7.2e-3).
     if (static_cast<std::int64_t>(ctx.work.live_vertex_count()) > target)
-        split_long_edges(ctx, size, kLongEdgeRatio, stats);
+        split_long_edges(ctx, size, ctx.tuning.long_edge_ratio, stats);
     adjust_vertex_count(ctx, size, target, stats);
     ctx.work.mesh.garbage_collection();
 }
@@ -175,7 +177,7 @@ void regularize_and_smooth(StageContext& ctx, std::int64_t target, Regularizatio
             ctx.work.mesh.garbage_collection();
         }
         begin(Stage::AngleSmoothing, clock, ctx);
-        angle_based_smoothing(ctx, ctx.options.angle_iterations, false, kRoundRepairAngleRad);
+        angle_based_smoothing(ctx, ctx.options.angle_iterations, false, radians(ctx.tuning.round_repair_angle_deg));
         if (!ctx.options.regularize) break;  // more smoothing rounds would change nothing new
     }
 }
@@ -211,11 +213,15 @@ void count_work(const Tracking& tracking, const StageContext& ctx, RemeshStats& 
 
 }  // namespace
 
-FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& original)
+FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& original, const Tuning& tuning)
 {
     FeatureOptions f;
     f.feature_angle_rad = options.feature_angle_rad;
     f.boundary_corners = options.keep_boundaries;
+    f.corner_angle_rad = radians(tuning.corner_angle_deg);
+    f.max_noise_chain_edges = tuning.noise_chain_edges;
+    f.min_wedge_angle_rad = radians(tuning.wedge_angle_deg);
+    f.cone_deficit_rad = radians(tuning.cone_deficit_deg);
     // the edge length of equilateral triangles covering the surface with the target's 2N faces
     double area = 0.0;
     for (auto face : original.faces()) area += original.calc_face_area(face);
@@ -223,18 +229,19 @@ FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& orig
                                                                          : static_cast<std::int64_t>(original.n_vertices()));
     if (n > 0.0) {
         const double edge = std::sqrt(2.0 * area / (std::sqrt(3.0) * n));
-        f.min_isolated_crease_length = kMinIsolatedCreaseEdges * edge;
-        f.min_cone_tip_spacing = kConeTipSpacingEdges * edge;
+        f.min_isolated_crease_length = tuning.isolated_crease_edges * edge;
+        f.min_cone_tip_spacing = tuning.cone_tip_spacing_edges * edge;
     }
     return f;
 }
 
 RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
                     const std::vector<std::pair<int, int>>& marked_edges, const std::vector<double>& density_weights,
-                    Progress* progress_in)
+                    Progress* progress_in, const Tuning& tuning)
 {
     const auto start = std::chrono::steady_clock::now();
     validate(options);
+    validate(tuning);
     if (original.n_faces() == 0) throw InvalidInputError("the mesh has no faces");
     Progress no_progress;
     Progress& progress = progress_in ? *progress_in : no_progress;
@@ -248,12 +255,12 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     clock.start(Stage::Preparation);
     stats.quality_before = measure_quality(original, &progress);
     progress.poll(Stage::Preparation);
-    const Reference reference = prepare_reference(original, options, marked_edges, density_weights, progress);
+    const Reference reference = prepare_reference(original, options, tuning, marked_edges, density_weights, progress);
     stats.feature_edges = reference.features.feature_edge_count;
     stats.corners = reference.features.corner_count;
     stats.curves = reference.features.curves.size();
-    Tracking tracking(original, reference, options, target, progress);
-    StageContext ctx = tracking.context(reference.density, options, progress);
+    Tracking tracking(original, reference, options, tuning, target, progress);
+    StageContext ctx = tracking.context(reference.density, options, tuning, progress);
     progress.checkpoint(Stage::Preparation, 1.0);
 
     begin(Stage::VertexCount, clock, ctx);

@@ -7,6 +7,7 @@
 #include "esr/core/mesh.h"
 #include "esr/core/options.h"
 #include "esr/core/progress.h"
+#include "esr/core/tuning.h"
 #include "esr/pipeline/remesh_stats.h"
 #include "esr/surface/features.h"
 
@@ -24,12 +25,16 @@ struct RemeshResult {
 /// caller declares features (Blender's sharp edges). `density_weights`: empty or one weight in
 /// [0, 1] per vertex (the painted vertex group). Throws InvalidInputError for bad options or
 /// arguments, RemeshError when the method fails, Cancelled when `progress` asks to stop.
+/// `tuning`: the method's tuning values (core/tuning.h), the measured defaults unless a
+/// benchmark asks for others.
 RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
                     const std::vector<std::pair<int, int>>& marked_edges = {},
-                    const std::vector<double>& density_weights = {}, Progress* progress = nullptr);
+                    const std::vector<double>& density_weights = {}, Progress* progress = nullptr,
+                    const Tuning& tuning = {});
 
 /// The feature detection options remesh() derives from `options` (feature angle, boundary
-/// corners) and from the target edge length on `original` (isolated creases too short to keep).
-FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& original);
+/// corners), `tuning` and the target edge length on `original` (isolated creases too short to
+/// keep, cone tips too close to another corner).
+FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& original, const Tuning& tuning = {});
 
 }  // namespace esr

@@ -6,6 +6,7 @@
 #include "esr/pipeline/local_ops.h"
 #include "esr/core/options.h"
 #include "esr/core/progress.h"
+#include "esr/core/tuning.h"
 #include "esr/pipeline/relocation.h"
 #include "esr/tracking/surface_map.h"
 #include "esr/tracking/work_mesh.h"
@@ -21,6 +22,7 @@ struct StageContext {
     LocalOps& ops;
     MoveOptions move;
     const RemeshOptions& options;
+    const Tuning& tuning;
     Progress& progress;
     MoveStats moves;  // every relocation of every stage
     Stage stage = Stage::Preparation;  // the stage running, for cancellation polls

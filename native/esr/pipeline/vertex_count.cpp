@@ -12,22 +12,14 @@ namespace esr {
 
 namespace {
 
-// Stage 1's orders are picked by the seed too. Its keys are edge lengths at the input's
-// vertices and its refinement went in face order, so every seed made the same close calls
-// where it refines or decimates (which vertex stays at a horn tip, say) and the means over
-// seeds did not sample them (README, session 10). The decimation's and the long splits' keys
-// are multiplied by 1 +- kOrderJitter / 2 per edge, a reordering among near-equal keys only;
-// the refinement starts at a face the seed picks and goes on in face order (in an order
-// shuffled by the seed the cow's error rose 5.45 -> 6.25e-3 over seeds 1-8: neighbouring
-// splits in turn matter). Seeds 1-8 against the fixed orders: irregular share and mean min
-// angle within 0.25 points / degrees on all ten models, errors cow 5.45 -> 5.35, helmet 6.55 ->
-// 6.32, camel 3.70 -> 3.42, triceratops 5.40 -> 6.11, fandisk 2.77 -> 3.01, feline 3.09 ->
-// 3.24, elephant 5.70 -> 5.93e-3, min angle helmet 19.6 -> 16.6 deg, feline 12.0 -> 13.1.
-constexpr double kOrderJitter = 0.02;
-
-double order_jitter(std::uint64_t seed, int element)
+// Stage 1's orders are picked by the seed too (docs/DESIGN.md#stage-1-orders): the decimation's
+// and the long splits' keys are multiplied by 1 +- Tuning::order_jitter / 2 per edge, a
+// reordering among near-equal keys only; the refinement starts at a face the seed picks and goes
+// on in face order (neighbouring splits in turn matter there).
+double order_jitter(const StageContext& ctx, int element)
 {
-    return 1.0 + kOrderJitter * (unit_hash(seed, static_cast<std::uint64_t>(element) + 0x51ED27ull) - 0.5);
+    return 1.0 + ctx.tuning.order_jitter *
+                     (unit_hash(ctx.options.random_seed, static_cast<std::uint64_t>(element) + 0x51ED27ull) - 0.5);
 }
 
 }  // namespace
@@ -135,7 +127,7 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
     std::vector<std::uint32_t> stamp(m.n_edges(), 0);  // the live entry's stamp; 0: none (refused)
     std::vector<double> live_key(m.n_edges(), 0.0);    // the live entry's key
     auto ratio = [&](TriMesh::EdgeHandle e) {
-        return size.length_ratio(ctx.work, e) * order_jitter(ctx.options.random_seed, e.idx());
+        return size.length_ratio(ctx.work, e) * order_jitter(ctx, e.idx());
     };
     std::uint32_t clock = 0;
     // An edge whose live entry already has its key is not pushed again: that entry pops where a
@@ -186,7 +178,7 @@ void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio
 {
     TriMesh& m = ctx.work.mesh;
     auto ratio = [&](TriMesh::EdgeHandle e) { return size.length_ratio(ctx.work, e); };
-    auto key = [&](TriMesh::EdgeHandle e, double r) { return r * order_jitter(ctx.options.random_seed, e.idx()); };
+    auto key = [&](TriMesh::EdgeHandle e, double r) { return r * order_jitter(ctx, e.idx()); };
     // longest first; an entry is stale when its edge changed (was split)
     std::priority_queue<std::pair<double, int>> queue;
     for (auto e : m.edges()) {

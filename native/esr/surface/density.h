@@ -5,6 +5,7 @@
 
 #include "esr/surface/features.h"
 #include "esr/core/mesh.h"
+#include "esr/core/tuning.h"
 #include "esr/surface/pn_triangles.h"
 
 #include <vector>
@@ -15,13 +16,10 @@ struct DensityOptions {
     double curvature_alpha = 0.5;       // alpha; beta = 1 - alpha
     double contrast = 0.0;              // gamma; 0 = uniform
     int smoothing_iterations = 5;       // k_smooth
-    double smoothing_step = 0.5;        // lambda of the Jacobi update
-    double low_percentile = 0.05, high_percentile = 0.95;
-    // rho_max: largest / smallest target area before the contrast. ALGORITHM.md's 100 (edges up
-    // to 10x apart at gamma = 1) starved the flat half: the cow's error at gamma = 1 equalled
-    // uniform's (6.22 / 6.23e-3, seeds 1-8); at 30, 5.41 and 5.94 on seeds 1-8 and 9-16 against
-    // uniform's 6.23 and 6.49 (at 10, 6.03 with two seeds over 7.8). Gamma = 0 is not affected.
-    double max_ratio = 30.0;
+    double smoothing_step = Tuning{}.density_smoothing_step;  // lambda of the Jacobi update
+    double low_percentile = Tuning{}.density_low_percentile, high_percentile = Tuning{}.density_high_percentile;
+    // rho_max: largest / smallest target area before the contrast (docs/DESIGN.md#density-truncation)
+    double max_ratio = Tuning{}.density_max_ratio;
     double painted_density_ratio = 4.0; // vertex density at weight 1 over weight 0
 };
 

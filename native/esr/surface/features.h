@@ -2,8 +2,11 @@
 // normals of the original mesh M_O (paper §2, ALGORITHM.md §2.2-2.5).
 #pragma once
 
+#include "esr/core/angles.h"
 #include "esr/core/mesh.h"
+#include "esr/core/options.h"
 #include "esr/core/progress.h"
+#include "esr/core/tuning.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -47,12 +50,13 @@ struct Features {
     VertexType type(TriMesh::VertexHandle v) const { return vertex_type[v.idx()]; }
 };
 
+/// The defaults are RemeshOptions' and Tuning's; remesh() sets every field (feature_options).
 struct FeatureOptions {
-    double feature_angle_rad = 1.0471975511965976;  // theta_feat: crease if normals differ more
-    double corner_angle_rad = 0.7853981633974483;   // theta_corner: curve turning angle => corner
+    double feature_angle_rad = RemeshOptions{}.feature_angle_rad;  // theta_feat: crease if normals differ more
+    double corner_angle_rad = radians(Tuning{}.corner_angle_deg);  // theta_corner: curve turning angle => corner
     /// Detected creases that end in the open after at most this many edges are dropped: on
     /// scanned and sculpted meshes they are folds of single slivers, not creases.
-    int max_noise_chain_edges = 4;
+    int max_noise_chain_edges = Tuning{}.noise_chain_edges;
     /// Detected creases that touch no other crease (open at both ends, or closed loops) and are
     /// shorter than this length are dropped: shorter than about two result edges, a crease is
     /// kept only as fixed corners with caps between them (remesh() sets it). 0 keeps them.
@@ -60,14 +64,12 @@ struct FeatureOptions {
     /// Two detected creases that meet in one face at less than this angle form a wedge no
     /// remesh keeping both can widen: the one of lower dihedral angle is dropped (marked and
     /// boundary edges never are). 0 keeps every wedge.
-    double min_wedge_angle_rad = 0.2617993877991494;  // 15 deg
+    double min_wedge_angle_rad = radians(Tuning{}.wedge_angle_deg);
     /// An interior vertex without creases whose angle deficit (2 pi minus its face angles)
     /// exceeds this is a corner: the tip of a cone (the cow's horns and tail, the feline's
-    /// claws), where the largest distances to the input were when no vertex stayed on it.
-    /// 90 deg, seeds 1-16: the cow's Hausdorff error 6.2 -> 5.5e-3, the feline's 3.4 -> 3.1
-    /// (60, 75 and 120 deg measured less well, README). A smooth tip sampled finely has no such
-    /// vertex. 0: none.
-    double cone_deficit_rad = 1.5707963267948966;
+    /// claws), where the largest distances to the input were when no vertex stayed on it
+    /// (docs/DESIGN.md#cone-tips). A smooth tip sampled finely has no such vertex. 0: none.
+    double cone_deficit_rad = radians(Tuning{}.cone_deficit_deg);
     /// Cone tips closer than this to another corner (the sharper tip kept) stay smooth (remesh()
     /// sets it from the target edge length). 0 keeps every tip.
     double min_cone_tip_spacing = 0.0;

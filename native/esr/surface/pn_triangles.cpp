@@ -7,14 +7,6 @@
 
 namespace esr {
 
-namespace {
-// Edges whose faces' normals differ by more than this stay straight in the PN surface.
-constexpr double kMaxCurvedEdgeAngle = 30.0 * M_PI / 180.0;
-// Largest tilt of a corner normal against an edge that the edge curve follows: sin(15 deg).
-constexpr double kMaxTiltSine = 0.25881904510252074;
-
-}  // namespace
-
 std::array<TriMesh::HalfedgeHandle, 3> face_corners(const TriMesh& mesh, TriMesh::FaceHandle f)
 {
     const auto h0 = mesh.halfedge_handle(f);
@@ -37,6 +29,7 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions
     // faces, whose first touch (page faults, about 2 s there) then falls in the polled loop.
     patches_.reserve(m.n_faces());
     const double diagonal = bbox_diagonal(m);
+    const double max_tilt_sine = std::sin(options.max_tilt_rad);
     // Straight edges once per edge, face normals once per face (each face used to compute both
     // for each of its six control points: the feline's preparation 0.26 -> 0.23 s).
     std::vector<Vec3> face_normals(m.n_faces());
@@ -51,7 +44,7 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions
         // cubic edge curve would bulge far off the mesh, so keep it straight too
         const auto f0 = m.face_handle(m.halfedge_handle(e, 0)), f1 = m.face_handle(m.halfedge_handle(e, 1));
         if (features.is_feature(e) || !f0.is_valid() || !f1.is_valid()) continue;
-        straight_edge[e.idx()] = angle_between(face_normals[f0.idx()], face_normals[f1.idx()]) > kMaxCurvedEdgeAngle;
+        straight_edge[e.idx()] = angle_between(face_normals[f0.idx()], face_normals[f1.idx()]) > options.straight_edge_angle_rad;
     }
     for (auto f : m.faces()) {
         poll();
@@ -72,7 +65,7 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions
             // w = |P_j - P_i| sin(tilt of N_i against the edge); clamping the tilt bounds the
             // bulge of the edge curve on coarse meshes. It depends on the edge alone, so both
             // faces of the edge still share the same curve (C0).
-            const double limit = std::min(kMaxTiltSine * (P[j] - P[i]).norm(), options.max_bulge_over_diagonal * diagonal);
+            const double limit = std::min(max_tilt_sine * (P[j] - P[i]).norm(), options.max_bulge_over_diagonal * diagonal);
             const double w = std::clamp((P[j] - P[i]) | N[i], -limit, limit);
             return (2.0 * P[i] + P[j] - w * N[i]) / 3.0;
         };

@@ -5,6 +5,7 @@
 #include "esr/surface/features.h"
 #include "esr/core/mesh.h"
 #include "esr/core/progress.h"
+#include "esr/core/tuning.h"
 
 #include <array>
 #include <vector>
@@ -26,7 +27,11 @@ struct PnOptions {
     /// (the tangent offset w_ij is clamped). Where M_O is coarse (the helmet's faces span half
     /// the model) unclamped PN patches sit 4e-2 diagonals off the mesh that Metro measures
     /// against; on fine meshes the clamp never acts. Infinity gives Vlachos' PN triangles.
-    double max_bulge_over_diagonal = 0.01;
+    double max_bulge_over_diagonal = Tuning{}.pn_max_bulge_over_diagonal;
+    /// The largest tilt of a corner normal against an edge that the edge curve follows.
+    double max_tilt_rad = radians(Tuning{}.pn_max_tilt_deg);
+    /// Edges whose faces' normals differ by more than this stay straight.
+    double straight_edge_angle_rad = radians(Tuning{}.pn_straight_edge_deg);
 };
 
 class PnSurface {

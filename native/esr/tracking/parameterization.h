@@ -5,6 +5,7 @@
 #pragma once
 
 #include "esr/core/mesh.h"
+#include "esr/core/tuning.h"
 #include "esr/surface/pn_triangles.h"
 
 #include <Eigen/Core>
@@ -45,7 +46,7 @@ enum class PatchFailure : std::uint8_t {
 const char* to_string(PatchFailure failure);
 
 struct PatchOptions {
-    std::size_t max_faces = 2000;  // P_max of ALGORITHM.md §17
+    std::size_t max_faces = Tuning{}.patch_max_faces;  // P_max
 };
 
 /// Builds patches; keeps scratch arrays sized to M_O so each build costs only its own size.
