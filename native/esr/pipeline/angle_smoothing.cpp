@@ -2,10 +2,10 @@
 
 namespace esr {
 
-void angle_based_smoothing(StageContext& ctx, int passes, bool monotone, double repair_angle_rad)
+void angle_based_smoothing(StageContext& ctx, int passes, StarAngles star_angles, KeepRegularity flips)
 {
     MoveOptions move = ctx.move;
-    move.keep_min_angle = monotone;
+    move.keep_min_angle = star_angles == StarAngles::NeverFall;
     // Stage 4 gives moves refused for fidelity a second try too (MoveOptions::relaxed_gap_fraction),
     // with a tighter gap: where the input froze the stars (sharp regions that are not creases)
     // the regularized connectivity can then be smoothed. Seeds 1-6: triceratops 12.6 -> 11.7 %
@@ -16,7 +16,7 @@ void angle_based_smoothing(StageContext& ctx, int passes, bool monotone, double 
     move.relaxed_gap_fraction = ctx.tuning.smoothing_gap_fraction;
     for (int p = 0; p < passes; ++p) {
         relocation_pass(ctx, p % 2 == 0 ? RelocationMode::Angle : RelocationMode::Centroid, move);
-        delaunay_flip_pass(ctx, true, repair_angle_rad);
+        delaunay_flip_pass(ctx, flips);
         ctx.progress.checkpoint(Stage::AngleSmoothing, static_cast<double>(p + 1) / passes);
     }
 }

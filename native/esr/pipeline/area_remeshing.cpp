@@ -4,18 +4,19 @@
 
 namespace esr {
 
-void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>& vertices, int area_iterations)
+void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>& vertices)
 {
-    for (int i = 0; i < area_iterations; ++i) relocate_vertices(ctx, vertices, RelocationMode::Area, ctx.move);
+    for (int i = 0; i < ctx.options.area_iterations_per_step; ++i) relocate_vertices(ctx, vertices, RelocationMode::Area, ctx.move);
     delaunay_flip_pass(ctx);
 }
 
-void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Stage stage)
+void area_based_remeshing(StageContext& ctx, int steps)
 {
     for (int s = 0; s < steps; ++s) {
-        for (int i = 0; i < area_iterations; ++i) relocation_pass(ctx, RelocationMode::Area, ctx.move);
+        for (int i = 0; i < ctx.options.area_iterations_per_step; ++i)
+            relocation_pass(ctx, RelocationMode::Area, ctx.move);
         delaunay_flip_pass(ctx);
-        ctx.progress.checkpoint(stage, static_cast<double>(s + 1) / steps);
+        ctx.progress.checkpoint(ctx.stage, static_cast<double>(s + 1) / steps);
     }
 }
 

@@ -11,11 +11,12 @@
 
 namespace esr {
 
-/// Area-based relocation of the given vertices only (the neighbourhood of a round of splits or
-/// collapses in stage 1), then a flip pass.
-void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>& vertices, int area_iterations);
+/// n_area area-based relocations of the given vertices only (the neighbourhood of a round of
+/// splits or collapses in stage 1), then a flip pass.
+void local_area_step(StageContext& ctx, const std::vector<TriMesh::VertexHandle>& vertices);
 
-/// n_step alternations of n_area area passes and a flip pass.
-void area_based_remeshing(StageContext& ctx, int steps, int area_iterations, Stage stage);
+/// `steps` alternations (n_step) of n_area area passes and a flip pass, n_area being
+/// RemeshOptions::area_iterations_per_step; reports progress as ctx.stage.
+void area_based_remeshing(StageContext& ctx, int steps);
 
 }  // namespace esr

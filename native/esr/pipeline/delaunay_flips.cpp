@@ -8,7 +8,10 @@
 
 namespace esr {
 
-std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double repair_angle_rad)
+namespace {
+
+// The pass of delaunay_flip_pass; `keep` is null for the plain pass.
+std::size_t flip_pass(StageContext& ctx, const KeepRegularity* keep)
 {
     TriMesh& m = ctx.work.mesh;
     std::deque<TriMesh::EdgeHandle> queue;
@@ -41,7 +44,7 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
     } else {
         rule_range(0, n_edges);
     }
-    const double repair_tan = min_angle_tan_bound(repair_angle_rad);
+    const double repair_tan = keep ? min_angle_tan_bound(keep->repair_angle_rad) : 0.0;
     const std::size_t budget = 20 * m.n_edges();
     std::size_t flips = 0, steps = 0;
     while (!queue.empty() && steps++ < budget) {
@@ -56,12 +59,13 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
         }
         if (!raises[e.idx()]) continue;
         bool repair = false;
-        if (keep_regularity) {
+        if (keep) {
             if (!flip_ok(m, e)) continue;
             repair = before_tan[e.idx()] < repair_tan;
             if (!repair && flip_valence_energy_change(ctx.work, e) > 0) continue;
         }
-        if (ctx.ops.flip(e, true, ctx.tuning.delaunay_min_gain_rad, repair) != OpRefusal::None) continue;
+        if (ctx.ops.flip(e, FlipRule::RaisesMinAngle, repair ? FaceRule::Repair : FaceRule::Faithful) != OpRefusal::None)
+            continue;
         ++flips;
         changed[e.idx()] = 1;  // the new diagonal
         // the four edges of the quad may now be flippable
@@ -78,5 +82,11 @@ std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity, double r
     }
     return flips;
 }
+
+}  // namespace
+
+std::size_t delaunay_flip_pass(StageContext& ctx) { return flip_pass(ctx, nullptr); }
+
+std::size_t delaunay_flip_pass(StageContext& ctx, KeepRegularity keep) { return flip_pass(ctx, &keep); }
 
 }  // namespace esr

@@ -8,11 +8,17 @@
 
 namespace esr {
 
+/// The passes after the regularization keep what it did: a flip that raises the valence energy
+/// R (§5) is made only to repair a triangle whose smallest angle is below `repair_angle_rad`.
+struct KeepRegularity {
+    double repair_angle_rad;
+};
+
 /// Flips every non-feature edge whose flip raises the smallest of its six angles by more than
-/// Tuning::delaunay_min_gain_rad (§11.3), until none does; bounded by 20 x the edge count. With `keep_regularity`, flips that raise the
-/// valence energy R (§5) are made only to repair a triangle whose smallest angle is below
-/// `repair_angle_rad`, so the pass does not undo the regularization.
+/// Tuning::delaunay_min_gain_rad (§11.3), until none does; bounded by 20 x the edge count.
 /// Returns the number of flips.
-std::size_t delaunay_flip_pass(StageContext& ctx, bool keep_regularity = false, double repair_angle_rad = 0.0);
+std::size_t delaunay_flip_pass(StageContext& ctx);
+/// The same, keeping the regularity.
+std::size_t delaunay_flip_pass(StageContext& ctx, KeepRegularity keep);
 
 }  // namespace esr

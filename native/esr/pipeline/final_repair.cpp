@@ -98,7 +98,7 @@ std::size_t remove_valence_three(StageContext& ctx)
         out.clear();
         for (auto h : m.voh_range(v)) out.push_back(h);
         for (auto h : out)
-            if (ctx.ops.collapse(h, true) == OpRefusal::None) {
+            if (ctx.ops.collapse(h, FaceRule::Repair) == OpRefusal::None) {
                 ++removed;
                 break;
             }
@@ -124,8 +124,8 @@ std::size_t remove_slivers(StageContext& ctx, double max_angle_rad)
         std::vector<std::pair<double, TriMesh::EdgeHandle>> edges;
         for (auto h : m.fh_range(f)) edges.emplace_back(m.calc_edge_sqr_length(m.edge_handle(h)), m.edge_handle(h));
         std::sort(edges.begin(), edges.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
-        if (ctx.ops.flip(edges.front().second, true, ctx.tuning.delaunay_min_gain_rad, true) == OpRefusal::None ||
-            ctx.ops.collapse_edge(edges.back().second, true) == OpRefusal::None)
+        if (ctx.ops.flip(edges.front().second, FlipRule::RaisesMinAngle, FaceRule::Repair) == OpRefusal::None ||
+            ctx.ops.collapse_edge(edges.back().second, FaceRule::Repair) == OpRefusal::None)
             ++done;
     }
     return done;
@@ -157,13 +157,13 @@ void final_repair(StageContext& ctx)
     // 5.2 -> 5.9 deg, the rest unchanged); then the slivers that smoothing and flips left (a
     // little: cow min angle 1.5 -> 1.9 deg)
     const Tuning& tuning = ctx.tuning;
-    const double repair_angle_rad = radians(tuning.final_repair_angle_deg);
+    const KeepRegularity repair_flips{radians(tuning.final_repair_angle_deg)};
     const std::size_t threes = remove_valence_three(ctx);
     if (remove_slivers(ctx, radians(tuning.sliver_angle_deg)) + threes > 0) {
         ctx.work.mesh.garbage_collection();
-        angle_based_smoothing(ctx, tuning.final_smoothing_passes, true, repair_angle_rad);
+        angle_based_smoothing(ctx, tuning.final_smoothing_passes, StarAngles::NeverFall, repair_flips);
     } else {
-        delaunay_flip_pass(ctx, true, repair_angle_rad);
+        delaunay_flip_pass(ctx, repair_flips);
     }
     // then every vertex to the best of a few nearby points by its star's angles, its star's
     // smallest angle never falling below the floor
@@ -175,7 +175,7 @@ void final_repair(StageContext& ctx)
     // smallest angle grows: first strict, then with the worsening tolerance
     for (double tolerance : {0.0, tuning.sliver_worsening_tolerance})
         if (improve_slivers(ctx, radians(tuning.sliver_move_angle_deg), tuning.sliver_move_rounds, tolerance) > 0)
-            delaunay_flip_pass(ctx, true, repair_angle_rad);
+            delaunay_flip_pass(ctx, repair_flips);
 }
 
 }  // namespace esr

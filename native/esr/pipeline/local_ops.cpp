@@ -49,16 +49,16 @@ bool LocalOps::face_admissible(TriMesh::VertexHandle a, const Vec3& xa, TriMesh:
 }
 
 bool LocalOps::bridge_ok(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::VertexHandle q, const Vec3& xq,
-                         TriMesh::VertexHandle third) const
+                         TriMesh::VertexHandle apex) const
 {
     if (work_.type(p) == VertexType::Smooth || work_.type(q) == VertexType::Smooth) return true;
-    return edge_near_surface(p, xp, q, xq, third);
+    return edge_near_surface(p, xp, q, xq, apex);
 }
 
 bool LocalOps::edge_near_surface(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::VertexHandle q, const Vec3& xq,
-                                 TriMesh::VertexHandle third) const
+                                 TriMesh::VertexHandle apex) const
 {
-    const auto mid = map_.lift(work_, {p, q, third}, {0.5, 0.5, 0.0}, 0);
+    const auto mid = map_.lift(work_, {p, q, apex}, {0.5, 0.5, 0.0}, 0);
     if (!mid) return false;
     const double gap = (map_.position(*mid) - 0.5 * (xp + xq)).norm();
     return gap <= 0.5 * (xq - xp).norm() * std::tan(0.25 * fidelity_.theta_distance_rad);
@@ -90,8 +90,9 @@ bool flip_raises_min_angle(const TriMesh& m, TriMesh::EdgeHandle e, double min_g
     return after > before && fast_atan2(after, 1.0) > fast_atan2(before, 1.0) + min_gain_rad;
 }
 
-OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad, bool repair)
+OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, FlipRule rule, FaceRule faces)
 {
+    const bool repair = faces == FaceRule::Repair;
     TriMesh& m = work_.mesh;
     auto refuse = [&](OpRefusal r) {
         stats_.flips.count(r);
@@ -121,7 +122,7 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_ga
     if (!(orient2d(pd, pb, pc) > tol && orient2d(pc, pa, pd) > tol)) return refuse(OpRefusal::Geometry);
 
     // the Delaunay rule: the smallest angle must grow
-    if (require_gain && !flip_raises_min_angle(m, e, min_gain_rad)) return refuse(OpRefusal::NoGain);
+    if (rule == FlipRule::RaisesMinAngle && !flip_raises_min_angle(m, e, min_gain_rad_)) return refuse(OpRefusal::NoGain);
 
     // no fold-over against the faces they replace (area-weighted, so that a degenerate cap,
     // whose own normal means nothing, does not block its repair), then fidelity
@@ -171,7 +172,7 @@ bool LocalOps::face_is_admissible(TriMesh::FaceHandle f) const
     return face_admissible(v[0], m.point(v[0]), v[1], m.point(v[1]), v[2], m.point(v[2]));
 }
 
-OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created, double max_error)
+OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created, std::optional<double> max_error)
 {
     TriMesh& m = work_.mesh;
     auto refuse = [&](OpRefusal r) {
@@ -217,7 +218,7 @@ OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created,
         f.n[0] = map_.normal_facing(type, sp, curve, arc, -1, nf);
         f.n[1] = map_.normal_facing(work_, v1, nf);
         f.n[2] = map_.normal_facing(work_, v2, nf);
-        if (max_error >= 0.0) return fidelity_error(f, fidelity_) < max_error;
+        if (max_error) return fidelity_error(f, fidelity_) < *max_error;
         return is_admissible(f, fidelity_, map_.min_twice_area());
     };
     const Vec3 n_left = unit_normal(xa, xb, xc);
@@ -253,8 +254,9 @@ OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created,
 // ---------------------------------------------------------------------------------------------
 // collapse
 
-OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle, bool repair) const
+OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle, FaceRule faces) const
 {
+    const bool repair = faces == FaceRule::Repair;
     const TriMesh& m = work_.mesh;
     const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
     const auto e = m.edge_handle(h);
@@ -353,9 +355,9 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
     return OpRefusal::None;
 }
 
-OpRefusal LocalOps::collapse(TriMesh::HalfedgeHandle h, bool repair)
+OpRefusal LocalOps::collapse(TriMesh::HalfedgeHandle h, FaceRule faces)
 {
-    const OpRefusal r = check_collapse(h, nullptr, repair);
+    const OpRefusal r = check_collapse(h, nullptr, faces);
     if (r != OpRefusal::None) {
         stats_.collapses.count(r);
         return r;
@@ -394,13 +396,13 @@ void LocalOps::apply_collapse(TriMesh::HalfedgeHandle h)
     stats_.collapses.count(OpRefusal::None);
 }
 
-OpRefusal LocalOps::collapse_edge(TriMesh::EdgeHandle e, bool repair)
+OpRefusal LocalOps::collapse_edge(TriMesh::EdgeHandle e, FaceRule faces)
 {
     TriMesh& m = work_.mesh;
     const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
     double angle0 = -1.0, angle1 = -1.0;
-    const OpRefusal r0 = check_collapse(h0, &angle0, repair);
-    const OpRefusal r1 = check_collapse(h1, &angle1, repair);
+    const OpRefusal r0 = check_collapse(h0, &angle0, faces);
+    const OpRefusal r1 = check_collapse(h1, &angle1, faces);
     if (r0 != OpRefusal::None && r1 != OpRefusal::None) {
         stats_.collapses.count(r0);
         return r0;

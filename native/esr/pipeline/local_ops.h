@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 
 namespace esr {
 
@@ -29,6 +30,20 @@ struct LocalOpStats {
     OpCounts flips, splits, collapses;
 };
 
+/// What a flip must do for the angles of its two faces.
+enum class FlipRule {
+    AnyAngles,       // the connectivity flips of the regularization (§5)
+    RaisesMinAngle,  // the Delaunay rule (§3): the smallest of the six angles grows by more
+                     // than Tuning::delaunay_min_gain_rad
+};
+
+/// How an operation judges the faces it creates or changes (§2.2).
+enum class FaceRule {
+    Faithful,  // the fidelity test, as each operation states it
+    Repair,    // for removing caps and needles: faces judged by their distance to the surface
+               // where the corner normals say little (each operation states how)
+};
+
 /// The Delaunay rule of LocalOps::flip for an interior edge e: flipping it raises the smallest of
 /// the six angles of its two faces by more than min_gain_rad. `before_tan`, if given, receives
 /// the min_angle_tan of the smaller smallest angle of the two faces as they are.
@@ -37,30 +52,29 @@ bool flip_raises_min_angle(const TriMesh& m, TriMesh::EdgeHandle e, double min_g
 
 class LocalOps {
 public:
-    /// `tuning`: the tiny-edge ratio of check_collapse (docs/DESIGN.md#tiny-edges).
+    /// `tuning`: the Delaunay rule's gain and the tiny-edge ratio of check_collapse.
     LocalOps(WorkMesh& work, SurfaceMap& map, FidelityThresholds fidelity, const Tuning& tuning = {})
-        : work_(work), map_(map), fidelity_(fidelity), tiny_edge_ratio_(tuning.tiny_edge_ratio)
+        : work_(work), map_(map), fidelity_(fidelity), min_gain_rad_(tuning.delaunay_min_gain_rad),
+          tiny_edge_ratio_(tuning.tiny_edge_ratio)
     {
     }
 
     //  flip(e):   c          c     h = halfedge a->b of e, c on its left, d on its right;
     //           a-h-b  =>  a | b   the new edge c-d reuses e.
     //             d          d
-    /// `require_gain`: the Delaunay pass's rule, the smallest of the six angles must grow by
-    /// min_gain_rad (ALGORITHM.md §11.1); connectivity flips (§5) pass false.
-    /// `repair`: for removing caps and needles. The new faces need only be no worse (in
-    /// fidelity error) than the two they replace, or else face the surface with the new edge
-    /// near it (edge_near_surface).
-    OpRefusal flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad = Tuning{}.delaunay_min_gain_rad,
-                   bool repair = false);
+    /// FaceRule::Faithful: both new faces admissible. FaceRule::Repair: the new faces need only be
+    /// no worse (in fidelity error) than the two they replace, or else face the surface with the
+    /// new edge near it (edge_near_surface).
+    OpRefusal flip(TriMesh::EdgeHandle e, FlipRule rule, FaceRule faces = FaceRule::Faithful);
 
     //  split(e):  c          c       the new vertex m lies on the surface at the midpoint:
     //           a---b  =>  a-m-b     lifted through the hinge (a, b, c), or at the arc-length
     //             d          d       midpoint of the curve for a feature edge.
-    /// Returns the new vertex through `created` when applied. With `max_error` >= 0 the new
-    /// faces need not be admissible, only of fidelity error below it (refinement of faces that
-    /// are inadmissible from the start, ALGORITHM.md §4.4).
-    OpRefusal split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created = nullptr, double max_error = -1.0);
+    /// Returns the new vertex through `created` when applied. With `max_error` the new faces need
+    /// not be admissible, only of fidelity error below it (refinement of faces that are
+    /// inadmissible from the start, ALGORITHM.md §4.4).
+    OpRefusal split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created = nullptr,
+                    std::optional<double> max_error = std::nullopt);
 
     /// err(f) of ALGORITHM.md §4.1 for a face of M (with the side normals facing it).
     double face_error(TriMesh::FaceHandle f) const;
@@ -68,16 +82,19 @@ public:
     bool face_is_admissible(TriMesh::FaceHandle f) const;
 
     //  collapse(h): a -> b  removes a = from(h); b keeps its place on the surface.
-    /// `repair` (for removing needles): a face that fails the fidelity test is accepted if it
-    /// faces the surface and its edges from b are near it, as for flips.
-    OpRefusal collapse(TriMesh::HalfedgeHandle h, bool repair = false);
+    /// FaceRule::Faithful: every face around b admissible, or no worse than the worst around a
+    /// where those fail already. FaceRule::Repair (for removing needles): a face that fails the
+    /// fidelity test is accepted too if it faces the surface and its edges from b are near it,
+    /// as for flips.
+    OpRefusal collapse(TriMesh::HalfedgeHandle h, FaceRule faces = FaceRule::Faithful);
     /// Tries both directions of e and applies the valid one whose star keeps the larger smallest
     /// angle.
-    OpRefusal collapse_edge(TriMesh::EdgeHandle e, bool repair = false);
+    OpRefusal collapse_edge(TriMesh::EdgeHandle e, FaceRule faces = FaceRule::Faithful);
 
     /// Checks of collapse(h) without applying it; `min_angle` receives the resulting star's
     /// smallest angle.
-    OpRefusal check_collapse(TriMesh::HalfedgeHandle h, double* min_angle = nullptr, bool repair = false) const;
+    OpRefusal check_collapse(TriMesh::HalfedgeHandle h, double* min_angle = nullptr,
+                             FaceRule faces = FaceRule::Faithful) const;
 
     const LocalOpStats& stats() const { return stats_; }
     FidelityThresholds fidelity() const { return fidelity_; }
@@ -90,14 +107,14 @@ private:
     /// so an operation may repair a bad region without making fidelity worse anywhere.
     /// A new edge p-q that is not a feature edge but joins two feature vertices bridges over the
     /// surface where the corner-normal test cannot see it (each end offers the side normal facing
-    /// the face). Its midpoint, lifted through the triangle (p, q, third), must lie within
+    /// the face). Its midpoint, lifted through the triangle (p, q, apex), must lie within
     /// |pq|/2 * tan(theta_dist / 4) of M_O: the gap of a circular arc whose end normals differ by
     /// theta_dist. Always true when p or q is a smooth vertex.
     bool bridge_ok(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::VertexHandle q, const Vec3& xq,
-                   TriMesh::VertexHandle third) const;
+                   TriMesh::VertexHandle apex) const;
     /// The gap test of bridge_ok for any edge.
     bool edge_near_surface(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::VertexHandle q, const Vec3& xq,
-                           TriMesh::VertexHandle third) const;
+                           TriMesh::VertexHandle apex) const;
     /// The face (a, b, c) at these positions has a positive dot product with the surface normal
     /// (the side facing it) at each corner.
     bool faces_surface(TriMesh::VertexHandle a, const Vec3& xa, TriMesh::VertexHandle b, const Vec3& xb,
@@ -108,6 +125,7 @@ private:
     WorkMesh& work_;
     SurfaceMap& map_;
     FidelityThresholds fidelity_;
+    double min_gain_rad_;
     double tiny_edge_ratio_;
     LocalOpStats stats_;
 };

@@ -24,19 +24,20 @@ int corner_face_cap(const TriMesh& m, TriMesh::VertexHandle v, double fan_angle_
 class Regularizer {
 public:
     Regularizer(StageContext& ctx, std::int64_t target, RegularizationStats& stats)
-        : ctx_(ctx), m_(ctx.work.mesh), target_(target), stats_(stats)
+        : ctx_(ctx), mesh_(ctx.work.mesh), target_(target), stats_(stats)
     {
     }
 
     void run();
 
 private:
-    // valence defect delta(v) = d(v) - d_opt(v); corners count as regular and are not in R
+    // valence defect delta(v) = d(v) - d_opt(v); corners count as regular and are not in R. A
+    // vertex is "high" when delta > 0 and "low" when delta < 0 (the paper's white and black, §5).
     bool counted(TriMesh::VertexHandle v) const { return ctx_.work.type(v) != VertexType::Corner; }
     int delta(TriMesh::VertexHandle v) const
     {
         if (!counted(v)) return 0;
-        return valence_[v.idx()] - (m_.is_boundary(v) ? 4 : 6);
+        return valence_[v.idx()] - (mesh_.is_boundary(v) ? 4 : 6);
     }
     // R change when the valences of `vs` change by `dv`
     int energy_change(std::initializer_list<std::pair<TriMesh::VertexHandle, int>> changes) const
@@ -51,19 +52,19 @@ private:
     }
     int flip_energy_change(TriMesh::EdgeHandle e) const
     {
-        const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
-        return energy_change({{m_.from_vertex_handle(h), -1},
-                              {m_.to_vertex_handle(h), -1},
-                              {m_.to_vertex_handle(m_.next_halfedge_handle(h)), +1},
-                              {m_.to_vertex_handle(m_.next_halfedge_handle(o)), +1}});
+        const auto h = mesh_.halfedge_handle(e, 0), o = mesh_.halfedge_handle(e, 1);
+        return energy_change({{mesh_.from_vertex_handle(h), -1},
+                              {mesh_.to_vertex_handle(h), -1},
+                              {mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h)), +1},
+                              {mesh_.to_vertex_handle(mesh_.next_halfedge_handle(o)), +1}});
     }
-    bool flip_possible(TriMesh::EdgeHandle e) const { return !ctx_.work.is_feature(e) && flip_ok(m_, e); }
+    bool flip_possible(TriMesh::EdgeHandle e) const { return !ctx_.work.is_feature(e) && flip_ok(mesh_, e); }
 
     EdgeKind classify(TriMesh::EdgeHandle e) const
     {
-        if (m_.status(e).deleted()) return EdgeKind::None;
-        const auto h = m_.halfedge_handle(e, 0);
-        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        if (mesh_.status(e).deleted()) return EdgeKind::None;
+        const auto h = mesh_.halfedge_handle(e, 0);
+        const auto a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
         // the energy first: four cached valences, where flip_possible walks around a vertex
         if (flip_energy_change(e) < 0 && flip_possible(e)) return EdgeKind::Easy;
         const int da = delta(a), db = delta(b);
@@ -95,15 +96,15 @@ private:
     }
     bool tabu(TriMesh::EdgeHandle e) const
     {
-        const auto h = m_.halfedge_handle(e, 0);
-        const auto stamp = version_[m_.from_vertex_handle(h).idx()] + version_[m_.to_vertex_handle(h).idx()];
+        const auto h = mesh_.halfedge_handle(e, 0);
+        const auto stamp = version_[mesh_.from_vertex_handle(h).idx()] + version_[mesh_.to_vertex_handle(h).idx()];
         return e.idx() < static_cast<int>(tabu_.size()) && tabu_[e.idx()] == stamp + 1;
     }
     void make_tabu(TriMesh::EdgeHandle e)
     {
-        const auto h = m_.halfedge_handle(e, 0);
-        if (tabu_.size() < m_.n_edges()) tabu_.resize(m_.n_edges(), 0);
-        tabu_[e.idx()] = version_[m_.from_vertex_handle(h).idx()] + version_[m_.to_vertex_handle(h).idx()] + 1;
+        const auto h = mesh_.halfedge_handle(e, 0);
+        if (tabu_.size() < mesh_.n_edges()) tabu_.resize(mesh_.n_edges(), 0);
+        tabu_[e.idx()] = version_[mesh_.from_vertex_handle(h).idx()] + version_[mesh_.to_vertex_handle(h).idx()] + 1;
     }
 
     // Every change of M here goes through these four (and split_long_edge's undo, which
@@ -112,23 +113,23 @@ private:
     OpRefusal flip(TriMesh::EdgeHandle e)
     {
         const auto ends = flip_ends(e);
-        const OpRefusal r = ctx_.ops.flip(e, false);
+        const OpRefusal r = ctx_.ops.flip(e, FlipRule::AnyAngles);
         if (r == OpRefusal::None) count_flip(ends);
         return r;
     }
     void unflip(TriMesh::EdgeHandle e)  // a flip back: vertices did not move, so it is valid
     {
-        if (!flip_ok(m_, e)) return;
+        if (!flip_ok(mesh_, e)) return;
         const auto ends = flip_ends(e);
-        flip_edge(m_, e);
+        flip_edge(mesh_, e);
         count_flip(ends);
     }
     // the ends of e, then the vertices opposite it
     std::array<TriMesh::VertexHandle, 4> flip_ends(TriMesh::EdgeHandle e) const
     {
-        const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
-        return {m_.from_vertex_handle(h), m_.to_vertex_handle(h), m_.to_vertex_handle(m_.next_halfedge_handle(h)),
-                m_.to_vertex_handle(m_.next_halfedge_handle(o))};
+        const auto h = mesh_.halfedge_handle(e, 0), o = mesh_.halfedge_handle(e, 1);
+        return {mesh_.from_vertex_handle(h), mesh_.to_vertex_handle(h), mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h)),
+                mesh_.to_vertex_handle(mesh_.next_halfedge_handle(o))};
     }
     void count_flip(const std::array<TriMesh::VertexHandle, 4>& ends)
     {
@@ -140,9 +141,9 @@ private:
     // after a split or a collapse: v and its neighbours counted again
     void recount_around(TriMesh::VertexHandle v)
     {
-        if (valence_.size() < m_.n_vertices()) valence_.resize(m_.n_vertices(), 0);
-        valence_[v.idx()] = valence(m_, v);
-        for (auto w : m_.vv_range(v)) valence_[w.idx()] = valence(m_, w);
+        if (valence_.size() < mesh_.n_vertices()) valence_.resize(mesh_.n_vertices(), 0);
+        valence_[v.idx()] = valence(mesh_, v);
+        for (auto w : mesh_.vv_range(v)) valence_[w.idx()] = valence(mesh_, w);
     }
     OpRefusal split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created)
     {
@@ -153,10 +154,10 @@ private:
     // the vertex kept, invalid if refused
     TriMesh::VertexHandle collapse(TriMesh::EdgeHandle e)
     {
-        const auto h = m_.halfedge_handle(e, 0);
-        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        const auto h = mesh_.halfedge_handle(e, 0);
+        const auto a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
         if (ctx_.ops.collapse_edge(e) != OpRefusal::None) return TriMesh::VertexHandle();
-        const auto kept = m_.status(a).deleted() ? b : a;
+        const auto kept = mesh_.status(a).deleted() ? b : a;
         recount_around(kept);
         return kept;
     }
@@ -179,7 +180,7 @@ private:
     {
         std::vector<TriMesh::EdgeHandle> edges;
         for (auto v : vs)
-            for (auto h : m_.voh_range(v)) edges.push_back(m_.edge_handle(h));
+            for (auto h : mesh_.voh_range(v)) edges.push_back(mesh_.edge_handle(h));
         std::sort(edges.begin(), edges.end());
         edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
         return edges;
@@ -193,7 +194,7 @@ private:
     bool finish_walk(const std::vector<TriMesh::VertexHandle>& near, int energy,
                      std::vector<TriMesh::VertexHandle>& touched);
     bool drift(TriMesh::EdgeHandle e);
-    bool drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle black, TriMesh::VertexHandle third,
+    bool drift_side(TriMesh::VertexHandle high, TriMesh::VertexHandle low, TriMesh::VertexHandle apex,
                     std::vector<TriMesh::VertexHandle>& touched, int energy0 = 0, std::size_t step_limit = 0);
     bool isolated(TriMesh::VertexHandle v) const;
     bool move_isolated(TriMesh::VertexHandle v);
@@ -201,7 +202,7 @@ private:
     void drain_queue(std::size_t start_count);
 
     StageContext& ctx_;
-    TriMesh& m_;
+    TriMesh& mesh_;
     std::int64_t target_;
     RegularizationStats& stats_;
     std::size_t live_ = 0;
@@ -220,18 +221,18 @@ private:
 
 void Regularizer::after_change(const std::vector<TriMesh::VertexHandle>& seeds)
 {
-    if (version_.size() < m_.n_vertices()) version_.resize(m_.n_vertices(), 0);
+    if (version_.size() < mesh_.n_vertices()) version_.resize(mesh_.n_vertices(), 0);
     std::vector<TriMesh::VertexHandle> ring1, ring2;
     for (auto v : seeds) {
-        if (m_.status(v).deleted()) continue;
+        if (mesh_.status(v).deleted()) continue;
         ring1.push_back(v);
-        for (auto w : m_.vv_range(v)) ring1.push_back(w);
+        for (auto w : mesh_.vv_range(v)) ring1.push_back(w);
     }
     std::sort(ring1.begin(), ring1.end());
     ring1.erase(std::unique(ring1.begin(), ring1.end()), ring1.end());
     for (auto v : ring1) {
         ring2.push_back(v);
-        for (auto w : m_.vv_range(v)) ring2.push_back(w);
+        for (auto w : mesh_.vv_range(v)) ring2.push_back(w);
     }
     std::sort(ring2.begin(), ring2.end());
     ring2.erase(std::unique(ring2.begin(), ring2.end()), ring2.end());
@@ -246,9 +247,9 @@ void Regularizer::easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh
     for (int round = 0; round < 16; ++round) {
         bool flipped = false;
         std::vector<TriMesh::EdgeHandle> edges;
-        for (auto h : m_.voh_range(v)) {
-            edges.push_back(m_.edge_handle(h));
-            if (m_.face_handle(h).is_valid()) edges.push_back(m_.edge_handle(m_.next_halfedge_handle(h)));
+        for (auto h : mesh_.voh_range(v)) {
+            edges.push_back(mesh_.edge_handle(h));
+            if (mesh_.face_handle(h).is_valid()) edges.push_back(mesh_.edge_handle(mesh_.next_halfedge_handle(h)));
         }
         for (auto e : edges) {
             if (classify(e) != EdgeKind::Easy) continue;
@@ -268,22 +269,22 @@ void Regularizer::easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh
 // opposite e in each of its faces loses one.
 int Regularizer::collapse_energy_change(TriMesh::EdgeHandle e) const
 {
-    const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
-    const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+    const auto h = mesh_.halfedge_handle(e, 0), o = mesh_.halfedge_handle(e, 1);
+    const auto a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
     const int da = delta(a), db = delta(b);
     int d = -da * da - db * db;
     int faces = 0;
     for (auto g : {h, o}) {
-        if (!m_.face_handle(g).is_valid()) continue;
+        if (!mesh_.face_handle(g).is_valid()) continue;
         ++faces;
-        const auto x = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+        const auto x = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(g));
         if (!counted(x)) continue;
         const int dx = delta(x);
         d += (dx - 1) * (dx - 1) - dx * dx;
     }
     if (counted(a) && counted(b)) {
         const int merged = valence_[a.idx()] + valence_[b.idx()] - 2 - faces;
-        const int dm = merged - (m_.is_boundary(a) || m_.is_boundary(b) ? 4 : 6);
+        const int dm = merged - (mesh_.is_boundary(a) || mesh_.is_boundary(b) ? 4 : 6);
         d += dm * dm;
     }
     return d;
@@ -293,7 +294,7 @@ int Regularizer::local_energy(const std::vector<TriMesh::VertexHandle>& vs) cons
 {
     int r = 0;
     for (auto v : vs)
-        if (!m_.status(v).deleted()) r += delta(v) * delta(v);
+        if (!mesh_.status(v).deleted()) r += delta(v) * delta(v);
     return r;
 }
 
@@ -302,14 +303,14 @@ int Regularizer::local_energy(const std::vector<TriMesh::VertexHandle>& vs) cons
 // easy flips back, then the new vertex collapsed into its first end).
 bool Regularizer::split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector<TriMesh::VertexHandle>& touched)
 {
-    const auto h = m_.halfedge_handle(e, 0);
-    const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+    const auto h = mesh_.halfedge_handle(e, 0);
+    const auto a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
     // R over the 2-ring of the edge covers every valence the split and its flips change
     std::vector<TriMesh::VertexHandle> region;
     for (auto v : {a, b})
-        for (auto w : m_.vv_range(v)) {
+        for (auto w : mesh_.vv_range(v)) {
             region.push_back(w);
-            for (auto u : m_.vv_range(w)) region.push_back(u);
+            for (auto u : mesh_.vv_range(w)) region.push_back(u);
         }
     std::sort(region.begin(), region.end());
     region.erase(std::unique(region.begin(), region.end()), region.end());
@@ -321,9 +322,9 @@ bool Regularizer::split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector
     };
     std::vector<EdgeState> edge_states;  // a's and b's edges, whose handles a collapse may swap
     for (auto v : {a, b})
-        for (auto g : m_.voh_range(v)) {
-            const auto ge = m_.edge_handle(g);
-            edge_states.push_back({v, m_.to_vertex_handle(g), ctx_.work.is_feature(ge), ctx_.work.edge_curve(ge)});
+        for (auto g : mesh_.voh_range(v)) {
+            const auto ge = mesh_.edge_handle(g);
+            edge_states.push_back({v, mesh_.to_vertex_handle(g), ctx_.work.is_feature(ge), ctx_.work.edge_curve(ge)});
         }
     TriMesh::VertexHandle created;
     if (split(e, &created) != OpRefusal::None) return false;
@@ -338,16 +339,16 @@ bool Regularizer::split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector
     }
     // undo: the flips in reverse, then created -> a restores the faces (a, b, c), (b, a, d)
     for (auto it = flips.rbegin(); it != flips.rend(); ++it) unflip(*it);
-    const auto back = find_halfedge(m_, created, a);
-    if (back.is_valid() && collapse_ok(m_, back)) {
-        m_.collapse(back);
+    const auto back = find_halfedge(mesh_, created, a);
+    if (back.is_valid() && collapse_ok(mesh_, back)) {
+        mesh_.collapse(back);
         recount_around(a);
         --live_;
         for (const EdgeState& st : edge_states) {
-            const auto again = find_halfedge(m_, st.from, st.to);
+            const auto again = find_halfedge(mesh_, st.from, st.to);
             if (!again.is_valid()) continue;
-            ctx_.work.set_feature(m_.edge_handle(again), st.feature);
-            ctx_.work.set_edge_curve(m_.edge_handle(again), st.curve);
+            ctx_.work.set_feature(mesh_.edge_handle(again), st.feature);
+            ctx_.work.set_edge_curve(mesh_.edge_handle(again), st.curve);
         }
         return false;
     }
@@ -368,16 +369,16 @@ bool Regularizer::flip_search(const std::vector<TriMesh::VertexHandle>& around, 
     // first an easy flip anywhere here, then the deeper searches
     for (int pass = 0; pass < 2; ++pass)
         for (auto e : edges) {
-            if (m_.status(e).deleted() || tabu(e)) continue;
+            if (mesh_.status(e).deleted() || tabu(e)) continue;
             const int d = flip_energy_change(e);
             if (pass == 0 ? energy + d >= 0 : (depth <= 1 || energy + d > 0)) continue;
             if (!flip_possible(e)) continue;
             if (search_budget_-- <= 0) return false;
             if (flip(e) != OpRefusal::None) continue;
-            const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
-            const std::vector<TriMesh::VertexHandle> quad{m_.from_vertex_handle(h), m_.to_vertex_handle(h),
-                                                          m_.to_vertex_handle(m_.next_halfedge_handle(h)),
-                                                          m_.to_vertex_handle(m_.next_halfedge_handle(o))};
+            const auto h = mesh_.halfedge_handle(e, 0), o = mesh_.halfedge_handle(e, 1);
+            const std::vector<TriMesh::VertexHandle> quad{mesh_.from_vertex_handle(h), mesh_.to_vertex_handle(h),
+                                                          mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h)),
+                                                          mesh_.to_vertex_handle(mesh_.next_halfedge_handle(o))};
             if (pass == 0 || flip_search(quad, energy + d, depth - 1, touched)) {
                 ++stats_.searched_flips;
                 touched.insert(touched.end(), quad.begin(), quad.end());
@@ -398,9 +399,9 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
                               std::vector<TriMesh::VertexHandle>& touched)
 {
     for (auto e : edges_around(near)) {
-        if (m_.status(e).deleted() || tabu(e)) continue;
-        const auto h = m_.halfedge_handle(e, 0);
-        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        if (mesh_.status(e).deleted() || tabu(e)) continue;
+        const auto h = mesh_.halfedge_handle(e, 0);
+        const auto a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
         switch (classify(e)) {
         case EdgeKind::Easy:
             if (energy + flip_energy_change(e) < 0 && flip(e) == OpRefusal::None) {
@@ -410,7 +411,7 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
             }
             break;
         case EdgeKind::Short: {
-            if (m_.is_boundary(e) || energy + collapse_energy_change(e) >= 0) break;
+            if (mesh_.is_boundary(e) || energy + collapse_energy_change(e) >= 0) break;
             const auto kept = collapse(e);
             if (!kept.is_valid()) break;
             ++stats_.short_collapses;
@@ -420,7 +421,7 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
             return true;
         }
         case EdgeKind::Long:
-            if (m_.is_boundary(e) || ctx_.work.is_feature(e)) break;
+            if (mesh_.is_boundary(e) || ctx_.work.is_feature(e)) break;
             if (split_long_edge(e, energy, touched)) return true;
             break;
         default: break;
@@ -431,12 +432,12 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
     return flip_search(near, energy, ctx_.tuning.flip_search_depth, touched);
 }
 
-// One side of a drifting-edge walk (ALGORITHM.md §14.4). The pair (white, black) moves across
-// the face (white, black, third) by flipping (white, third), and on in the same direction. The
+// One side of a drifting-edge walk (ALGORITHM.md §14.4). The pair (high, low), a drifting edge,
+// moves across the face (high, low, apex) by flipping (high, apex), and on in the same direction. The
 // walk is kept only if it lowers R, counting the easy flips it makes possible at its end and the
 // one operation that finishes it (finish_walk); otherwise every flip is undone, so a pair never
 // wanders without progress.
-bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle black, TriMesh::VertexHandle third,
+bool Regularizer::drift_side(TriMesh::VertexHandle high, TriMesh::VertexHandle low, TriMesh::VertexHandle apex,
                              std::vector<TriMesh::VertexHandle>& touched, int energy0, std::size_t step_limit)
 {
     const std::size_t max_steps = step_limit > 0 ? step_limit
@@ -445,8 +446,8 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
     int energy = energy0;                   // R change so far, counting what made the pair
     auto try_easy_flips = [&](std::initializer_list<TriMesh::VertexHandle> around) {
         for (auto v : around)
-            for (auto h : m_.voh_range(v)) {
-                const auto e = m_.edge_handle(h);
+            for (auto h : mesh_.voh_range(v)) {
+                const auto e = mesh_.edge_handle(h);
                 if (classify(e) != EdgeKind::Easy) continue;
                 const int dr = flip_energy_change(e);
                 if (flip(e) == OpRefusal::None) {
@@ -458,53 +459,53 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
     };
     std::vector<TriMesh::VertexHandle> near;  // where the pair met other irregular vertices
     for (std::size_t step = 0; step < max_steps; ++step) {
-        const auto he = find_halfedge(m_, white, third);
+        const auto he = find_halfedge(mesh_, high, apex);
         if (!he.is_valid()) break;
-        const auto e = m_.edge_handle(he);
+        const auto e = mesh_.edge_handle(he);
         if (!flip_possible(e)) break;
         const int dr = flip_energy_change(e);
         if (dr > 0) {  // irregular vertices ahead
-            near = {white, black, third};
+            near = {high, low, apex};
             break;
         }
-        // the far vertex x of the flipped edge's other face (the one without black)
+        // the far vertex x of the flipped edge's other face (the one without low)
         TriMesh::VertexHandle x;
-        for (auto g : {he, m_.opposite_halfedge_handle(he)}) {
-            if (!m_.face_handle(g).is_valid()) continue;
-            const auto opposite = m_.to_vertex_handle(m_.next_halfedge_handle(g));
-            if (opposite != black) x = opposite;
+        for (auto g : {he, mesh_.opposite_halfedge_handle(he)}) {
+            if (!mesh_.face_handle(g).is_valid()) continue;
+            const auto opposite = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(g));
+            if (opposite != low) x = opposite;
         }
         if (!x.is_valid()) break;
         if (flip(e) != OpRefusal::None) break;
         done.push_back(e);
         energy += dr;
         ++stats_.drift_flips;
-        touched.insert(touched.end(), {white, black, third, x});
+        touched.insert(touched.end(), {high, low, apex, x});
         if (energy < 0) break;
         // the pair met irregular vertices: stop here and see whether easy flips now lower R
-        if (!(delta(x) > 0 && delta(third) < 0)) {
-            try_easy_flips({third, x});
-            near = {white, black, third, x};
+        if (!(delta(x) > 0 && delta(apex) < 0)) {
+            try_easy_flips({apex, x});
+            near = {high, low, apex, x};
             break;
         }
-        // continue in the same direction: the face of (third, x) away from the old black
-        const auto cx = find_halfedge(m_, third, x);
+        // continue in the same direction: the face of (apex, x) away from the old low
+        const auto cx = find_halfedge(mesh_, apex, x);
         if (!cx.is_valid()) break;
-        TriMesh::VertexHandle next_third;
-        for (TriMesh::FaceHandle f : {TriMesh::FaceHandle(m_.face_handle(cx)), TriMesh::FaceHandle(m_.opposite_face_handle(cx))}) {
+        TriMesh::VertexHandle next_apex;
+        for (TriMesh::FaceHandle f : {TriMesh::FaceHandle(mesh_.face_handle(cx)), TriMesh::FaceHandle(mesh_.opposite_face_handle(cx))}) {
             if (!f.is_valid()) continue;
-            bool has_black = false;
+            bool has_low = false;
             TriMesh::VertexHandle other;
-            for (auto v : m_.fv_range(f)) {
-                if (v == black) has_black = true;
-                if (v != third && v != x) other = v;
+            for (auto v : mesh_.fv_range(f)) {
+                if (v == low) has_low = true;
+                if (v != apex && v != x) other = v;
             }
-            if (!has_black) next_third = other;
+            if (!has_low) next_apex = other;
         }
-        if (!next_third.is_valid()) break;
-        black = third;
-        white = x;
-        third = next_third;
+        if (!next_apex.is_valid()) break;
+        low = apex;
+        high = x;
+        apex = next_apex;
     }
     if (energy < 0) return true;
     if (!done.empty() && !near.empty() && finish_walk(near, energy, touched)) return true;
@@ -516,15 +517,15 @@ bool Regularizer::drift_side(TriMesh::VertexHandle white, TriMesh::VertexHandle 
 
 bool Regularizer::drift(TriMesh::EdgeHandle e)
 {
-    const auto h = m_.halfedge_handle(e, 0);
-    auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
-    if (delta(a) < 0) std::swap(a, b);  // a white, b black
+    const auto h = mesh_.halfedge_handle(e, 0);
+    auto a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
+    if (delta(a) < 0) std::swap(a, b);  // a high, b low
     ++stats_.drift_walks;
-    for (auto g : {find_halfedge(m_, a, b), find_halfedge(m_, b, a)}) {
-        if (!m_.face_handle(g).is_valid()) continue;
-        const auto third = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+    for (auto g : {find_halfedge(mesh_, a, b), find_halfedge(mesh_, b, a)}) {
+        if (!mesh_.face_handle(g).is_valid()) continue;
+        const auto apex = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(g));
         std::vector<TriMesh::VertexHandle> touched;
-        if (drift_side(a, b, third, touched)) {
+        if (drift_side(a, b, apex, touched)) {
             after_change(touched);
             return true;
         }
@@ -535,14 +536,14 @@ bool Regularizer::drift(TriMesh::EdgeHandle e)
 
 bool Regularizer::isolated(TriMesh::VertexHandle v) const
 {
-    for (auto w : m_.vv_range(v))
+    for (auto w : mesh_.vv_range(v))
         if (delta(w) != 0) return false;
     return true;
 }
 
 // Paper §5.3: an isolated irregular vertex v becomes regular by one flip, which leaves a new
-// drifting pair beside it (R rises by 2): for a white v the flip of a spoke (v, y), giving the
-// pairs (p, y), (q, y) with (p, q) the new edge; for a black v the flip of a link edge (p, q),
+// drifting pair beside it (R rises by 2): for a high v the flip of a spoke (v, y), giving the
+// pairs (p, y), (q, y) with (p, q) the new edge; for a low v the flip of a link edge (p, q),
 // giving the pairs (z, p), (z, q) with (v, z) the new edge. One of the pairs then walks away from
 // v (short walks: the partner must be near); the move is kept only if R ends lower than before,
 // else the walk and the flip are undone.
@@ -550,45 +551,45 @@ bool Regularizer::move_isolated(TriMesh::VertexHandle v)
 {
     const auto walk_steps = static_cast<std::size_t>(ctx_.tuning.isolated_walk_steps);
     std::vector<TriMesh::EdgeHandle> candidates;
-    for (auto h : m_.voh_range(v)) {
-        if (delta(v) > 0) candidates.push_back(m_.edge_handle(h));
-        else if (m_.face_handle(h).is_valid()) candidates.push_back(m_.edge_handle(m_.next_halfedge_handle(h)));
+    for (auto h : mesh_.voh_range(v)) {
+        if (delta(v) > 0) candidates.push_back(mesh_.edge_handle(h));
+        else if (mesh_.face_handle(h).is_valid()) candidates.push_back(mesh_.edge_handle(mesh_.next_halfedge_handle(h)));
     }
     for (auto e : candidates) {
         if (!flip_possible(e)) continue;
         const int energy0 = flip_energy_change(e);
         if (flip(e) != OpRefusal::None) continue;
-        // the new edge (s, t): for a black v one end is v, for a white v neither is
-        const auto h = m_.halfedge_handle(e, 0);
-        const auto s = m_.from_vertex_handle(h), t = m_.to_vertex_handle(h);
+        // the new edge (s, t): for a low v one end is v, for a high v neither is
+        const auto h = mesh_.halfedge_handle(e, 0);
+        const auto s = mesh_.from_vertex_handle(h), t = mesh_.to_vertex_handle(h);
         // the pairs and, for each, the vertex a walk must not flip back towards
         struct Pair {
-            TriMesh::VertexHandle white, black, back;
+            TriMesh::VertexHandle high, low, back;
         };
         std::vector<Pair> pairs;
-        if (s == v || t == v) {  // black v: (v, z) is new, p and q are the other corners
+        if (s == v || t == v) {  // low v: (v, z) is new, p and q are the other corners
             const auto z = s == v ? t : s;
-            for (auto g : {h, m_.opposite_halfedge_handle(h)})
-                pairs.push_back({z, m_.to_vertex_handle(m_.next_halfedge_handle(g)), v});
-        } else {  // white v: (p, q) is new, y the corner across from v
+            for (auto g : {h, mesh_.opposite_halfedge_handle(h)})
+                pairs.push_back({z, mesh_.to_vertex_handle(mesh_.next_halfedge_handle(g)), v});
+        } else {  // high v: (p, q) is new, y the corner across from v
             TriMesh::VertexHandle y;
-            for (auto g : {h, m_.opposite_halfedge_handle(h)}) {
-                const auto opposite = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+            for (auto g : {h, mesh_.opposite_halfedge_handle(h)}) {
+                const auto opposite = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(g));
                 if (opposite != v) y = opposite;
             }
             pairs.push_back({s, y, t});
             pairs.push_back({t, y, s});
         }
         for (const Pair& pair : pairs) {
-            if (!(delta(pair.white) > 0 && delta(pair.black) < 0)) continue;
-            const auto wb = find_halfedge(m_, pair.white, pair.black);
-            if (!wb.is_valid()) continue;
-            for (auto g : {wb, m_.opposite_halfedge_handle(wb)}) {
-                if (!m_.face_handle(g).is_valid()) continue;
-                const auto third = m_.to_vertex_handle(m_.next_halfedge_handle(g));
-                if (third == pair.back) continue;
+            if (!(delta(pair.high) > 0 && delta(pair.low) < 0)) continue;
+            const auto pair_edge = find_halfedge(mesh_, pair.high, pair.low);
+            if (!pair_edge.is_valid()) continue;
+            for (auto g : {pair_edge, mesh_.opposite_halfedge_handle(pair_edge)}) {
+                if (!mesh_.face_handle(g).is_valid()) continue;
+                const auto apex = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(g));
+                if (apex == pair.back) continue;
                 std::vector<TriMesh::VertexHandle> touched;
-                if (drift_side(pair.white, pair.black, third, touched, energy0, walk_steps)) {
+                if (drift_side(pair.high, pair.low, apex, touched, energy0, walk_steps)) {
                     ++stats_.isolated_moves;
                     touched.insert(touched.end(), {v, s, t});
                     after_change(touched);
@@ -604,11 +605,11 @@ bool Regularizer::move_isolated(TriMesh::VertexHandle v)
 std::size_t Regularizer::move_isolated_vertices()
 {
     std::size_t moved = 0;
-    const std::size_t n = m_.n_vertices();
+    const std::size_t n = mesh_.n_vertices();
     for (std::size_t i = 0; i < n; ++i) {
         if ((i & 63) == 0) ctx_.progress.poll(Stage::Regularization);
         const TriMesh::VertexHandle v(static_cast<int>(i));
-        if (m_.status(v).deleted() || std::abs(delta(v)) != 1 || !isolated(v)) continue;
+        if (mesh_.status(v).deleted() || std::abs(delta(v)) != 1 || !isolated(v)) continue;
         if (move_isolated(v)) ++moved;
     }
     return moved;
@@ -618,7 +619,7 @@ void Regularizer::drain_queue(std::size_t start_count)
 {
     // kappa |V| accepted operations
     const std::size_t budget = static_cast<std::size_t>(ctx_.tuning.regularization_budget_per_vertex) * start_count;
-    const std::size_t max_pops = 100 * m_.n_edges() + 1000;
+    const std::size_t max_pops = 100 * mesh_.n_edges() + 1000;
     while (!queue_.empty()) {
         if (stats_.pops++ > max_pops || spent_ >= budget) {
             stats_.stopped_by_budget = true;
@@ -633,7 +634,7 @@ void Regularizer::drain_queue(std::size_t start_count)
         const auto [prio, idx] = queue_.top();
         queue_.pop();
         const TriMesh::EdgeHandle e(idx);
-        if (m_.status(e).deleted()) continue;
+        if (mesh_.status(e).deleted()) continue;
         const EdgeKind kind = classify(e);
         if (kind == EdgeKind::None) continue;
         if (priority(kind) != prio) {  // changed since it was queued
@@ -641,8 +642,8 @@ void Regularizer::drain_queue(std::size_t start_count)
             continue;
         }
         if (tabu(e)) continue;
-        const auto h = m_.halfedge_handle(e, 0);
-        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        const auto h = mesh_.halfedge_handle(e, 0);
+        const auto a = mesh_.from_vertex_handle(h), b = mesh_.to_vertex_handle(h);
         bool ok = false;
         switch (kind) {
         case EdgeKind::Easy:
@@ -703,11 +704,11 @@ void Regularizer::run()
     const std::size_t thinned = thin_corner_fans(ctx_);
     stats_.corner_collapses += thinned;
     live_ -= thinned;
-    version_.assign(m_.n_vertices(), 0);
-    valence_.resize(m_.n_vertices());
-    for (auto v : m_.vertices()) valence_[v.idx()] = valence(m_, v);
-    tabu_.assign(m_.n_edges(), 0);
-    for (auto e : m_.edges()) push(e);
+    version_.assign(mesh_.n_vertices(), 0);
+    valence_.resize(mesh_.n_vertices());
+    for (auto v : mesh_.vertices()) valence_[v.idx()] = valence(mesh_, v);
+    tabu_.assign(mesh_.n_edges(), 0);
+    for (auto e : mesh_.edges()) push(e);
     drain_queue(start_count);
     // When the queue is empty only isolated irregular vertices are left (paper §5.1); moving
     // them (§5.3) makes new easy, short, long and drifting edges. Each kept move lowers R. One
@@ -756,7 +757,7 @@ std::size_t thin_corner_fans(StageContext& ctx)
             std::sort(ring.begin(), ring.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
             bool collapsed = false;
             for (const auto& entry : ring)
-                if (ctx.ops.collapse_edge(entry.second, true) == OpRefusal::None) {
+                if (ctx.ops.collapse_edge(entry.second, FaceRule::Repair) == OpRefusal::None) {
                     collapsed = true;
                     break;
                 }

@@ -87,16 +87,17 @@ MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOpti
     std::vector<MoveStats> stats(n_lanes);
     std::vector<std::exception_ptr> failures(n_lanes);
     std::atomic<bool> stop{false};
-    // `calling_thread`: this lane runs on the caller's thread, which alone may poll the progress
-    // callback (a cancel request is an exception there; it stops the other lanes too)
-    auto run_lane = [&](std::size_t lane, bool calling_thread) {
+    // Only the caller's thread may poll the progress callback (a cancel request is an exception
+    // there; it stops the other lanes too).
+    enum class Thread { Caller, Worker };
+    auto run_lane = [&](std::size_t lane, Thread thread) {
         try {  // an exception must not leave a worker thread: std::terminate would end Blender
             StarMap star;
             std::vector<double> mu;
             std::size_t visited = 0;
             for (auto v : split.lanes[lane]) {
                 if (stop.load(std::memory_order_relaxed)) break;
-                if (calling_thread && (++visited & 63) == 0) ctx.progress.poll(ctx.stage);
+                if (thread == Thread::Caller && (++visited & 63) == 0) ctx.progress.poll(ctx.stage);
                 relocate_vertex(ctx, *maps[lane], v, mode, options, stats[lane], star, mu);
             }
         } catch (...) {
@@ -111,12 +112,12 @@ MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOpti
         std::vector<std::thread> workers;
         for (std::size_t lane = 1; lane < n_lanes; ++lane)
             workers.emplace_back([&, lane] {
-                run_lane(lane, false);
+                run_lane(lane, Thread::Worker);
                 const std::lock_guard<std::mutex> lock(done_mutex);
                 --running;
                 done.notify_one();
             });
-        run_lane(0, true);
+        run_lane(0, Thread::Caller);
         // The caller goes on polling while the other lanes finish (on a million faces a lane
         // ran a second or two longer than the other): a cancel request stops them and is
         // rethrown below as a lane's failure would be.
@@ -135,7 +136,7 @@ MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOpti
         }
         for (auto& w : workers) w.join();
     } else {
-        for (std::size_t lane = 0; lane < n_lanes; ++lane) run_lane(lane, true);
+        for (std::size_t lane = 0; lane < n_lanes; ++lane) run_lane(lane, Thread::Caller);
     }
     for (const auto& f : failures)
         if (f) std::rethrow_exception(f);

@@ -177,7 +177,8 @@ void regularize_and_smooth(StageContext& ctx, std::int64_t target, Regularizatio
             ctx.work.mesh.garbage_collection();
         }
         begin(Stage::AngleSmoothing, clock, ctx);
-        angle_based_smoothing(ctx, ctx.options.angle_iterations, false, radians(ctx.tuning.round_repair_angle_deg));
+        angle_based_smoothing(ctx, ctx.options.angle_iterations, StarAngles::MayFall,
+                              KeepRegularity{radians(ctx.tuning.round_repair_angle_deg)});
         if (!ctx.options.regularize) break;  // more smoothing rounds would change nothing new
     }
 }
@@ -266,7 +267,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     begin(Stage::VertexCount, clock, ctx);
     reach_vertex_count(ctx, target, stats.vertex_count);
     begin(Stage::AreaRemeshing, clock, ctx);
-    area_based_remeshing(ctx, options.area_steps, options.area_iterations_per_step, Stage::AreaRemeshing);
+    area_based_remeshing(ctx, options.area_steps);
     regularize_and_smooth(ctx, target, stats.regularization, clock);
     begin(Stage::AngleSmoothing, clock, ctx);
     final_repair(ctx);

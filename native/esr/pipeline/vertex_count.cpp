@@ -229,12 +229,12 @@ void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t 
             break;
         }
         if (first) {
-            area_based_remeshing(ctx, 1, ctx.options.area_iterations_per_step, Stage::VertexCount);
+            area_based_remeshing(ctx, 1);
             first = false;
         } else {
             std::sort(touched.begin(), touched.end());
             touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-            local_area_step(ctx, touched, ctx.options.area_iterations_per_step);
+            local_area_step(ctx, touched);
         }
         touched.clear();
         ++stats.rounds;

@@ -29,10 +29,10 @@ Curvature discrete_curvature(const TriMesh& m)
             const double beta = angle_between(n0, n1);
             mean += m.calc_edge_length(e) * beta;
         }
-        const double third = area / 3.0;
-        if (!(third > 0.0)) continue;
-        c.gaussian[v.idx()] = (2.0 * M_PI - angle_sum) / third;
-        c.mean_abs[v.idx()] = 0.25 * mean / third;
+        const double vertex_area = area / 3.0;  // v's third of its faces
+        if (!(vertex_area > 0.0)) continue;
+        c.gaussian[v.idx()] = (2.0 * M_PI - angle_sum) / vertex_area;
+        c.mean_abs[v.idx()] = 0.25 * mean / vertex_area;
     }
     return c;
 }

@@ -32,7 +32,7 @@ std::size_t Patch::memory_bytes() const
 }
 
 PatchBuilder::PatchBuilder(const TriMesh& original, PatchOptions options)
-    : m_(original),
+    : original_(original),
       options_(options),
       local_face_(original.n_faces(), -1),
       vertex_uses_(original.n_vertices(), 0),
@@ -60,23 +60,23 @@ bool PatchBuilder::can_add(TriMesh::FaceHandle g) const
 {
     if (members_.empty()) return true;
     int shared = 0;
-    TriMesh::VertexHandle third;  // for s = 1: the vertex opposite the shared edge
-    for (auto h : m_.fh_range(g)) {
-        const auto o = m_.opposite_face_handle(h);
+    TriMesh::VertexHandle opposite;  // for s = 1: the vertex opposite the shared edge
+    for (auto h : original_.fh_range(g)) {
+        const auto o = original_.opposite_face_handle(h);
         if (o.is_valid() && local_face_[o.idx()] >= 0) {
             ++shared;
-            third = m_.to_vertex_handle(m_.next_halfedge_handle(h));
+            opposite = original_.to_vertex_handle(original_.next_halfedge_handle(h));
         }
     }
     if (shared == 2) return true;
-    return shared == 1 && vertex_uses_[third.idx()] == 0;
+    return shared == 1 && vertex_uses_[opposite.idx()] == 0;
 }
 
 void PatchBuilder::add(TriMesh::FaceHandle g)
 {
     local_face_[g.idx()] = static_cast<int>(members_.size());
     members_.push_back(g);
-    for (auto v : m_.fv_range(g)) {
+    for (auto v : original_.fv_range(g)) {
         if (vertex_uses_[v.idx()]++ == 0) touched_vertices_.push_back(v);
     }
 }
@@ -86,7 +86,7 @@ void PatchBuilder::remove(TriMesh::FaceHandle g)
     const int i = local_face_[g.idx()];
     members_[i] = TriMesh::FaceHandle();
     local_face_[g.idx()] = -1;
-    for (auto v : m_.fv_range(g)) --vertex_uses_[v.idx()];
+    for (auto v : original_.fv_range(g)) --vertex_uses_[v.idx()];
 }
 
 bool PatchBuilder::grow(const std::array<TriMesh::FaceHandle, 3>& seeds, PatchFailure& failure)
@@ -113,7 +113,7 @@ bool PatchBuilder::grow(const std::array<TriMesh::FaceHandle, 3>& seeds, PatchFa
                         while (!retry.empty()) {
                             const auto x = retry.back();
                             retry.pop_back();
-                            for (auto y : m_.ff_range(x))
+                            for (auto y : original_.ff_range(x))
                                 if (deferred_[y.idx()] == stamp_ && local_face_[y.idx()] < 0 && can_add(y)) {
                                     add(y);
                                     retry.push_back(y);
@@ -123,7 +123,7 @@ bool PatchBuilder::grow(const std::array<TriMesh::FaceHandle, 3>& seeds, PatchFa
                         deferred_[g.idx()] = stamp_;
                     }
                 }
-                for (auto y : m_.ff_range(g))
+                for (auto y : original_.ff_range(g))
                     if (seen_[y.idx()] != stamp_) {
                         seen_[y.idx()] = stamp_;
                         next_ring.push_back(y);
@@ -150,8 +150,8 @@ void PatchBuilder::trim_ears(const std::array<TriMesh::FaceHandle, 3>& keep)
 {
     auto boundary_edges = [&](TriMesh::FaceHandle g) {
         int n = 0;
-        for (auto h : m_.fh_range(g)) {
-            const auto o = m_.opposite_face_handle(h);
+        for (auto h : original_.fh_range(g)) {
+            const auto o = original_.opposite_face_handle(h);
             n += !(o.is_valid() && local_face_[o.idx()] >= 0);
         }
         return n;
@@ -193,12 +193,12 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
     int boundary_halfedges = 0;
     TriMesh::HalfedgeHandle boundary_start;
     for (int i = 0; i < nf; ++i) {
-        const auto h = face_corners(m_, out.faces[i]);
+        const auto h = face_corners(original_, out.faces[i]);
         for (int c = 0; c < 3; ++c) {
-            out.corners[i][c] = local_vertex(m_.to_vertex_handle(h[c]));
+            out.corners[i][c] = local_vertex(original_.to_vertex_handle(h[c]));
             // The edge opposite corner c is the halfedge h[(c + 2) % 3].
             const auto edge = h[(c + 2) % 3];
-            const auto o = m_.opposite_face_handle(edge);
+            const auto o = original_.opposite_face_handle(edge);
             const int adj = o.is_valid() ? local_face_[o.idx()] : -1;
             out.adjacent[i][c] = adj;
             if (adj < 0) {
@@ -215,9 +215,9 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
         auto h = boundary_start;
         for (int step = 0; step <= boundary_halfedges; ++step) {
             loop.push_back(h);
-            auto g = m_.next_halfedge_handle(h);
-            for (std::size_t turn = 0; turn < m_.n_halfedges() && in_patch(m_.opposite_face_handle(g)); ++turn)
-                g = m_.next_halfedge_handle(m_.opposite_halfedge_handle(g));
+            auto g = original_.next_halfedge_handle(h);
+            for (std::size_t turn = 0; turn < original_.n_halfedges() && in_patch(original_.opposite_face_handle(g)); ++turn)
+                g = original_.next_halfedge_handle(original_.opposite_halfedge_handle(g));
             h = g;
             if (h == boundary_start) break;
         }
@@ -234,14 +234,14 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
     auto& on_boundary = on_boundary_;
     on_boundary.assign(nv, 0);
     double total = 0.0;
-    for (auto h : loop) total += m_.calc_edge_length(m_.edge_handle(h));
+    for (auto h : loop) total += original_.calc_edge_length(original_.edge_handle(h));
     double run = 0.0;
     for (auto h : loop) {
-        const int lv = local_vertex(m_.from_vertex_handle(h));
+        const int lv = local_vertex(original_.from_vertex_handle(h));
         const double phi = total > 0.0 ? 2.0 * M_PI * run / total : 0.0;
         out.uv[lv] = Eigen::Vector2d(std::cos(phi), std::sin(phi));
         on_boundary[lv] = 1;
-        run += m_.calc_edge_length(m_.edge_handle(h));
+        run += original_.calc_edge_length(original_.edge_handle(h));
     }
 
     // interior by mean-value coordinates (Floater 2003), Tutte weights as the fallback
@@ -264,15 +264,15 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
             if (on_boundary[i]) continue;
             const int row = interior_index[i];
             const auto vi = out.vertices[i];
-            const Vec3& xi = m_.point(vi);
+            const Vec3& xi = original_.point(vi);
             // tan(alpha / 2) of vi's angle in each face around it, once per face: the weight of
             // edge h uses face(h) and face(opposite(h)), the face of next(opposite(h))
             spokes_.clear();
             half_tan_.clear();
-            for (auto h : m_.voh_range(vi)) {
+            for (auto h : original_.voh_range(vi)) {
                 spokes_.push_back(h);
-                half_tan_.push_back(mean_value ? half_tan(m_.point(m_.to_vertex_handle(h)) - xi,
-                                                          m_.point(m_.to_vertex_handle(m_.next_halfedge_handle(h))) - xi)
+                half_tan_.push_back(mean_value ? half_tan(original_.point(original_.to_vertex_handle(h)) - xi,
+                                                          original_.point(original_.to_vertex_handle(original_.next_halfedge_handle(h))) - xi)
                                                : 0.0);
             }
             auto tan_in_face_of = [&](TriMesh::HalfedgeHandle g) {
@@ -283,11 +283,11 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
             entries.emplace_back(row, row, 1.0);
             for (std::size_t j = 0; j < spokes_.size(); ++j) {
                 const auto h = spokes_[j];
-                const auto vj = m_.to_vertex_handle(h);
+                const auto vj = original_.to_vertex_handle(h);
                 double w = 1.0;
                 if (mean_value) {
-                    const double len = (m_.point(vj) - xi).norm();
-                    const double t = half_tan_[j] + tan_in_face_of(m_.next_halfedge_handle(m_.opposite_halfedge_handle(h)));
+                    const double len = (original_.point(vj) - xi).norm();
+                    const double t = half_tan_[j] + tan_in_face_of(original_.next_halfedge_handle(original_.opposite_halfedge_handle(h)));
                     w = len > 0.0 ? std::min(t / len, 1e8) : 1e8;
                 }
                 entries.emplace_back(row, local_vertex(vj), w);  // normalised below

@@ -68,7 +68,7 @@ private:
     bool flatten(Patch& out, PatchFailure& failure);
     void reset();
 
-    const TriMesh& m_;
+    const TriMesh& original_;
     PatchOptions options_;
     std::vector<int> local_face_;     // original face -> index in members_, or -1
     std::vector<int> vertex_uses_;    // original vertex -> number of patch faces using it

@@ -120,24 +120,24 @@ TEST(LocalOps, DelaunayFlipImprovesTheMinimumAngleOrIsRefused)
     {
         Pipeline p(mesh_of(diamond(2.0)));  // the diagonal a-b is long: flipping to c-d helps
         // the boundary edges are features, but the diagonal is not
-        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 1), true), OpRefusal::None);
+        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 1), FlipRule::RaisesMinAngle), OpRefusal::None);
         EXPECT_TRUE(p.work->mesh.find_halfedge(TriMesh::VertexHandle(2), TriMesh::VertexHandle(3)).is_valid());
         check_invariants(p);
     }
     {
         Pipeline p(mesh_of(diamond(0.2)));  // a-b is already the short diagonal
-        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 1), true), OpRefusal::NoGain);
+        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 1), FlipRule::RaisesMinAngle), OpRefusal::NoGain);
     }
     {
         // b is a reflex corner of the quad a, d, b, c: the edge c-d would leave it
         const TriangleSoup s{{{0, 0, 0}, {1, 0, 0}, {0.5, 0.3, 0}, {2, -0.1, 0}}, {{0, 1, 2}, {1, 0, 3}}};
         Pipeline p(mesh_of(s));
-        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 1), false), OpRefusal::Geometry);
+        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 1), FlipRule::AnyAngles), OpRefusal::Geometry);
     }
     {
         TriangleSoup s = grid(1, 1);  // a unit square: both diagonals give the same angles
         Pipeline p(mesh_of(s));
-        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 3), true), OpRefusal::NoGain);
+        EXPECT_EQ(p.ops->flip(edge_between(p.work->mesh, 0, 3), FlipRule::RaisesMinAngle), OpRefusal::NoGain);
         EXPECT_EQ(p.ops->stats().flips.no_gain, 1u);
     }
 }
@@ -147,7 +147,7 @@ TEST(LocalOps, FeatureAndBoundaryEdgesAreNeverFlipped)
     Pipeline p(mesh_of(cube_grid(2)));
     for (auto e : p.work->mesh.edges())
         if (p.work->is_feature(e)) {
-            EXPECT_EQ(p.ops->flip(e, false), OpRefusal::Feature);
+            EXPECT_EQ(p.ops->flip(e, FlipRule::AnyAngles), OpRefusal::Feature);
         }
 }
 

@@ -381,7 +381,7 @@ TEST(AreaRemeshing, DelaunayPassEndsWithNoFlipLeftAndTheSameWithoutThreads)
         EXPECT_GT(delaunay_flip_pass(*p.ctx), 20u);
         const TriMesh& m = p.work->mesh;
         int left = 0;
-        for (auto e : m.edges()) left += p.ops->flip(e, true, 1e-3) == OpRefusal::None;
+        for (auto e : m.edges()) left += p.ops->flip(e, FlipRule::RaisesMinAngle) == OpRefusal::None;
         EXPECT_EQ(left, 0);
         for (auto f : m.faces()) {
             std::array<int, 3> c{};
@@ -404,8 +404,8 @@ TEST(AreaRemeshing, ThreadsChangeNothing)
         SurfaceMap lane(p.original, p.features, *p.pn, 2 * p.original.n_faces() + 1, 7);
         p.ctx->lane_maps.push_back(&lane);
         p.ctx->use_threads = threaded == 1;
-        area_based_remeshing(*p.ctx, 2, 2, Stage::AreaRemeshing);
-        angle_based_smoothing(*p.ctx, 2, false, 0.0);
+        area_based_remeshing(*p.ctx, 2);
+        angle_based_smoothing(*p.ctx, 2, StarAngles::MayFall, KeepRegularity{0.0});
         EXPECT_GT(p.ctx->moves.moved, 4 * p.work->mesh.n_vertices());
         for (auto v : p.work->mesh.vertices()) result[threaded].push_back(p.work->mesh.point(v));
     }
@@ -435,9 +435,11 @@ TEST(AreaRemeshing, ImproveSliversRaisesTheSmallestAngleOnAFlatGrid)
         return a;
     };
     const double before = smallest();
-    ASSERT_LT(before, 10.0 * M_PI / 180.0);
-    EXPECT_GT(improve_slivers(*p.ctx, 20.0 * M_PI / 180.0, 3, 0.0), 0u);
-    EXPECT_GT(smallest(), before + 10.0 * M_PI / 180.0);
+    ASSERT_LT(before, radians(10.0));
+    const double max_angle_rad = radians(20.0), strict = 0.0;
+    const int rounds = 3;
+    EXPECT_GT(improve_slivers(*p.ctx, max_angle_rad, rounds, strict), 0u);
+    EXPECT_GT(smallest(), before + radians(10.0));
     for (auto v : p.work->mesh.vertices()) EXPECT_NEAR(p.work->mesh.point(v)[2], 0.0, 1e-12);
 }
 
@@ -494,7 +496,7 @@ TEST(AreaRemeshing, EqualizesTriangleAreasOnAFlatSquare)
         return std::sqrt(sq / n - mean * mean) / mean;
     };
     const double before = spread();
-    area_based_remeshing(*p.ctx, 5, 2, Stage::AreaRemeshing);
+    area_based_remeshing(*p.ctx, 5);
     EXPECT_LT(spread(), 0.7 * before);
 }
 
