@@ -5,6 +5,7 @@
 //                                         as one JSON object on stdout
 //
 // Exit status: 0 success, 2 bad input or usage (message on stderr), 1 internal error.
+#include "esr/core/angles.h"
 #include "esr/core/errors.h"
 #include "esr/io/mesh_io.h"
 #include "esr/pipeline/remesh.h"
@@ -185,7 +186,7 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
             throw esr::InvalidInputError("'" + weights_path + "' has " + std::to_string(given.size()) +
                                          " weights for " + std::to_string(input.report.input_vertex_count) +
                                          " input vertices");
-        for (auto i : input.input_vertex_of) weights.push_back(given[static_cast<std::size_t>(i)]);
+        weights = esr::per_mesh_vertex(input, given);
     }
     const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights, nullptr, tuning);
     esr::write_mesh(result.mesh, files[1]);
@@ -239,7 +240,7 @@ int run(const std::vector<std::string>& args)
             }
             target_given = true;
         } else if (a == "--feature-angle") {
-            options.feature_angle_rad = parse_real(a, value()) * M_PI / 180.0;
+            options.feature_angle_rad = esr::radians(parse_real(a, value()));
         } else if (a == "--contrast") {
             options.density_contrast = parse_real(a, value());
         } else if (a == "--density-weights") {

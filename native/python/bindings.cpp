@@ -296,9 +296,8 @@ PYBIND11_MODULE(esr_native, m)
                                                      ") refers to a vertex out of range or used by no face");
                     edges.emplace_back(mesh_index[a], mesh_index[b]);
                 }
-                std::vector<double> mesh_weights;
-                if (!weights.empty())
-                    for (auto i : input.input_vertex_of) mesh_weights.push_back(weights[static_cast<std::size_t>(i)]);
+                const std::vector<double> mesh_weights =
+                    weights.empty() ? std::vector<double>() : esr::per_mesh_vertex(input, weights);
                 result = esr::remesh(input.mesh, opts, edges, mesh_weights, &reporter);
             }
             py::dict out;

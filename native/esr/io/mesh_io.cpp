@@ -304,6 +304,16 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
     return result;
 }
 
+std::vector<double> per_mesh_vertex(const InputMesh& input, const std::vector<double>& per_input_vertex)
+{
+    ESR_CHECK(per_input_vertex.size() == input.report.input_vertex_count,
+              per_input_vertex.size() << " values for " << input.report.input_vertex_count << " input vertices");
+    std::vector<double> out;
+    out.reserve(input.input_vertex_of.size());
+    for (auto i : input.input_vertex_of) out.push_back(per_input_vertex[static_cast<std::size_t>(i)]);
+    return out;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Files
 

@@ -39,6 +39,11 @@ struct InputMesh {
 InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of = {},
                      Progress* progress = nullptr);
 
+/// Values given per input vertex (painted density weights) taken to the vertices of input.mesh,
+/// which has dropped the isolated ones. The caller checks that there is one value per input
+/// vertex, naming its argument (RemeshError otherwise).
+std::vector<double> per_mesh_vertex(const InputMesh& input, const std::vector<double>& per_input_vertex);
+
 /// Reads OFF, OBJ, PLY (ours, in double precision: mesh_formats.h) or STL (OpenMesh's reader),
 /// triangulates polygons and builds the mesh as build_mesh does. Throws InvalidInputError for a missing or unreadable file, an
 /// unsupported extension or bad contents.

@@ -12,8 +12,6 @@
 namespace esr {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-
 Eigen::Vector3d to_eigen(const Vec3& p) { return {p[0], p[1], p[2]}; }
 
 // Reproducible uniform numbers in [0, 1) independent of the standard library (splitmix64).
@@ -206,13 +204,13 @@ MeshQuality measure_quality(const TriMesh& mesh, Progress* progress)
         min_angle = std::min(min_angle, lo);
         max_angle = std::max(max_angle, hi);
         sum_min += lo;
-        if (lo * kRadToDeg < 30.0) ++below_30;
+        if (degrees(lo) < 30.0) ++below_30;
         ++q.face_count;
     }
     if (q.face_count > 0) {
-        q.min_angle_deg = min_angle * kRadToDeg;
-        q.max_angle_deg = max_angle * kRadToDeg;
-        q.mean_min_angle_deg = sum_min / static_cast<double>(q.face_count) * kRadToDeg;
+        q.min_angle_deg = degrees(min_angle);
+        q.max_angle_deg = degrees(max_angle);
+        q.mean_min_angle_deg = degrees(sum_min / static_cast<double>(q.face_count));
         q.percent_min_angle_below_30 = 100.0 * static_cast<double>(below_30) / static_cast<double>(q.face_count);
     }
     q.bbox_diagonal = bbox_diagonal(mesh);

@@ -164,6 +164,9 @@ TEST(MeshIO, IsolatedVerticesAreDroppedWithAWarning)
     ASSERT_EQ(m.report.warnings.size(), 1u);
     EXPECT_NE(m.report.warnings[0].find("isolated"), std::string::npos);
     EXPECT_EQ(m.input_vertex_of, (std::vector<std::int64_t>{0, 2, 3, 4}));
+    // values given per input vertex (painted weights) follow the vertices that stay
+    EXPECT_EQ(per_mesh_vertex(m, {0.0, 0.1, 0.2, 0.3, 0.4}), (std::vector<double>{0.0, 0.2, 0.3, 0.4}));
+    EXPECT_THROW(per_mesh_vertex(m, {0.0, 0.2, 0.3, 0.4}), RemeshError);
 }
 
 TEST(MeshIO, CoincidentVerticesOfAManifoldMeshAreKept)
