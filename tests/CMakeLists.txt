@@ -9,6 +9,7 @@ target_include_directories(esr_test_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 add_executable(esr_unit_tests
   cpp/core/options_test.cpp
   cpp/core/tuning_test.cpp
+  cpp/core/stats_fields_test.cpp
   cpp/core/record_test.cpp
   cpp/io/mesh_io_test.cpp
   cpp/metrics/metrics_test.cpp
@@ -20,6 +21,7 @@ add_executable(esr_unit_tests
   cpp/pipeline/relocation_test.cpp
   cpp/pipeline/local_ops_test.cpp
   cpp/pipeline/remesh_test.cpp
+  cpp/pipeline/remesh_stats_test.cpp
 )
 target_compile_definitions(esr_unit_tests PRIVATE ESR_MODELS_DIR="${ESR_MODELS_DIR}")
 target_link_libraries(esr_unit_tests PRIVATE esr_test_fixtures GTest::gtest_main)

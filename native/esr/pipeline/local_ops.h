@@ -5,6 +5,7 @@
 // A refused operation leaves M exactly as it was and is counted by reason, never thrown.
 #pragma once
 
+#include "esr/core/stats_fields.h"
 #include "esr/core/tuning.h"
 #include "esr/surface/fidelity.h"
 #include "esr/metrics/metrics.h"
@@ -24,10 +25,30 @@ struct OpCounts {
     std::size_t topology = 0, feature = 0, geometry = 0, no_gain = 0, patch_failed = 0, inadmissible = 0;
     void count(OpRefusal r);
     std::size_t refused() const { return topology + feature + geometry + no_gain + patch_failed + inadmissible; }
+
+    template <class Visit>
+    static void for_each_field(Visit&& visit)
+    {
+        visit("applied", &OpCounts::applied);
+        visit("refused_topology", &OpCounts::topology);
+        visit("refused_feature", &OpCounts::feature);
+        visit("refused_geometry", &OpCounts::geometry);
+        visit("refused_no_gain", &OpCounts::no_gain);
+        visit("refused_patch", &OpCounts::patch_failed);
+        visit("refused_fidelity", &OpCounts::inadmissible);
+    }
 };
 
 struct LocalOpStats {
     OpCounts flips, splits, collapses;
+
+    template <class Visit>
+    static void for_each_field(Visit&& visit)
+    {
+        visit("flips", &LocalOpStats::flips);
+        visit("splits", &LocalOpStats::splits);
+        visit("collapses", &LocalOpStats::collapses);
+    }
 };
 
 /// What a flip must do for the angles of its two faces.

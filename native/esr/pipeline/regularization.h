@@ -4,6 +4,7 @@
 // Unlike the paper, no smoothing after each operation (Regularizer::after_change says why).
 #pragma once
 
+#include "esr/core/stats_fields.h"
 #include "esr/pipeline/stage_context.h"
 
 #include <cstddef>
@@ -22,6 +23,29 @@ struct RegularizationStats {
     std::int64_t energy_before = 0, energy_after = 0;  // R = sum (d - d_opt)^2 over non-corners
     std::int64_t energy_at_queue_end = 0;  // R when the queue first ran empty (before §5.3 moves)
     bool stopped_by_budget = false, stopped_by_vertex_drift = false;
+
+    /// Rounds combine in order: the energy runs from the first round's start to the last one's end.
+    template <class Visit>
+    static void for_each_field(Visit&& visit)
+    {
+        using S = RegularizationStats;
+        visit("easy_flips", &S::easy_flips);
+        visit("long_splits", &S::long_splits);
+        visit("short_collapses", &S::short_collapses);
+        visit("drift_walks", &S::drift_walks);
+        visit("drift_flips", &S::drift_flips);
+        visit("drift_failures", &S::drift_failures);
+        visit("isolated_moves", &S::isolated_moves);
+        visit("searched_flips", &S::searched_flips);
+        visit("corner_collapses", &S::corner_collapses);
+        visit("refused", &S::refused);
+        visit("pops", &S::pops);
+        visit("energy_before", &S::energy_before, Combine::First);
+        visit("energy_at_queue_end", &S::energy_at_queue_end, Combine::Last);
+        visit("energy_after", &S::energy_after, Combine::Last);
+        visit("stopped_by_budget", &S::stopped_by_budget);
+        visit("stopped_by_vertex_drift", &S::stopped_by_vertex_drift);
+    }
 };
 
 /// R(M) of Eq. 5 with d_opt = 6 inside and 4 on the boundary; corners are not counted.

@@ -20,18 +20,6 @@ void MoveStats::count(MoveRefusal r)
     }
 }
 
-MoveStats& MoveStats::operator+=(const MoveStats& o)
-{
-    moved += o.moved;
-    outside_kernel += o.outside_kernel;
-    patch_failed += o.patch_failed;
-    fold_over += o.fold_over;
-    inadmissible += o.inadmissible;
-    no_gain += o.no_gain;
-    backed_off += o.backed_off;
-    return *this;
-}
-
 namespace {
 
 constexpr double kMinScaledAngle = 1e-6;

@@ -3,6 +3,7 @@
 // (§3.2, ALGORITHM.md §6.4-6.5, §7).
 #pragma once
 
+#include "esr/core/stats_fields.h"
 #include "esr/core/tuning.h"
 #include "esr/surface/fidelity.h"
 #include "esr/tracking/surface_map.h"
@@ -58,8 +59,24 @@ struct MoveStats {
     std::size_t backed_off = 0;  // moved, but only part of the way (§6.5 halving)
 
     std::size_t refused() const { return outside_kernel + patch_failed + fold_over + inadmissible + no_gain; }
-    MoveStats& operator+=(const MoveStats& o);
+    MoveStats& operator+=(const MoveStats& o)
+    {
+        combine(*this, o);
+        return *this;
+    }
     void count(MoveRefusal r);
+
+    template <class Visit>
+    static void for_each_field(Visit&& visit)
+    {
+        visit("moved", &MoveStats::moved);
+        visit("refused_outside_kernel", &MoveStats::outside_kernel);
+        visit("refused_patch", &MoveStats::patch_failed);
+        visit("refused_fold_over", &MoveStats::fold_over);
+        visit("refused_fidelity", &MoveStats::inadmissible);
+        visit("refused_min_angle", &MoveStats::no_gain);
+        visit("backed_off", &MoveStats::backed_off);
+    }
 };
 
 struct MoveOptions {

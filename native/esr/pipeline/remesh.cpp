@@ -25,7 +25,7 @@ std::int64_t target_vertex_count(const RemeshOptions& options, const TriMesh& or
 // progress as it starts.
 class StageClock {
 public:
-    StageClock(Progress& progress, double* seconds) : progress_(progress), seconds_(seconds) {}
+    StageClock(Progress& progress, StageSeconds& seconds) : progress_(progress), seconds_(seconds) {}
     ~StageClock() { stop(); }
     void start(Stage stage)
     {
@@ -38,14 +38,13 @@ public:
     void stop()
     {
         if (!running_) return;
-        seconds_[static_cast<int>(stage_)] +=
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        seconds_.of(stage_) += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         running_ = false;
     }
 
 private:
     Progress& progress_;
-    double* seconds_;
+    StageSeconds& seconds_;
     Stage stage_ = Stage::Preparation;
     bool running_ = false;
     std::chrono::steady_clock::time_point start_;
@@ -173,7 +172,8 @@ void regularize_and_smooth(StageContext& ctx, std::int64_t target, Regularizatio
             begin(Stage::Regularization, clock, ctx);
             RegularizationStats pass;
             regularize_connectivity(ctx, target, pass);
-            accumulate(stats, pass, round == 0);
+            if (round == 0) stats = pass;
+            else combine(stats, pass);
             ctx.work.mesh.garbage_collection();
         }
         begin(Stage::AngleSmoothing, clock, ctx);
@@ -257,9 +257,9 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     stats.quality_before = measure_quality(original, &progress);
     progress.poll(Stage::Preparation);
     const Reference reference = prepare_reference(original, options, tuning, marked_edges, density_weights, progress);
-    stats.feature_edges = reference.features.feature_edge_count;
-    stats.corners = reference.features.corner_count;
-    stats.curves = reference.features.curves.size();
+    stats.features.feature_edges = reference.features.feature_edge_count;
+    stats.features.corners = reference.features.corner_count;
+    stats.features.curves = reference.features.curves.size();
     Tracking tracking(original, reference, options, tuning, target, progress);
     StageContext ctx = tracking.context(reference.density, options, tuning, progress);
     progress.checkpoint(Stage::Preparation, 1.0);

@@ -1,8 +1,11 @@
 // esr/pipeline/remesh_stats.h: what a run counted and timed, stage by stage, and its report as a
-// Record (the CLI's --stats-json, the Python module's stats dict).
+// Record (the CLI's --stats-json, the Python module's stats dict). Every counter reaches the
+// report through its struct's for_each_field (core/stats_fields.h).
 #pragma once
 
+#include "esr/core/progress.h"
 #include "esr/core/record.h"
+#include "esr/core/stats_fields.h"
 #include "esr/metrics/metrics.h"
 #include "esr/pipeline/local_ops.h"
 #include "esr/pipeline/regularization.h"
@@ -15,25 +18,55 @@
 
 namespace esr {
 
+/// The features detect_features kept on M_O (paper §2).
+struct FeatureCounts {
+    std::size_t feature_edges = 0, corners = 0, curves = 0;
+
+    template <class Visit>
+    static void for_each_field(Visit&& visit)
+    {
+        visit("feature_edges", &FeatureCounts::feature_edges);
+        visit("corners", &FeatureCounts::corners);
+        visit("curves", &FeatureCounts::curves);
+    }
+};
+
+/// Seconds spent in each stage, named as the progress reports them.
+struct StageSeconds {
+    double preparation = 0.0, vertex_count = 0.0, area_remeshing = 0.0, regularization = 0.0,
+           angle_smoothing = 0.0, output = 0.0;
+
+    double& of(Stage stage);
+
+    template <class Visit>
+    static void for_each_field(Visit&& visit)
+    {
+        using S = StageSeconds;
+        visit(to_string(Stage::Preparation), &S::preparation);
+        visit(to_string(Stage::VertexCount), &S::vertex_count);
+        visit(to_string(Stage::AreaRemeshing), &S::area_remeshing);
+        visit(to_string(Stage::Regularization), &S::regularization);
+        visit(to_string(Stage::AngleSmoothing), &S::angle_smoothing);
+        visit(to_string(Stage::Output), &S::output);
+    }
+};
+
 struct RemeshStats {
     MeshQuality quality_before, quality_after;
     std::int64_t target_vertex_count = 0;
-    std::size_t feature_edges = 0, corners = 0, curves = 0;
+    FeatureCounts features;
     VertexCountStats vertex_count;
-    RegularizationStats regularization;
+    RegularizationStats regularization;  // all rounds
     LocalOpStats operations;
     MoveStats moves;
-    TrackingStats tracking;
-    PatchPoolStats patches;
+    TrackingStats tracking;  // both lanes
+    PatchPoolStats patches;  // both lanes
     double seconds = 0.0;
-    double stage_seconds[6] = {0, 0, 0, 0, 0, 0};  // indexed by Stage
+    StageSeconds stage_seconds;
 };
 
-/// Adds a regularization round's counts to the stage's; the energy runs from the first round's
-/// start to the last round's end.
-void accumulate(RegularizationStats& total, const RegularizationStats& pass, bool first);
-
-/// The statistics as a report (quality before and after, per-stage counts and times).
+/// The statistics as a report: quality before and after, the target, the times, then one object
+/// per stats struct ("tracking" holds the lifts and the patch pools' counts).
 Record remesh_stats_record(const RemeshStats& stats);
 
 }  // namespace esr

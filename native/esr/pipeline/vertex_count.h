@@ -37,6 +37,20 @@ struct VertexCountStats {
     std::size_t long_splits = 0;             // split_long_edges
     std::size_t inadmissible_faces_before = 0, inadmissible_faces_after = 0;
     bool reached = false;
+
+    template <class Visit>
+    static void for_each_field(Visit&& visit)
+    {
+        using S = VertexCountStats;
+        visit("rounds", &S::rounds);
+        visit("splits", &S::splits);
+        visit("collapses", &S::collapses);
+        visit("refinement_splits", &S::refinement_splits);
+        visit("long_splits", &S::long_splits);
+        visit("inadmissible_faces_before", &S::inadmissible_faces_before);
+        visit("inadmissible_faces_after", &S::inadmissible_faces_after);
+        visit("reached", &S::reached);
+    }
 };
 
 /// Up to 3 rounds: split the longest non-feature edge of every inadmissible face when that

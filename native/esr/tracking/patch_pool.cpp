@@ -6,23 +6,6 @@
 
 namespace esr {
 
-PatchPoolStats& PatchPoolStats::operator+=(const PatchPoolStats& o)
-{
-    lookups += o.lookups;
-    hits += o.hits;
-    first_element_hits += o.first_element_hits;
-    list_entries_scanned += o.list_entries_scanned;
-    built += o.built;
-    build_failures += o.build_failures;
-    tutte_fallbacks += o.tutte_fallbacks;
-    evicted += o.evicted;
-    alive += o.alive;
-    peak_alive += o.peak_alive;
-    bytes += o.bytes;
-    peak_bytes += o.peak_bytes;
-    return *this;
-}
-
 PatchPool::PatchPool(const TriMesh& original, std::size_t lifetime, PatchOptions options)
     : original_(original), lifetime_(std::max<std::size_t>(lifetime, 1)), builder_(original, options),
       lists_(original.n_faces())

@@ -4,6 +4,7 @@
 // bounded however long the remesher runs.
 #pragma once
 
+#include "esr/core/stats_fields.h"
 #include "esr/tracking/parameterization.h"
 
 #include <array>
@@ -26,7 +27,30 @@ struct PatchPoolStats {
     std::size_t alive = 0, peak_alive = 0;
     std::size_t bytes = 0, peak_bytes = 0;  // memory of live patches and their L(f) entries
     /// Sums the counts of two pools; the peaks add up to a bound on the two pools' joint peak.
-    PatchPoolStats& operator+=(const PatchPoolStats& o);
+    PatchPoolStats& operator+=(const PatchPoolStats& o)
+    {
+        combine(*this, o);
+        return *this;
+    }
+
+    /// The names are those of the stats report's "tracking" object, which holds these too.
+    template <class Visit>
+    static void for_each_field(Visit&& visit)
+    {
+        using S = PatchPoolStats;
+        visit("patch_lookups", &S::lookups);
+        visit("patch_hits", &S::hits);
+        visit("patch_first_element_hits", &S::first_element_hits);
+        visit("patch_list_entries_scanned", &S::list_entries_scanned);
+        visit("patches_built", &S::built);
+        visit("patch_build_failures", &S::build_failures);
+        visit("patch_tutte_fallbacks", &S::tutte_fallbacks);
+        visit("patches_evicted", &S::evicted);
+        visit("patches_alive", &S::alive);
+        visit("patches_peak", &S::peak_alive);
+        visit("patch_bytes", &S::bytes);
+        visit("patch_peak_bytes", &S::peak_bytes);
+    }
 };
 
 class PatchPool {

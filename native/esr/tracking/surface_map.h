@@ -3,6 +3,7 @@
 // and normals on the PN surface, and walks feature curves by arc length.
 #pragma once
 
+#include "esr/core/stats_fields.h"
 #include "esr/surface/features.h"
 #include "esr/tracking/patch_pool.h"
 #include "esr/surface/pn_triangles.h"
@@ -23,7 +24,23 @@ struct TrackingStats {
     std::size_t walk_faces_visited = 0; // over all walks
     std::size_t walks_outside = 0;      // the point fell outside its patch by rounding (projected)
     std::size_t patch_failures = 0;     // no patch could be built: the lift failed
-    TrackingStats& operator+=(const TrackingStats& o);
+    TrackingStats& operator+=(const TrackingStats& o)
+    {
+        combine(*this, o);
+        return *this;
+    }
+
+    template <class Visit>
+    static void for_each_field(Visit&& visit)
+    {
+        using S = TrackingStats;
+        visit("lifts", &S::lifts);
+        visit("same_face_lifts", &S::same_face_lifts);
+        visit("patch_lifts", &S::patch_lifts);
+        visit("walk_faces_visited", &S::walk_faces_visited);
+        visit("walks_outside", &S::walks_outside);
+        visit("patch_failures", &S::patch_failures);
+    }
 };
 
 class SurfaceMap {
