@@ -37,6 +37,10 @@ inline int valence(const TriMesh& m, TriMesh::VertexHandle v)
     return n;
 }
 
+/// d_opt of paper §5 (Eq. 5): the valence of a regular vertex, 6 inside and 4 on the boundary.
+inline int optimal_valence(bool on_boundary) { return on_boundary ? 4 : 6; }
+inline int optimal_valence(const TriMesh& m, TriMesh::VertexHandle v) { return optimal_valence(m.is_boundary(v)); }
+
 /// The halfedge from v to w, invalid if they are not joined: OpenMesh's find_halfedge() inline.
 inline TriMesh::HalfedgeHandle find_halfedge(const TriMesh& m, TriMesh::VertexHandle v, TriMesh::VertexHandle w)
 {

@@ -177,7 +177,7 @@ MeshQuality measure_quality(const TriMesh& mesh, Progress* progress)
         const bool boundary = mesh.is_boundary(v);
         ++q.vertex_count;
         if (boundary) ++q.boundary_vertex_count;
-        if (n != (boundary ? 4u : 6u)) ++q.irregular_vertex_count;
+        if (static_cast<int>(n) != optimal_valence(boundary)) ++q.irregular_vertex_count;
         if (q.valence_histogram.size() <= n) q.valence_histogram.resize(n + 1, 0);
         ++q.valence_histogram[n];
     }

@@ -62,7 +62,7 @@ std::size_t flip_pass(StageContext& ctx, const KeepRegularity* keep)
         if (keep) {
             if (!flip_ok(m, e)) continue;
             repair = before_tan[e.idx()] < repair_tan;
-            if (!repair && flip_valence_energy_change(ctx.work, e) > 0) continue;
+            if (!repair && flip_energy_change(ctx.work, e) > 0) continue;
         }
         if (ctx.ops.flip(e, FlipRule::RaisesMinAngle, repair ? FaceRule::Repair : FaceRule::Faithful) != OpRefusal::None)
             continue;

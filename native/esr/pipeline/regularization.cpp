@@ -37,26 +37,12 @@ private:
     int delta(TriMesh::VertexHandle v) const
     {
         if (!counted(v)) return 0;
-        return valence_[v.idx()] - (mesh_.is_boundary(v) ? 4 : 6);
+        return valence_[v.idx()] - optimal_valence(mesh_, v);
     }
-    // R change when the valences of `vs` change by `dv`
-    int energy_change(std::initializer_list<std::pair<TriMesh::VertexHandle, int>> changes) const
-    {
-        int d = 0;
-        for (const auto& [v, dv] : changes)
-            if (v.is_valid() && counted(v)) {
-                const int x = delta(v);
-                d += (x + dv) * (x + dv) - x * x;
-            }
-        return d;
-    }
+    // from the cached valences
     int flip_energy_change(TriMesh::EdgeHandle e) const
     {
-        const auto h = mesh_.halfedge_handle(e, 0), o = mesh_.halfedge_handle(e, 1);
-        return energy_change({{mesh_.from_vertex_handle(h), -1},
-                              {mesh_.to_vertex_handle(h), -1},
-                              {mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h)), +1},
-                              {mesh_.to_vertex_handle(mesh_.next_halfedge_handle(o)), +1}});
+        return esr::flip_energy_change(ctx_.work, e, [this](TriMesh::VertexHandle v) { return valence_[v.idx()]; });
     }
     bool flip_possible(TriMesh::EdgeHandle e) const { return !ctx_.work.is_feature(e) && flip_ok(mesh_, e); }
 
@@ -284,7 +270,7 @@ int Regularizer::collapse_energy_change(TriMesh::EdgeHandle e) const
     }
     if (counted(a) && counted(b)) {
         const int merged = valence_[a.idx()] + valence_[b.idx()] - 2 - faces;
-        const int dm = merged - (mesh_.is_boundary(a) || mesh_.is_boundary(b) ? 4 : 6);
+        const int dm = merged - optimal_valence(mesh_.is_boundary(a) || mesh_.is_boundary(b));
         d += dm * dm;
     }
     return d;
@@ -768,27 +754,12 @@ std::size_t thin_corner_fans(StageContext& ctx)
     return removed;
 }
 
-int flip_valence_energy_change(const WorkMesh& work, TriMesh::EdgeHandle e)
-{
-    const TriMesh& m = work.mesh;
-    const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
-    int d = 0;
-    for (const auto& [v, dv] : {std::pair{m.from_vertex_handle(h), -1}, std::pair{m.to_vertex_handle(h), -1},
-                                std::pair{m.to_vertex_handle(m.next_halfedge_handle(h)), +1},
-                                std::pair{m.to_vertex_handle(m.next_halfedge_handle(o)), +1}}) {
-        if (work.type(v) == VertexType::Corner) continue;
-        const int x = valence(m, v) - (m.is_boundary(v) ? 4 : 6);
-        d += (x + dv) * (x + dv) - x * x;
-    }
-    return d;
-}
-
 std::int64_t valence_energy(const WorkMesh& work)
 {
     std::int64_t r = 0;
     for (auto v : work.mesh.vertices()) {
         if (work.type(v) == VertexType::Corner) continue;
-        const std::int64_t d = static_cast<std::int64_t>(valence(work.mesh, v) - (work.mesh.is_boundary(v) ? 4 : 6));
+        const std::int64_t d = static_cast<std::int64_t>(valence(work.mesh, v) - optimal_valence(work.mesh, v));
         r += d * d;
     }
     return r;

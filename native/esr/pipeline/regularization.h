@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 
 namespace esr {
 
@@ -51,8 +52,29 @@ struct RegularizationStats {
 /// R(M) of Eq. 5 with d_opt = 6 inside and 4 on the boundary; corners are not counted.
 std::int64_t valence_energy(const WorkMesh& work);
 
-/// Change of R when edge e is flipped (a, b lose one, the opposite vertices gain one).
-int flip_valence_energy_change(const WorkMesh& work, TriMesh::EdgeHandle e);
+/// Change of R when edge e is flipped: its ends lose one valence, the vertices opposite it gain
+/// one; corners are not counted. `valence_of(v)`: v's valence (the regularizer keeps them).
+template <class ValenceOf>
+int flip_energy_change(const WorkMesh& work, TriMesh::EdgeHandle e, ValenceOf&& valence_of)
+{
+    const TriMesh& m = work.mesh;
+    const auto h = m.halfedge_handle(e, 0), o = m.halfedge_handle(e, 1);
+    int d = 0;
+    for (const auto& [v, dv] : {std::pair{m.from_vertex_handle(h), -1}, std::pair{m.to_vertex_handle(h), -1},
+                                std::pair{m.to_vertex_handle(m.next_halfedge_handle(h)), +1},
+                                std::pair{m.to_vertex_handle(m.next_halfedge_handle(o)), +1}}) {
+        if (work.type(v) == VertexType::Corner) continue;
+        const int x = valence_of(v) - optimal_valence(m, v);
+        d += (x + dv) * (x + dv) - x * x;
+    }
+    return d;
+}
+
+/// The same, counting the valences on the mesh.
+inline int flip_energy_change(const WorkMesh& work, TriMesh::EdgeHandle e)
+{
+    return flip_energy_change(work, e, [&](TriMesh::VertexHandle v) { return valence(work.mesh, v); });
+}
 
 /// Collapses ring edges of corners with more faces than their angle sum allows (one face per
 /// 24 deg; the puzzle leaves corners out of R); returns the number of collapses.
