@@ -18,10 +18,19 @@ add_executable(esr_unit_tests
   cpp/surface/fidelity_test.cpp
   cpp/surface/density_test.cpp
   cpp/tracking/parameterization_test.cpp
-  cpp/pipeline/relocation_test.cpp
+  cpp/tracking/patch_pool_test.cpp
   cpp/pipeline/local_ops_test.cpp
-  cpp/pipeline/remesh_test.cpp
+  cpp/pipeline/relocation_test.cpp
+  cpp/pipeline/relocation_lanes_test.cpp
+  cpp/pipeline/delaunay_flips_test.cpp
+  cpp/pipeline/vertex_count_test.cpp
+  cpp/pipeline/area_remeshing_test.cpp
+  cpp/pipeline/regularization_test.cpp
+  cpp/pipeline/angle_smoothing_test.cpp
+  cpp/pipeline/final_repair_test.cpp
+  cpp/pipeline/memory_guard_test.cpp
   cpp/pipeline/remesh_stats_test.cpp
+  cpp/pipeline/remesh_test.cpp
 )
 target_compile_definitions(esr_unit_tests PRIVATE ESR_MODELS_DIR="${ESR_MODELS_DIR}")
 target_link_libraries(esr_unit_tests PRIVATE esr_test_fixtures GTest::gtest_main)

@@ -108,17 +108,6 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
 /// The largest distance between the centroid of a face around v and its lift onto M_O.
 double star_gap(const WorkMesh& work, SurfaceMap& map, TriMesh::VertexHandle v);
 
-/// M's smooth and curve vertices split for parallel relocation: `lanes[i]` are the vertices of
-/// slab i of M (cut across the longest side of its bounding box, equal counts) that have no
-/// neighbour in another slab, in vertex order; `border` are the others, in vertex order. A move
-/// reads its star and writes only its centre, so the lanes can be moved at the same time
-/// without touching each other, and the border after them.
-struct RelocationSplit {
-    std::vector<std::vector<TriMesh::VertexHandle>> lanes;
-    std::vector<TriMesh::VertexHandle> border;
-};
-RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes);
-
 /// Area-based target of Eq. 3-4 (ALGORITHM.md §6.3): the point whose star triangles' areas best
 /// match mu[j] x (total area), mu summing to 1, one per star triangle. Curve vertices get the
 /// 1-D minimiser on the x-axis (§6.4). False when the system is singular.

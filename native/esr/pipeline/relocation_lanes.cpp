@@ -51,6 +51,48 @@ void relocate_vertex(StageContext& ctx, SurfaceMap& map, TriMesh::VertexHandle v
 
 }  // namespace
 
+RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes)
+{
+    const TriMesh& m = work.mesh;
+    RelocationSplit split;
+    n_lanes = std::max<std::size_t>(n_lanes, 1);
+    split.lanes.resize(n_lanes);
+    std::vector<TriMesh::VertexHandle> movable;
+    Vec3 lo(HUGE_VAL, HUGE_VAL, HUGE_VAL), hi(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
+    for (auto v : m.vertices()) {
+        if (work.type(v) == VertexType::Corner) continue;
+        movable.push_back(v);
+        lo.minimize(m.point(v));
+        hi.maximize(m.point(v));
+    }
+    if (movable.empty()) return split;
+    const Vec3 extent = hi - lo;
+    const int axis = extent[0] >= extent[1] && extent[0] >= extent[2] ? 0 : (extent[1] >= extent[2] ? 1 : 2);
+    // slab of every vertex by rank along the axis (ties by index: the same split on any machine);
+    // slab i holds the ranks r with floor(r lanes / n) = i, i.e. up to ceil((i + 1) n / lanes),
+    // found by partitioning, not sorting
+    std::vector<TriMesh::VertexHandle> ranked = movable;
+    auto before = [&](auto a, auto b) {
+        const double xa = m.point(a)[axis], xb = m.point(b)[axis];
+        return xa < xb || (xa == xb && a.idx() < b.idx());
+    };
+    std::vector<int> slab(m.n_vertices(), -1);  // corners stay -1: they never move
+    auto from = ranked.begin();
+    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
+        const auto to = ranked.begin() + static_cast<std::ptrdiff_t>(((lane + 1) * ranked.size() + n_lanes - 1) / n_lanes);
+        if (lane + 1 < n_lanes) std::nth_element(from, to, ranked.end(), before);
+        for (auto it = from; it != to; ++it) slab[it->idx()] = static_cast<int>(lane);
+        from = to;
+    }
+    for (auto v : movable) {
+        bool inner = true;
+        for (auto w : m.vv_range(v))
+            if (slab[w.idx()] >= 0 && slab[w.idx()] != slab[v.idx()]) inner = false;
+        (inner ? split.lanes[slab[v.idx()]] : split.border).push_back(v);
+    }
+    return split;
+}
+
 MoveStats relocate_vertices(StageContext& ctx, const std::vector<TriMesh::VertexHandle>& vertices, RelocationMode mode,
                             const MoveOptions& options)
 {

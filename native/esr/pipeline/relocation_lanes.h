@@ -9,6 +9,17 @@
 
 namespace esr {
 
+/// M's smooth and curve vertices split for parallel relocation: `lanes[i]` are the vertices of
+/// slab i of M (cut across the longest side of its bounding box, equal counts) that have no
+/// neighbour in another slab, in vertex order; `border` are the others, in vertex order. A move
+/// reads its star and writes only its centre, so the lanes can be moved at the same time
+/// without touching each other, and the border after them.
+struct RelocationSplit {
+    std::vector<std::vector<TriMesh::VertexHandle>> lanes;
+    std::vector<TriMesh::VertexHandle> border;
+};
+RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes);
+
 /// Area: Eq. 3-4 with density; Angle: weighted angle-based (§3.1); Centroid: the area-weighted
 /// centroid of the star (tangential relaxation, as in CGAL's isotropic remeshing).
 enum class RelocationMode { Area, Angle, Centroid, BestAngle };

@@ -433,3 +433,107 @@ TEST(Relocation, CurveChordGapIsTheSagittaOfTheSkippedBoundaryVertices)
     // within one edge nothing is skipped
     EXPECT_EQ(r.map->curve_chord_gap(0, 0.2 * edge, 0.9 * edge, point_at(0.2 * edge), point_at(0.9 * edge)), 0.0);
 }
+
+namespace {
+
+// A star of k neighbours at `radius`, evenly spaced: the centre is its every target.
+StarMap regular_star(int k, double radius = 1.0)
+{
+    StarMap s;
+    for (int j = 0; j < k; ++j) {
+        const double phi = 2 * M_PI * j / k;
+        s.ring.push_back(TriMesh::VertexHandle(j));
+        s.phi.push_back(phi);
+        s.radius.push_back(radius);
+        s.p.emplace_back(radius * std::cos(phi), radius * std::sin(phi));
+    }
+    s.mean_radius = radius;
+    return s;
+}
+
+}  // namespace
+
+TEST(RelocationTargets, RegularStarsAreFixedPoints)
+{
+    for (int k : {3, 5, 6, 7}) {
+        const StarMap s = regular_star(k);
+        Eigen::Vector2d t;
+        ASSERT_TRUE(area_target(s, std::vector<double>(k, 1.0 / k), t));
+        EXPECT_NEAR(t.norm(), 0.0, 1e-12);
+        ASSERT_TRUE(angle_target(s, t));
+        EXPECT_NEAR(t.norm(), 0.0, 1e-12);
+        ASSERT_TRUE(centroid_target(s, t));
+        EXPECT_NEAR(t.norm(), 0.0, 1e-12);
+    }
+}
+
+TEST(RelocationTargets, CentroidTargetIsTheAreaWeightedCentroid)
+{
+    // the fan's triangles from any inner point decompose the star polygon, so their centroids
+    // weighted by area average to the polygon's centroid: a regular hexagon's centre, wherever
+    // the point sits
+    StarMap s = regular_star(6);
+    const Eigen::Vector2d offset(0.2, 0.1);
+    for (auto& p : s.p) p -= offset;
+    Eigen::Vector2d t;
+    ASSERT_TRUE(centroid_target(s, t));
+    EXPECT_NEAR((t + offset).norm(), 0.0, 1e-12);
+    // curve vertices move along the x-axis only
+    s.curve_forward = 0;
+    s.curve_backward = 3;
+    ASSERT_TRUE(centroid_target(s, t));
+    EXPECT_EQ(t.y(), 0.0);
+}
+
+TEST(RelocationTargets, BestAngleTargetRaisesTheSumOfSmallestAngles)
+{
+    // the regular hexagon's centre is optimal: nothing beats it
+    StarMap s = regular_star(6);
+    Eigen::Vector2d t;
+    EXPECT_FALSE(best_angle_target(s, t));
+    // seen from an off-centre point, the target is closer to the centre and its star triangles'
+    // smallest angles add up to more
+    const Eigen::Vector2d offset(0.2, 0.1);
+    for (auto& p : s.p) p -= offset;
+    ASSERT_TRUE(best_angle_target(s, t));
+    EXPECT_LT((t + offset).norm(), offset.norm());
+    auto sum_at = [&](const Eigen::Vector2d& c) {
+        double sum = 0.0;
+        for (int j = 0; j < 6; ++j) {
+            const Eigen::Vector2d& p = s.p[j];
+            const Eigen::Vector2d& q = s.p[(j + 1) % 6];
+            sum += min_triangle_angle(Vec3(c.x(), c.y(), 0), Vec3(p.x(), p.y(), 0), Vec3(q.x(), q.y(), 0));
+        }
+        return sum;
+    };
+    EXPECT_GT(sum_at(t), sum_at(Eigen::Vector2d::Zero()) + 1e-3);
+    // curve vertices move along the x-axis only
+    s.curve_forward = 0;
+    s.curve_backward = 3;
+    ASSERT_TRUE(best_angle_target(s, t));
+    EXPECT_EQ(t.y(), 0.0);
+}
+
+TEST(RelocationTargets, AreaTargetOfATriangleIsTheBarycentricPoint)
+{
+    // k = 3: A_i / A is the barycentric weight of the vertex opposite edge (p_i, p_i+1)
+    const StarMap s = regular_star(3);
+    const std::vector<double> mu{0.5, 0.3, 0.2};
+    Eigen::Vector2d t;
+    ASSERT_TRUE(area_target(s, mu, t));
+    const Eigen::Vector2d expected = mu[0] * s.p[2] + mu[1] * s.p[0] + mu[2] * s.p[1];
+    EXPECT_NEAR((t - expected).norm(), 0.0, 1e-12);
+}
+
+TEST(RelocationTargets, AngleTargetPullsADisplacedCentreBack)
+{
+    // a regular hexagon seen from an off-centre point: the target is closer to the centre
+    StarMap s = regular_star(6);
+    const Eigen::Vector2d offset(0.2, 0.1);
+    for (auto& p : s.p) p -= offset;  // the centre sits at offset in the hexagon's frame
+    Eigen::Vector2d t;
+    ASSERT_TRUE(angle_target(s, t));
+    EXPECT_LT((t + offset).norm(), offset.norm());
+    ASSERT_TRUE(area_target(s, std::vector<double>(6, 1.0 / 6), t));
+    EXPECT_NEAR((t + offset).norm(), 0.0, 1e-12);  // uniform areas: exactly the centre
+}
