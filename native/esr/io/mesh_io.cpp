@@ -104,156 +104,178 @@ struct VertexBuckets {
 
 }  // namespace
 
-InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of, Progress* progress)
+namespace {
+
+// The checks of build_mesh, one per kind of problem, each throwing InvalidInputError that names
+// the places (at most kExamplesPerProblem of them). Run in the order declared: each may assume
+// what the earlier ones checked.
+class SoupChecks {
+public:
+    SoupChecks(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of, Poller& poll)
+        : V(soup.vertices), T(soup.triangles), source_face_of_(source_face_of), poll_(poll)
+    {
+    }
+
+    void coordinates() const;
+    void indices() const;
+    void degenerate_faces() const;
+    void duplicate_faces() const;
+    /// At most two faces an edge, traversed in opposite directions.
+    void edges();
+    /// The faces around each vertex form one fan (after edges()).
+    void vertex_fans();
+
+private:
+    // the caller's number for triangle t
+    std::int64_t source(std::size_t t) const
+    {
+        return source_face_of_.empty() ? static_cast<std::int64_t>(t) : source_face_of_[t];
+    }
+    // Edge h = 3t + c runs from corner c of triangle t to corner c + 1.
+    std::int64_t from(std::size_t h) const { return T[h / 3][h % 3]; }
+    std::int64_t to(std::size_t h) const { return T[h / 3][(h % 3 + 1) % 3]; }
+    std::int64_t lo(std::size_t h) const { return std::min(from(h), to(h)); }
+    std::int64_t hi(std::size_t h) const { return std::max(from(h), to(h)); }
+    bool same_edge(std::size_t x, std::size_t y) const { return lo(x) == lo(y) && hi(x) == hi(y); }
+
+    const std::vector<std::array<double, 3>>& V;
+    const std::vector<std::array<std::int64_t, 3>>& T;
+    const std::vector<std::int64_t>& source_face_of_;
+    Poller& poll_;
+    std::vector<std::size_t> sorted_edges_;  // edges by (lo, hi, triangle), from edges()
+};
+
+void SoupChecks::coordinates() const
 {
-    Poller poll(progress);
-    const auto& V = soup.vertices;
-    const auto& T = soup.triangles;
+    ProblemList bad("vertices have a non-finite coordinate (NaN or infinity)");
+    for (std::size_t i = 0; i < V.size(); ++i) {
+        poll_();
+        const auto& p = V[i];
+        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+            std::ostringstream s;
+            s << "vertex " << i << " = (" << p[0] << ", " << p[1] << ", " << p[2] << ")";
+            bad.add(s.str());
+        }
+    }
+    bad.throw_if_any();
+}
+
+void SoupChecks::indices() const
+{
     const std::int64_t n = static_cast<std::int64_t>(V.size());
-    auto source = [&](std::size_t t) {
-        return source_face_of.empty() ? static_cast<std::int64_t>(t) : source_face_of[t];
-    };
-    if (!source_face_of.empty() && source_face_of.size() != T.size())
-        throw InvalidInputError("source_face_of has " + std::to_string(source_face_of.size()) +
-                                " entries for " + std::to_string(T.size()) + " triangles");
-
-    // empty input
-    if (V.empty()) throw InvalidInputError("the mesh is empty: it has no vertices");
-    if (T.empty())
-        throw InvalidInputError("the mesh has no faces (" + std::to_string(V.size()) + " vertices)");
-
-    // coordinates
-    {
-        ProblemList bad("vertices have a non-finite coordinate (NaN or infinity)");
-        for (std::size_t i = 0; i < V.size(); ++i) {
-            poll();
-            const auto& p = V[i];
-            if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
-                std::ostringstream s;
-                s << "vertex " << i << " = (" << p[0] << ", " << p[1] << ", " << p[2] << ")";
-                bad.add(s.str());
+    ProblemList bad("faces refer to a vertex index out of range [0, " + std::to_string(n) + ")");
+    for (std::size_t t = 0; t < T.size(); ++t, poll_())
+        for (std::int64_t i : T[t])
+            if (i < 0 || i >= n) {
+                bad.add(describe_face(source(t), T[t]) + " has index " + std::to_string(i));
+                break;
             }
-        }
-        bad.throw_if_any();
-    }
+    bad.throw_if_any();
+}
 
-    // indices
-    {
-        ProblemList bad("faces refer to a vertex index out of range [0, " + std::to_string(n) + ")");
-        for (std::size_t t = 0; t < T.size(); ++t, poll())
-            for (std::int64_t i : T[t])
-                if (i < 0 || i >= n) {
-                    bad.add(describe_face(source(t), T[t]) + " has index " + std::to_string(i));
-                    break;
-                }
-        bad.throw_if_any();
+// a repeated index
+void SoupChecks::degenerate_faces() const
+{
+    ProblemList bad("faces are degenerate (a vertex index repeats)");
+    for (std::size_t t = 0; t < T.size(); ++t) {
+        poll_();
+        const auto& f = T[t];
+        if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) bad.add(describe_face(source(t), f));
     }
+    bad.throw_if_any();
+}
 
-    // degenerate faces: a repeated index
-    {
-        ProblemList bad("faces are degenerate (a vertex index repeats)");
-        for (std::size_t t = 0; t < T.size(); ++t) {
-            poll();
-            const auto& f = T[t];
-            if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) bad.add(describe_face(source(t), f));
-        }
-        bad.throw_if_any();
-    }
-
-    // duplicate faces: the same three vertices in any order
+// the same three vertices in any order
+void SoupChecks::duplicate_faces() const
+{
     auto sorted_corners = [&](std::size_t t) {
         auto k = T[t];
         std::sort(k.begin(), k.end());
         return k;
     };
-    {
-        VertexBuckets faces(T.size(), V.size(), [&](std::size_t t) {
-            return static_cast<std::size_t>(std::min({T[t][0], T[t][1], T[t][2]}));
-        });
-        poll.now();
-        faces.sort_groups([&](std::size_t x, std::size_t y) {
-            return std::make_pair(sorted_corners(x), x) < std::make_pair(sorted_corners(y), y);
-        });
-        ProblemList bad("faces are duplicates of an earlier face (same three vertices)");
-        poll.now();
-        for (std::size_t i = 1; i < faces.ids.size(); ++i) {
-            poll();
-            const std::size_t first = faces.ids[i - 1], again = faces.ids[i];
-            if (sorted_corners(again) == sorted_corners(first))
-                bad.add(describe_face(source(again), T[again]) + " repeats " +
-                        describe_face(source(first), T[first]));
-        }
-        bad.throw_if_any();
+    VertexBuckets faces(T.size(), V.size(), [&](std::size_t t) {
+        return static_cast<std::size_t>(std::min({T[t][0], T[t][1], T[t][2]}));
+    });
+    poll_.now();
+    faces.sort_groups([&](std::size_t x, std::size_t y) {
+        return std::make_pair(sorted_corners(x), x) < std::make_pair(sorted_corners(y), y);
+    });
+    ProblemList bad("faces are duplicates of an earlier face (same three vertices)");
+    poll_.now();
+    for (std::size_t i = 1; i < faces.ids.size(); ++i) {
+        poll_();
+        const std::size_t first = faces.ids[i - 1], again = faces.ids[i];
+        if (sorted_corners(again) == sorted_corners(first))
+            bad.add(describe_face(source(again), T[again]) + " repeats " + describe_face(source(first), T[first]));
     }
+    bad.throw_if_any();
+}
 
-    // edges: at most two faces each, traversed in opposite directions. Edge h = 3t + c runs
-    // from corner c of triangle t to corner c + 1.
-    auto from = [&](std::size_t h) { return T[h / 3][h % 3]; };
-    auto to = [&](std::size_t h) { return T[h / 3][(h % 3 + 1) % 3]; };
-    auto lo = [&](std::size_t h) { return std::min(from(h), to(h)); };
-    auto hi = [&](std::size_t h) { return std::max(from(h), to(h)); };
+void SoupChecks::edges()
+{
     VertexBuckets edges(3 * T.size(), V.size(), [&](std::size_t h) { return static_cast<std::size_t>(lo(h)); });
-    poll.now();
+    poll_.now();
     edges.sort_groups([&](std::size_t x, std::size_t y) { return std::make_pair(hi(x), x) < std::make_pair(hi(y), y); });
-    const std::vector<std::size_t>& sorted_edges = edges.ids;  // by (lo, hi, triangle)
-    auto same_edge = [&](std::size_t x, std::size_t y) { return lo(x) == lo(y) && hi(x) == hi(y); };
-    poll.now();
-    {
-        ProblemList non_manifold("edges are non-manifold (shared by more than two faces)");
-        ProblemList flipped("edges have faces of inconsistent orientation (both traverse the edge "
-                            "in the same direction; the face order must agree across every edge)");
-        for (std::size_t i = 0; i < sorted_edges.size(); poll()) {
-            std::size_t j = i;
-            while (j < sorted_edges.size() && same_edge(sorted_edges[j], sorted_edges[i])) ++j;
-            const std::size_t uses = j - i;
-            auto where = [&] {  // only for a problem: a stream for each of the feline's 150k edges took 0.08 s
-                std::ostringstream s;
-                s << "edge (" << lo(sorted_edges[i]) << ", " << hi(sorted_edges[i]) << ") in faces";
-                for (std::size_t k = i; k < j && k < i + 4; ++k) s << " " << source(sorted_edges[k] / 3);
-                if (uses > 4) s << " ...";
-                return s.str();
-            };
-            auto forward = [&](std::size_t h) { return from(h) < to(h); };
-            if (uses > 2) non_manifold.add(where());
-            else if (uses == 2 && forward(sorted_edges[i]) == forward(sorted_edges[i + 1])) flipped.add(where());
-            i = j;
-        }
-        non_manifold.throw_if_any();
-        flipped.throw_if_any();
+    sorted_edges_ = std::move(edges.ids);
+    poll_.now();
+    ProblemList non_manifold("edges are non-manifold (shared by more than two faces)");
+    ProblemList flipped("edges have faces of inconsistent orientation (both traverse the edge "
+                        "in the same direction; the face order must agree across every edge)");
+    for (std::size_t i = 0; i < sorted_edges_.size(); poll_()) {
+        std::size_t j = i;
+        while (j < sorted_edges_.size() && same_edge(sorted_edges_[j], sorted_edges_[i])) ++j;
+        const std::size_t uses = j - i;
+        auto where = [&] {  // only for a problem: a stream for each of the feline's 150k edges took 0.08 s
+            std::ostringstream s;
+            s << "edge (" << lo(sorted_edges_[i]) << ", " << hi(sorted_edges_[i]) << ") in faces";
+            for (std::size_t k = i; k < j && k < i + 4; ++k) s << " " << source(sorted_edges_[k] / 3);
+            if (uses > 4) s << " ...";
+            return s.str();
+        };
+        auto forward = [&](std::size_t h) { return from(h) < to(h); };
+        if (uses > 2) non_manifold.add(where());
+        else if (uses == 2 && forward(sorted_edges_[i]) == forward(sorted_edges_[i + 1])) flipped.add(where());
+        i = j;
     }
+    non_manifold.throw_if_any();
+    flipped.throw_if_any();
+}
 
-    // vertices: the faces around each must form one fan. Corners of two faces across an
-    // interior edge belong to the same fan at both of its ends.
-    {
-        DisjointSets fans(3 * T.size());
-        for (std::size_t i = 0; i + 1 < sorted_edges.size(); ++i) {
-            poll();
-            const std::size_t x = sorted_edges[i], y = sorted_edges[i + 1];
-            if (!same_edge(x, y)) continue;
-            // x runs from corner x % 3 to the next corner of its triangle; y the other way round.
-            const std::size_t tx = x - x % 3, ty = y - y % 3;
-            fans.unite(x, ty + (y % 3 + 1) % 3);
-            fans.unite(tx + (x % 3 + 1) % 3, y);
-        }
-        // corner h = 3t + c is corner c of triangle t; a vertex's corners in increasing order
-        const VertexBuckets corners(3 * T.size(), V.size(), [&](std::size_t h) { return static_cast<std::size_t>(from(h)); });
-        poll.now();
-        ProblemList bad("vertices are non-manifold (their faces form several fans that touch "
-                        "only at the vertex)");
-        std::vector<std::size_t> roots;
-        for (std::size_t v = 0; v < V.size(); ++v) {
-            poll();
-            roots.clear();
-            for (std::size_t i = corners.start[v]; i < corners.start[v + 1]; ++i) roots.push_back(fans.find(corners.ids[i]));
-            std::sort(roots.begin(), roots.end());
-            const auto distinct = std::unique(roots.begin(), roots.end()) - roots.begin();
-            if (distinct > 1)
-                bad.add("vertex " + std::to_string(v) + " joins " + std::to_string(distinct) + " fans");
-        }
-        bad.throw_if_any();
+// Corners of two faces across an interior edge belong to the same fan at both of its ends.
+void SoupChecks::vertex_fans()
+{
+    DisjointSets fans(3 * T.size());
+    for (std::size_t i = 0; i + 1 < sorted_edges_.size(); ++i) {
+        poll_();
+        const std::size_t x = sorted_edges_[i], y = sorted_edges_[i + 1];
+        if (!same_edge(x, y)) continue;
+        // x runs from corner x % 3 to the next corner of its triangle; y the other way round.
+        const std::size_t tx = x - x % 3, ty = y - y % 3;
+        fans.unite(x, ty + (y % 3 + 1) % 3);
+        fans.unite(tx + (x % 3 + 1) % 3, y);
     }
+    // corner h = 3t + c is corner c of triangle t; a vertex's corners in increasing order
+    const VertexBuckets corners(3 * T.size(), V.size(), [&](std::size_t h) { return static_cast<std::size_t>(from(h)); });
+    poll_.now();
+    ProblemList bad("vertices are non-manifold (their faces form several fans that touch "
+                    "only at the vertex)");
+    std::vector<std::size_t> roots;
+    for (std::size_t v = 0; v < V.size(); ++v) {
+        poll_();
+        roots.clear();
+        for (std::size_t i = corners.start[v]; i < corners.start[v + 1]; ++i) roots.push_back(fans.find(corners.ids[i]));
+        std::sort(roots.begin(), roots.end());
+        const auto distinct = std::unique(roots.begin(), roots.end()) - roots.begin();
+        if (distinct > 1) bad.add("vertex " + std::to_string(v) + " joins " + std::to_string(distinct) + " fans");
+    }
+    bad.throw_if_any();
+}
 
-    // build the mesh, dropping isolated vertices
+// The mesh of a checked soup, isolated vertices dropped, zero-area faces counted.
+InputMesh assemble(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of, Poller& poll)
+{
+    const auto& V = soup.vertices;
+    const auto& T = soup.triangles;
     InputMesh result;
     InputReport& report = result.report;
     report.input_vertex_count = V.size();
@@ -293,8 +315,9 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
         const TriMesh::VertexHandle b(static_cast<int>(new_index[T[t][1]]));
         const TriMesh::VertexHandle c(static_cast<int>(new_index[T[t][2]]));
         const auto f = mesh.add_face(a, b, c);
-        // The checks above leave nothing add_face could refuse.
-        ESR_CHECK(f.is_valid(), "OpenMesh refused " << describe_face(source(t), T[t]));
+        // The checks leave nothing add_face could refuse.
+        const auto source = source_face_of.empty() ? static_cast<std::int64_t>(t) : source_face_of[t];
+        ESR_CHECK(f.is_valid(), "OpenMesh refused " << describe_face(source, T[t]));
         const double twice_area = ((mesh.point(b) - mesh.point(a)) % (mesh.point(c) - mesh.point(a))).norm();
         if (twice_area <= 1e-14 * diag2) ++report.zero_area_faces;
     }
@@ -302,6 +325,27 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
         report.warnings.push_back(std::to_string(report.zero_area_faces) +
                                   " faces have zero area (collinear or coincident corners)");
     return result;
+}
+
+}  // namespace
+
+InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of, Progress* progress)
+{
+    Poller poll(progress);
+    if (!source_face_of.empty() && source_face_of.size() != soup.triangles.size())
+        throw InvalidInputError("source_face_of has " + std::to_string(source_face_of.size()) + " entries for " +
+                                std::to_string(soup.triangles.size()) + " triangles");
+    if (soup.vertices.empty()) throw InvalidInputError("the mesh is empty: it has no vertices");
+    if (soup.triangles.empty())
+        throw InvalidInputError("the mesh has no faces (" + std::to_string(soup.vertices.size()) + " vertices)");
+    SoupChecks check(soup, source_face_of, poll);
+    check.coordinates();
+    check.indices();
+    check.degenerate_faces();
+    check.duplicate_faces();
+    check.edges();
+    check.vertex_fans();
+    return assemble(soup, source_face_of, poll);
 }
 
 std::vector<double> per_mesh_vertex(const InputMesh& input, const std::vector<double>& per_input_vertex)
