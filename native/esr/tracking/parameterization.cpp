@@ -171,7 +171,56 @@ void PatchBuilder::trim_ears(const std::array<TriMesh::FaceHandle, 3>& keep)
     }
 }
 
-bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
+namespace {
+
+// tan(alpha / 2) of the angle alpha between a and b, capped at 1e8 (a degenerate angle)
+double half_tan(const Vec3& a, const Vec3& b)
+{
+    const double denom = a.norm() * b.norm() + (a | b);
+    const double t = denom > 0.0 ? (a % b).norm() / denom : 1e8;
+    return std::min(t, 1e8);
+}
+
+// Solves A x = rhs for both columns. The rows are convex combinations (an M-matrix with unit
+// diagonal): BiCGSTAB with a diagonal preconditioner converges in a few dozen iterations on
+// patches of this size, far cheaper than a sparse LU's ordering. LU is the fallback when it
+// does not.
+bool solve_patch_system(const Eigen::SparseMatrix<double>& A, const Eigen::MatrixXd& rhs, Eigen::MatrixXd& x)
+{
+    const auto n = A.rows();
+    x.resize(n, 2);
+    {
+        Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::DiagonalPreconditioner<double>> it;
+        it.setTolerance(1e-13);
+        it.setMaxIterations(4 * static_cast<int>(n) + 50);
+        it.compute(A);
+        if (it.info() == Eigen::Success) {
+            bool solved = true;
+            for (int c = 0; c < 2 && solved; ++c) {
+                x.col(c) = it.solve(rhs.col(c));
+                solved = it.info() == Eigen::Success && x.col(c).allFinite();
+            }
+            if (solved) return true;
+        }
+    }
+    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+    lu.compute(A);
+    if (lu.info() != Eigen::Success) return false;
+    x = lu.solve(rhs);
+    return lu.info() == Eigen::Success && x.allFinite();
+}
+
+// Every local face counter-clockwise in the plane, not degenerate.
+bool embedded(const Patch& patch)
+{
+    for (const auto& c : patch.corners)
+        if (!(orient2d(patch.uv[c[0]], patch.uv[c[1]], patch.uv[c[2]]) > 1e-14)) return false;
+    return true;
+}
+
+}  // namespace
+
+int PatchBuilder::number_locally(Patch& out, TriMesh::HalfedgeHandle& boundary_start)
 {
     out = Patch{};
     // compact faces and local vertex numbering
@@ -185,17 +234,14 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
             local_vertex_[v.idx()] = static_cast<int>(out.vertices.size());
             out.vertices.push_back(v);
         }
-    auto local_vertex = [&](TriMesh::VertexHandle v) { return local_vertex_[v.idx()]; };
-
     const int nf = static_cast<int>(out.faces.size());
     out.corners.resize(nf);
     out.adjacent.resize(nf);
     int boundary_halfedges = 0;
-    TriMesh::HalfedgeHandle boundary_start;
     for (int i = 0; i < nf; ++i) {
         const auto h = face_corners(original_, out.faces[i]);
         for (int c = 0; c < 3; ++c) {
-            out.corners[i][c] = local_vertex(original_.to_vertex_handle(h[c]));
+            out.corners[i][c] = local_vertex_[original_.to_vertex_handle(h[c]).idx()];
             // The edge opposite corner c is the halfedge h[(c + 2) % 3].
             const auto edge = h[(c + 2) % 3];
             const auto o = original_.opposite_face_handle(edge);
@@ -207,6 +253,11 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
             }
         }
     }
+    return boundary_halfedges;
+}
+
+bool PatchBuilder::trace_boundary(const Patch& out, TriMesh::HalfedgeHandle boundary_start, int boundary_halfedges)
+{
     // the boundary loop, patch on its left (faces are CCW), so the loop is CCW in the plane
     auto& loop = loop_;
     loop.clear();
@@ -222,141 +273,126 @@ bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
             if (h == boundary_start) break;
         }
     }
-    const int nv = static_cast<int>(out.vertices.size());
+    const int nv = static_cast<int>(out.vertices.size()), nf = static_cast<int>(out.faces.size());
     const int ne = (3 * nf + boundary_halfedges) / 2;
-    if (static_cast<int>(loop.size()) != boundary_halfedges || loop.size() < 3 || nv - ne + nf != 1) {
+    return static_cast<int>(loop.size()) == boundary_halfedges && loop.size() >= 3 && nv - ne + nf == 1;
+}
+
+void PatchBuilder::place_boundary(Patch& out)
+{
+    // boundary on the unit circle, arc angles proportional to 3-D edge lengths (paper §4.2)
+    const int nv = static_cast<int>(out.vertices.size());
+    out.uv.assign(nv, Eigen::Vector2d::Zero());
+    on_boundary_.assign(nv, 0);
+    double total = 0.0;
+    for (auto h : loop_) total += original_.calc_edge_length(original_.edge_handle(h));
+    double run = 0.0;
+    for (auto h : loop_) {
+        const int lv = local_vertex_[original_.from_vertex_handle(h).idx()];
+        const double phi = total > 0.0 ? 2.0 * M_PI * run / total : 0.0;
+        out.uv[lv] = Eigen::Vector2d(std::cos(phi), std::sin(phi));
+        on_boundary_[lv] = 1;
+        run += original_.calc_edge_length(original_.edge_handle(h));
+    }
+    // the others are the unknowns of the interior's system
+    interior_index_.assign(nv, -1);
+    n_interior_ = 0;
+    for (int i = 0; i < nv; ++i)
+        if (!on_boundary_[i]) interior_index_[i] = n_interior_++;
+}
+
+bool PatchBuilder::weight_rows(const Patch& out, Weights weights, Eigen::MatrixXd& rhs)
+{
+    const bool mean_value = weights == Weights::MeanValue;
+    auto& entries = entries_;
+    entries.clear();
+    rhs = Eigen::MatrixXd::Zero(n_interior_, 2);
+    for (int i = 0; i < static_cast<int>(out.vertices.size()); ++i) {
+        if (on_boundary_[i]) continue;
+        const int row = interior_index_[i];
+        const auto vi = out.vertices[i];
+        const Vec3& xi = original_.point(vi);
+        // tan(alpha / 2) of vi's angle in each face around it, once per face: the weight of
+        // edge h uses face(h) and face(opposite(h)), the face of next(opposite(h))
+        spokes_.clear();
+        half_tan_.clear();
+        for (auto h : original_.voh_range(vi)) {
+            spokes_.push_back(h);
+            half_tan_.push_back(mean_value ? half_tan(original_.point(original_.to_vertex_handle(h)) - xi,
+                                                      original_.point(original_.to_vertex_handle(original_.next_halfedge_handle(h))) - xi)
+                                           : 0.0);
+        }
+        auto tan_in_face_of = [&](TriMesh::HalfedgeHandle g) {
+            return half_tan_[std::find(spokes_.begin(), spokes_.end(), g) - spokes_.begin()];
+        };
+        double sum = 0.0;
+        const std::size_t first = entries.size();
+        entries.emplace_back(row, row, 1.0);
+        for (std::size_t j = 0; j < spokes_.size(); ++j) {
+            const auto h = spokes_[j];
+            const auto vj = original_.to_vertex_handle(h);
+            double w = 1.0;
+            if (mean_value) {
+                const double len = (original_.point(vj) - xi).norm();
+                const double t = half_tan_[j] + tan_in_face_of(original_.next_halfedge_handle(original_.opposite_halfedge_handle(h)));
+                w = len > 0.0 ? std::min(t / len, 1e8) : 1e8;
+            }
+            entries.emplace_back(row, local_vertex_[vj.idx()], w);  // normalised below
+            sum += w;
+        }
+        if (!(sum > 0.0)) return false;
+        // normalise, and move the boundary columns to the right-hand side
+        std::size_t keep = first + 1;
+        for (std::size_t q = first + 1; q < entries.size(); ++q) {
+            const int col = entries[q].col();
+            const double w = entries[q].value();
+            if (on_boundary_[col]) {
+                rhs.row(row) += (w / sum) * out.uv[col].transpose();
+            } else {
+                entries[keep++] = Eigen::Triplet<double>(row, interior_index_[col], -w / sum);
+            }
+        }
+        entries.resize(keep);
+    }
+    return true;
+}
+
+bool PatchBuilder::place_interior(Patch& out, Weights weights)
+{
+    if (n_interior_ == 0) return true;
+    Eigen::MatrixXd rhs;
+    if (!weight_rows(out, weights, rhs)) return false;
+    // Rows come in order and a row names each column once, so inserting into reserved
+    // columns builds what setFromTriplets would (rows sorted within each column, the same
+    // values, so the solve is bit for bit the same) without its transposed copy: feline
+    // 2.34 -> 2.30 s (five alternating runs), where building patches is a quarter of the run.
+    Eigen::SparseMatrix<double> A(n_interior_, n_interior_);
+    column_sizes_.setZero(n_interior_);
+    for (const auto& e : entries_) ++column_sizes_[e.col()];
+    A.reserve(column_sizes_);
+    for (const auto& e : entries_) A.insert(e.row(), e.col()) = e.value();
+    A.makeCompressed();
+    Eigen::MatrixXd x;
+    if (!solve_patch_system(A, rhs, x)) return false;
+    for (int i = 0; i < static_cast<int>(out.vertices.size()); ++i)
+        if (!on_boundary_[i]) out.uv[i] = x.row(interior_index_[i]).transpose();
+    return true;
+}
+
+bool PatchBuilder::flatten(Patch& out, PatchFailure& failure)
+{
+    TriMesh::HalfedgeHandle boundary_start;
+    const int boundary_halfedges = number_locally(out, boundary_start);
+    if (!trace_boundary(out, boundary_start, boundary_halfedges)) {
         failure = PatchFailure::NotADisk;
         return false;
     }
-
-    // boundary on the unit circle, arc angles proportional to 3-D edge lengths (paper §4.1)
-    out.uv.assign(nv, Eigen::Vector2d::Zero());
-    auto& on_boundary = on_boundary_;
-    on_boundary.assign(nv, 0);
-    double total = 0.0;
-    for (auto h : loop) total += original_.calc_edge_length(original_.edge_handle(h));
-    double run = 0.0;
-    for (auto h : loop) {
-        const int lv = local_vertex(original_.from_vertex_handle(h));
-        const double phi = total > 0.0 ? 2.0 * M_PI * run / total : 0.0;
-        out.uv[lv] = Eigen::Vector2d(std::cos(phi), std::sin(phi));
-        on_boundary[lv] = 1;
-        run += original_.calc_edge_length(original_.edge_handle(h));
-    }
-
+    place_boundary(out);
     // interior by mean-value coordinates (Floater 2003), Tutte weights as the fallback
-    auto& interior_index = interior_index_;
-    interior_index.assign(nv, -1);
-    int n_interior = 0;
-    for (int i = 0; i < nv; ++i)
-        if (!on_boundary[i]) interior_index[i] = n_interior++;
-    auto half_tan = [](const Vec3& a, const Vec3& b) {
-        const double denom = a.norm() * b.norm() + (a | b);
-        const double t = denom > 0.0 ? (a % b).norm() / denom : 1e8;
-        return std::min(t, 1e8);
-    };
-    auto solve = [&](bool mean_value) -> bool {
-        if (n_interior == 0) return true;
-        auto& entries = entries_;
-        entries.clear();
-        Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_interior, 2);
-        for (int i = 0; i < nv; ++i) {
-            if (on_boundary[i]) continue;
-            const int row = interior_index[i];
-            const auto vi = out.vertices[i];
-            const Vec3& xi = original_.point(vi);
-            // tan(alpha / 2) of vi's angle in each face around it, once per face: the weight of
-            // edge h uses face(h) and face(opposite(h)), the face of next(opposite(h))
-            spokes_.clear();
-            half_tan_.clear();
-            for (auto h : original_.voh_range(vi)) {
-                spokes_.push_back(h);
-                half_tan_.push_back(mean_value ? half_tan(original_.point(original_.to_vertex_handle(h)) - xi,
-                                                          original_.point(original_.to_vertex_handle(original_.next_halfedge_handle(h))) - xi)
-                                               : 0.0);
-            }
-            auto tan_in_face_of = [&](TriMesh::HalfedgeHandle g) {
-                return half_tan_[std::find(spokes_.begin(), spokes_.end(), g) - spokes_.begin()];
-            };
-            double sum = 0.0;
-            const std::size_t first = entries.size();
-            entries.emplace_back(row, row, 1.0);
-            for (std::size_t j = 0; j < spokes_.size(); ++j) {
-                const auto h = spokes_[j];
-                const auto vj = original_.to_vertex_handle(h);
-                double w = 1.0;
-                if (mean_value) {
-                    const double len = (original_.point(vj) - xi).norm();
-                    const double t = half_tan_[j] + tan_in_face_of(original_.next_halfedge_handle(original_.opposite_halfedge_handle(h)));
-                    w = len > 0.0 ? std::min(t / len, 1e8) : 1e8;
-                }
-                entries.emplace_back(row, local_vertex(vj), w);  // normalised below
-                sum += w;
-            }
-            if (!(sum > 0.0)) return false;
-            // normalise, and move the boundary columns to the right-hand side
-            std::size_t keep = first + 1;
-            for (std::size_t q = first + 1; q < entries.size(); ++q) {
-                const int col = entries[q].col();
-                const double w = entries[q].value();
-                if (on_boundary[col]) {
-                    rhs.row(row) += (w / sum) * out.uv[col].transpose();
-                } else {
-                    entries[keep++] = Eigen::Triplet<double>(row, interior_index[col], -w / sum);
-                }
-            }
-            entries.resize(keep);
-        }
-        // Rows come in order and a row names each column once, so inserting into reserved
-        // columns builds what setFromTriplets would (rows sorted within each column, the same
-        // values, so the solve is bit for bit the same) without its transposed copy: feline
-        // 2.34 -> 2.30 s (five alternating runs), where building patches is a quarter of the run.
-        Eigen::SparseMatrix<double> A(n_interior, n_interior);
-        column_sizes_.setZero(n_interior);
-        for (const auto& e : entries) ++column_sizes_[e.col()];
-        A.reserve(column_sizes_);
-        for (const auto& e : entries) A.insert(e.row(), e.col()) = e.value();
-        A.makeCompressed();
-        // The rows are convex combinations (an M-matrix with unit diagonal): BiCGSTAB with a
-        // diagonal preconditioner converges in a few dozen iterations on patches of this size,
-        // far cheaper than a sparse LU's ordering. LU is the fallback when it does not.
-        Eigen::MatrixXd x(n_interior, 2);
-        bool solved = false;
-        {
-            Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::DiagonalPreconditioner<double>> it;
-            it.setTolerance(1e-13);
-            it.setMaxIterations(4 * n_interior + 50);
-            it.compute(A);
-            if (it.info() == Eigen::Success) {
-                solved = true;
-                for (int c = 0; c < 2 && solved; ++c) {
-                    x.col(c) = it.solve(rhs.col(c));
-                    solved = it.info() == Eigen::Success && x.col(c).allFinite();
-                }
-            }
-        }
-        if (!solved) {
-            Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-            lu.compute(A);
-            if (lu.info() != Eigen::Success) return false;
-            x = lu.solve(rhs);
-            if (lu.info() != Eigen::Success || !x.allFinite()) return false;
-        }
-        for (int i = 0; i < nv; ++i)
-            if (!on_boundary[i]) out.uv[i] = x.row(interior_index[i]).transpose();
-        return true;
-    };
-    auto embedded = [&] {
-        for (int i = 0; i < nf; ++i) {
-            const auto& c = out.corners[i];
-            if (!(orient2d(out.uv[c[0]], out.uv[c[1]], out.uv[c[2]]) > 1e-14)) return false;
-        }
-        return true;
-    };
-    bool ok = solve(true) && embedded();
+    bool ok = place_interior(out, Weights::MeanValue) && embedded(out);
     if (!ok) {
         out.used_tutte_fallback = true;
-        ok = solve(false) && embedded();
+        ok = place_interior(out, Weights::Tutte) && embedded(out);
     }
     if (!ok) {
         failure = PatchFailure::Flattening;

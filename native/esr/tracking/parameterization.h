@@ -66,6 +66,13 @@ private:
     void remove(TriMesh::FaceHandle g);
     void trim_ears(const std::array<TriMesh::FaceHandle, 3>& keep);
     bool flatten(Patch& out, PatchFailure& failure);
+    // the steps of flatten (paper §4.2)
+    enum class Weights { MeanValue, Tutte };
+    int number_locally(Patch& out, TriMesh::HalfedgeHandle& boundary_start);  // boundary halfedges
+    bool trace_boundary(const Patch& out, TriMesh::HalfedgeHandle boundary_start, int boundary_halfedges);
+    void place_boundary(Patch& out);
+    bool weight_rows(const Patch& out, Weights weights, Eigen::MatrixXd& rhs);
+    bool place_interior(Patch& out, Weights weights);
     void reset();
 
     const TriMesh& original_;
@@ -83,6 +90,7 @@ private:
     std::vector<TriMesh::HalfedgeHandle> loop_;
     std::vector<char> on_boundary_;
     std::vector<int> interior_index_;
+    int n_interior_ = 0;
     std::vector<TriMesh::HalfedgeHandle> spokes_;  // one vertex's outgoing halfedges
     std::vector<double> half_tan_;                 // tan(alpha / 2) in the face of each
     std::vector<Eigen::Triplet<double>> entries_;
