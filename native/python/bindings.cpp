@@ -153,6 +153,117 @@ py::array_t<std::int64_t> faces_array(const esr::TriMesh& mesh)
     return out;
 }
 
+// esr_native.validate_mesh: what the door accepted with warnings, or ValueError.
+py::object validate_mesh_arrays(const py::array& vertices, const py::array& faces)
+{
+    esr::TriangleSoup soup = soup_from_arrays(vertices, faces, "vertices", "faces");
+    esr::Record report;
+    {
+        py::gil_scoped_release release;
+        const esr::InputMesh mesh = esr::build_mesh(soup);
+        report = esr::input_record(mesh.report);
+    }
+    return to_python(report);
+}
+
+// esr_native.mesh_stats: one mesh's quality, or another against it.
+py::object mesh_stats_arrays(const py::array& vertices, const py::array& faces, std::optional<py::array> other_vertices, std::optional<py::array> other_faces, std::size_t samples, std::uint64_t seed)
+{
+    if (other_vertices.has_value() != other_faces.has_value())
+        throw esr::InvalidInputError("give both other_vertices and other_faces, or neither");
+    esr::TriangleSoup original = soup_from_arrays(vertices, faces, "vertices", "faces");
+    std::optional<esr::TriangleSoup> other;
+    if (other_vertices)
+        other = soup_from_arrays(*other_vertices, *other_faces, "other_vertices", "other_faces");
+    esr::DistanceOptions distance;
+    distance.min_area_samples = samples;
+    distance.random_seed = seed;
+    esr::Record report;
+    {
+        py::gil_scoped_release release;
+        const esr::InputMesh a = esr::build_mesh(original);
+        if (other) {
+            const esr::InputMesh b = esr::build_mesh(*other);
+            report = esr::stats_report(a, &b, distance);
+        } else {
+            report = esr::stats_report(a);
+        }
+    }
+    return to_python(report);
+}
+
+// feature_edges as pairs of input vertex indices: an integer array of shape (k, 2), or none.
+std::vector<std::pair<std::int64_t, std::int64_t>> feature_pairs(const std::optional<py::array>& feature_edges)
+{
+    std::vector<std::pair<std::int64_t, std::int64_t>> marked;
+    if (!feature_edges || feature_edges->size() == 0) return marked;
+    const py::array& fe = *feature_edges;
+    if (fe.ndim() != 2 || fe.shape(1) != 2 || (fe.dtype().kind() != 'i' && fe.dtype().kind() != 'u'))
+        throw esr::InvalidInputError("feature_edges must be an integer array of shape (k, 2), got " +
+                                     std::string(py::str(fe.attr("shape"))) + " " + std::string(py::str(fe.dtype())));
+    reject_huge_unsigned(fe, "feature_edges");
+    const auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(fe);
+    const auto r = a.unchecked<2>();
+    for (py::ssize_t i = 0; i < r.shape(0); ++i) marked.emplace_back(r(i, 0), r(i, 1));
+    return marked;
+}
+
+// density_weights, one value per input vertex, or none.
+std::vector<double> input_weights(const std::optional<py::array>& density_weights, std::size_t input_vertices)
+{
+    std::vector<double> weights;
+    if (!density_weights) return weights;
+    const auto w = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(*density_weights);
+    if (!w || w.ndim() != 1 || static_cast<std::size_t>(w.shape(0)) != input_vertices)
+        throw esr::InvalidInputError("density_weights must have one value per vertex (" + std::to_string(input_vertices) +
+                                     "), got shape " + std::string(py::str(density_weights->attr("shape"))));
+    weights.assign(w.data(), w.data() + w.shape(0));
+    return weights;
+}
+
+// The input's vertex pairs as pairs of mesh vertices (isolated vertices were dropped).
+std::vector<std::pair<int, int>> mesh_edges(const esr::InputMesh& input,
+                                            const std::vector<std::pair<std::int64_t, std::int64_t>>& marked)
+{
+    const auto n = static_cast<std::int64_t>(input.report.input_vertex_count);
+    std::vector<int> mesh_index(static_cast<std::size_t>(n), -1);
+    for (std::size_t i = 0; i < input.input_vertex_of.size(); ++i)
+        mesh_index[static_cast<std::size_t>(input.input_vertex_of[i])] = static_cast<int>(i);
+    std::vector<std::pair<int, int>> edges;
+    for (const auto& [a, b] : marked) {
+        if (a < 0 || b < 0 || a >= n || b >= n || mesh_index[a] < 0 || mesh_index[b] < 0)
+            throw esr::InvalidInputError("feature edge (" + std::to_string(a) + ", " + std::to_string(b) +
+                                         ") refers to a vertex out of range or used by no face");
+        edges.emplace_back(mesh_index[a], mesh_index[b]);
+    }
+    return edges;
+}
+
+// esr_native.remesh: the arrays checked and copied with the GIL held, the remesh without it.
+py::dict remesh_arrays(const py::array& vertices, const py::array& faces, const std::optional<py::array>& feature_edges,
+                       const std::optional<py::array>& density_weights,
+                       const std::optional<esr::RemeshOptions>& options, const py::object& progress)
+{
+    const esr::TriangleSoup soup = soup_from_arrays(vertices, faces, "vertices", "faces");
+    const esr::RemeshOptions opts = options.value_or(esr::RemeshOptions{});
+    const auto marked = feature_pairs(feature_edges);
+    const std::vector<double> weights = input_weights(density_weights, soup.vertices.size());
+    PythonProgress reporter(progress);
+    esr::RemeshResult result;
+    {
+        py::gil_scoped_release release;
+        const esr::InputMesh input = esr::build_mesh(soup, {}, &reporter);
+        const std::vector<double> mesh_weights =
+            weights.empty() ? std::vector<double>() : esr::per_mesh_vertex(input, weights);
+        result = esr::remesh(input.mesh, opts, mesh_edges(input, marked), mesh_weights, &reporter);
+    }
+    py::dict out;
+    out["vertices"] = points_array(result.mesh);
+    out["faces"] = faces_array(result.mesh);
+    out["stats"] = to_python(esr::remesh_stats_record(result.stats));
+    return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(esr_native, m)
@@ -198,17 +309,7 @@ PYBIND11_MODULE(esr_native, m)
     });
 
     m.def(
-        "validate_mesh",
-        [](const py::array& vertices, const py::array& faces) {
-            esr::TriangleSoup soup = soup_from_arrays(vertices, faces, "vertices", "faces");
-            esr::Record report;
-            {
-                py::gil_scoped_release release;
-                const esr::InputMesh mesh = esr::build_mesh(soup);
-                report = esr::input_record(mesh.report);
-            }
-            return to_python(report);
-        },
+        "validate_mesh", &validate_mesh_arrays,
         py::arg("vertices"), py::arg("faces"),
         "Check a triangle mesh given as vertices (n, 3) and faces (m, 3).\n\n"
         "Returns a dict of what was accepted with warnings (e.g. isolated vertices dropped); "
@@ -217,31 +318,7 @@ PYBIND11_MODULE(esr_native, m)
         "orientation, empty input).");
 
     m.def(
-        "mesh_stats",
-        [](const py::array& vertices, const py::array& faces, std::optional<py::array> other_vertices,
-           std::optional<py::array> other_faces, std::size_t samples, std::uint64_t seed) {
-            if (other_vertices.has_value() != other_faces.has_value())
-                throw esr::InvalidInputError("give both other_vertices and other_faces, or neither");
-            esr::TriangleSoup original = soup_from_arrays(vertices, faces, "vertices", "faces");
-            std::optional<esr::TriangleSoup> other;
-            if (other_vertices)
-                other = soup_from_arrays(*other_vertices, *other_faces, "other_vertices", "other_faces");
-            esr::DistanceOptions distance;
-            distance.min_area_samples = samples;
-            distance.random_seed = seed;
-            esr::Record report;
-            {
-                py::gil_scoped_release release;
-                const esr::InputMesh a = esr::build_mesh(original);
-                if (other) {
-                    const esr::InputMesh b = esr::build_mesh(*other);
-                    report = esr::stats_report(a, &b, distance);
-                } else {
-                    report = esr::stats_report(a);
-                }
-            }
-            return to_python(report);
-        },
+        "mesh_stats", &mesh_stats_arrays,
         py::arg("vertices"), py::arg("faces"), py::arg("other_vertices") = py::none(),
         py::arg("other_faces") = py::none(), py::arg("samples") = esr::DistanceOptions{}.min_area_samples,
         py::arg("seed") = esr::DistanceOptions{}.random_seed,
@@ -251,61 +328,7 @@ PYBIND11_MODULE(esr_native, m)
         "diagonal, from at least `samples` area samples per direction).");
 
     m.def(
-        "remesh",
-        [](const py::array& vertices, const py::array& faces, std::optional<py::array> feature_edges,
-           std::optional<py::array> density_weights, std::optional<esr::RemeshOptions> options, py::object progress) {
-            esr::TriangleSoup soup = soup_from_arrays(vertices, faces, "vertices", "faces");
-            const esr::RemeshOptions opts = options.value_or(esr::RemeshOptions{});
-            std::vector<std::pair<std::int64_t, std::int64_t>> marked;
-            if (feature_edges) {
-                const py::array& fe = *feature_edges;
-                if (fe.size() > 0) {
-                    if (fe.ndim() != 2 || fe.shape(1) != 2 || (fe.dtype().kind() != 'i' && fe.dtype().kind() != 'u'))
-                        throw esr::InvalidInputError("feature_edges must be an integer array of shape (k, 2), got " +
-                                                     std::string(py::str(fe.attr("shape"))) + " " +
-                                                     std::string(py::str(fe.dtype())));
-                    reject_huge_unsigned(fe, "feature_edges");
-                    const auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(fe);
-                    const auto r = a.unchecked<2>();
-                    for (py::ssize_t i = 0; i < r.shape(0); ++i) marked.emplace_back(r(i, 0), r(i, 1));
-                }
-            }
-            std::vector<double> weights;
-            if (density_weights) {
-                const auto w = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(*density_weights);
-                if (!w || w.ndim() != 1 || static_cast<std::size_t>(w.shape(0)) != soup.vertices.size())
-                    throw esr::InvalidInputError("density_weights must have one value per vertex (" +
-                                                 std::to_string(soup.vertices.size()) + "), got shape " +
-                                                 std::string(py::str(density_weights->attr("shape"))));
-                weights.assign(w.data(), w.data() + w.shape(0));
-            }
-            PythonProgress reporter(progress);
-            esr::RemeshResult result;
-            {
-                py::gil_scoped_release release;
-                const esr::InputMesh input = esr::build_mesh(soup, {}, &reporter);
-                // input indices -> mesh indices (isolated vertices were dropped)
-                std::vector<int> mesh_index(soup.vertices.size(), -1);
-                for (std::size_t i = 0; i < input.input_vertex_of.size(); ++i)
-                    mesh_index[static_cast<std::size_t>(input.input_vertex_of[i])] = static_cast<int>(i);
-                std::vector<std::pair<int, int>> edges;
-                for (const auto& [a, b] : marked) {
-                    const auto n = static_cast<std::int64_t>(soup.vertices.size());
-                    if (a < 0 || b < 0 || a >= n || b >= n || mesh_index[a] < 0 || mesh_index[b] < 0)
-                        throw esr::InvalidInputError("feature edge (" + std::to_string(a) + ", " + std::to_string(b) +
-                                                     ") refers to a vertex out of range or used by no face");
-                    edges.emplace_back(mesh_index[a], mesh_index[b]);
-                }
-                const std::vector<double> mesh_weights =
-                    weights.empty() ? std::vector<double>() : esr::per_mesh_vertex(input, weights);
-                result = esr::remesh(input.mesh, opts, edges, mesh_weights, &reporter);
-            }
-            py::dict out;
-            out["vertices"] = points_array(result.mesh);
-            out["faces"] = faces_array(result.mesh);
-            out["stats"] = to_python(esr::remesh_stats_record(result.stats));
-            return out;
-        },
+        "remesh", &remesh_arrays,
         py::arg("vertices"), py::arg("faces"), py::kw_only(), py::arg("feature_edges") = py::none(),
         py::arg("density_weights") = py::none(), py::arg("options") = py::none(), py::arg("progress") = py::none(),
         "Remesh a triangle mesh (paper 3): returns {'vertices': (N,3) float64, 'faces': (M,3) int64, "

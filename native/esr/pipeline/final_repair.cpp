@@ -69,14 +69,10 @@ std::size_t improve_sliver_round(StageContext& ctx, double max_angle_rad, const 
         const double allowed =
             std::max(worst_error() * (1.0 + move.no_worse_tolerance), ctx.tuning.sliver_error_budget);
         for (const auto& candidate : ranked) {
-            const SurfacePoint old_point = ctx.work.surface(v);
-            const Vec3 old_normal = ctx.work.surface_normal(v), old_x = m.point(v);
-            const double old_arc = ctx.work.arc(v);
+            const VertexPlace old_place = VertexPlace::of(ctx.work, v);
             if (move_vertex(ctx.work, ctx.map, star, candidate.second, move, stats) != MoveRefusal::None) continue;
             if (worst_error() <= allowed) break;
-            ctx.work.set_surface(v, old_point, old_normal);
-            if (ctx.work.type(v) == VertexType::Curve) ctx.work.set_curve_position(v, ctx.work.curve(v), old_arc);
-            m.point(v) = old_x;
+            old_place.restore(ctx.work, v);
             --stats.moved;
             ++stats.inadmissible;
         }

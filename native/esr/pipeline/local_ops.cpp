@@ -254,9 +254,10 @@ OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created,
 // ---------------------------------------------------------------------------------------------
 // collapse
 
-OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle, FaceRule faces) const
+// Topology (the link condition, OpenMesh's boundary rules, the valences that result) and the
+// feature rules of collapse(h) (ALGORITHM.md §13.4 rule 3).
+OpRefusal LocalOps::check_collapse_connectivity(TriMesh::HalfedgeHandle h) const
 {
-    const bool repair = faces == FaceRule::Repair;
     const TriMesh& m = work_.mesh;
     const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
     const auto e = m.edge_handle(h);
@@ -291,8 +292,17 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
         const auto eb = m.edge_handle(find_halfedge(m, b, x));
         if (work_.is_feature(ea) && work_.is_feature(eb)) return OpRefusal::Feature;
     }
+    return OpRefusal::None;
+}
 
-    // geometry and fidelity of every face that had a and keeps existing, now with b
+// Geometry and fidelity of collapse(h): every face that had a = from(h) and keeps existing, now
+// with b = to(h).
+OpRefusal LocalOps::check_collapse_faces(TriMesh::HalfedgeHandle h, double* min_angle, FaceRule faces) const
+{
+    const bool repair = faces == FaceRule::Repair;
+    const TriMesh& m = work_.mesh;
+    const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+    const auto o = m.opposite_halfedge_handle(h);
     const Vec3 xb = m.point(b);
     // An edge far shorter than a's others joins two vertices that are one point of the surface
     // (seams of scans and CAD exports): the collapse moves M by at most its length, and the
@@ -353,6 +363,12 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
     }
     if (min_angle) *min_angle = smallest;
     return OpRefusal::None;
+}
+
+OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle, FaceRule faces) const
+{
+    const OpRefusal r = check_collapse_connectivity(h);
+    return r != OpRefusal::None ? r : check_collapse_faces(h, min_angle, faces);
 }
 
 OpRefusal LocalOps::collapse(TriMesh::HalfedgeHandle h, FaceRule faces)

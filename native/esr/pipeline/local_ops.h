@@ -121,6 +121,9 @@ public:
     FidelityThresholds fidelity() const { return fidelity_; }
 
 private:
+    /// The two halves of check_collapse.
+    OpRefusal check_collapse_connectivity(TriMesh::HalfedgeHandle h) const;
+    OpRefusal check_collapse_faces(TriMesh::HalfedgeHandle h, double* min_angle, FaceRule faces) const;
     /// collapse(h) once check_collapse(h) has passed: OpenMesh's collapse, feature edges merged.
     void apply_collapse(TriMesh::HalfedgeHandle h);
     /// The face (a, b, c) at the given positions passes the fidelity test, or, where the faces it

@@ -28,29 +28,31 @@ Eigen::Vector2d polar(double r, double phi) { return {r * std::cos(phi), r * std
 
 }  // namespace
 
-bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star)
+VertexPlace VertexPlace::of(const WorkMesh& work, TriMesh::VertexHandle v)
+{
+    return {work.surface(v), work.surface_normal(v), work.arc(v), work.mesh.point(v)};
+}
+
+void VertexPlace::restore(WorkMesh& work, TriMesh::VertexHandle v) const
+{
+    work.set_surface(v, point, normal);
+    if (work.type(v) == VertexType::Curve) work.set_curve_position(v, work.curve(v), arc);
+    work.mesh.point(v) = x;
+}
+
+namespace {
+
+// The outgoing halfedge of v the star's ring starts at, counter-clockwise: after the gap of a
+// boundary fan; at a feature edge for a curve vertex, so that its curve neighbours land at
+// phi = 0 and phi = pi; anywhere for a smooth vertex.
+TriMesh::HalfedgeHandle ring_start(const WorkMesh& work, TriMesh::VertexHandle v, bool closed)
 {
     const TriMesh& m = work.mesh;
-    // reuse the vectors' storage: the star is rebuilt for every vertex of every pass
-    star.ring.clear();
-    star.p.clear();
-    star.phi.clear();
-    star.radius.clear();
-    star.closed = true;
-    star.curve_forward = star.curve_backward = -1;
-    star.mean_radius = 0.0;
-    star.center = v;
-    const VertexType type = work.type(v);
-    if (type == VertexType::Corner) return false;
-
-    // Outgoing halfedges counter-clockwise. Boundary fans start after the gap; curve stars
-    // start at a feature edge so that the curve neighbours land at phi = 0 and phi = pi.
     TriMesh::HalfedgeHandle start;
-    star.closed = !m.is_boundary(v);
-    if (!star.closed) {
+    if (!closed) {
         for (auto h : m.voh_range(v))
             if (!m.face_handle(h).is_valid()) start = m.ccw_rotated_halfedge_handle(h);
-    } else if (type == VertexType::Curve) {
+    } else if (work.type(v) == VertexType::Curve) {
         for (auto h : m.voh_range(v))
             if (work.is_feature(m.edge_handle(h))) {
                 start = h;
@@ -59,17 +61,23 @@ bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star
     } else {
         start = m.halfedge_handle(v);
     }
-    if (!start.is_valid()) return false;
+    return start;
+}
 
-    thread_local std::vector<double> theta;  // 3-D angle at v of triangle (v, v_j, v_j+1)
+// The ring of star.center from `start`, its radii and its curve neighbours, and in `theta` the
+// 3-D angle at the centre of each star triangle (v, v_j, v_j+1).
+void walk_ring(const WorkMesh& work, TriMesh::HalfedgeHandle start, StarMap& star, std::vector<double>& theta)
+{
+    const TriMesh& m = work.mesh;
+    const bool curve = work.type(star.center) == VertexType::Curve;
     theta.clear();
-    const Vec3& x = m.point(v);
+    const Vec3& x = m.point(star.center);
     auto h = start;
     // once around (bounded as valence() is, though a valid mesh always comes back to start)
     for (std::size_t step = 0; step == 0 || (h != start && step < m.n_halfedges()); ++step) {
         star.ring.push_back(m.to_vertex_handle(h));
         star.radius.push_back((m.point(m.to_vertex_handle(h)) - x).norm());
-        if (type == VertexType::Curve && work.is_feature(m.edge_handle(h))) {
+        if (curve && work.is_feature(m.edge_handle(h))) {
             if (star.curve_forward < 0) star.curve_forward = static_cast<int>(star.ring.size() - 1);
             else star.curve_backward = static_cast<int>(star.ring.size() - 1);
         }
@@ -79,12 +87,13 @@ bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star
         }
         h = m.ccw_rotated_halfedge_handle(h);
     }
-    const int k = static_cast<int>(star.ring.size());
-    if (k < 2 || (star.closed && k < 3)) return false;
-    if (type == VertexType::Curve && (star.curve_forward < 0 || star.curve_backward < 0)) return false;
+}
 
-    // scaled angles: 2 pi all round; pi for each side of a curve; pi for a boundary fan
-    thread_local std::vector<double> scaled;
+// The star's angles scaled (paper §3.1): to 2 pi all round, to pi on each side of a curve, to pi
+// for a boundary fan (whose ends become its curve neighbours). False when a scaled angle leaves
+// (kMinScaledAngle, pi - kMinScaledAngle).
+bool scale_angles(StarMap& star, bool curve, const std::vector<double>& theta, std::vector<double>& scaled)
+{
     scaled.assign(theta.size(), 0.0);
     auto scale_range = [&](int from, int to, double total) {  // triangles [from, to)
         double sum = 0.0;
@@ -99,8 +108,8 @@ bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star
         // a boundary vertex of M is always a curve vertex (boundary edges are features)
         ok = scale_range(0, n_tri, M_PI);
         star.curve_forward = 0;
-        star.curve_backward = k - 1;
-    } else if (type == VertexType::Curve) {
+        star.curve_backward = static_cast<int>(star.ring.size()) - 1;
+    } else if (curve) {
         ok = scale_range(0, star.curve_backward, M_PI) && scale_range(star.curve_backward, n_tri, M_PI);
     } else {
         ok = scale_range(0, n_tri, 2.0 * M_PI);
@@ -108,6 +117,34 @@ bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star
     if (!ok) return false;
     for (double a : scaled)
         if (!(a > kMinScaledAngle && a < M_PI - kMinScaledAngle)) return false;
+    return true;
+}
+
+}  // namespace
+
+bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star)
+{
+    const TriMesh& m = work.mesh;
+    // reuse the vectors' storage: the star is rebuilt for every vertex of every pass
+    star.ring.clear();
+    star.p.clear();
+    star.phi.clear();
+    star.radius.clear();
+    star.closed = true;
+    star.curve_forward = star.curve_backward = -1;
+    star.mean_radius = 0.0;
+    star.center = v;
+    const VertexType type = work.type(v);
+    if (type == VertexType::Corner) return false;
+    star.closed = !m.is_boundary(v);
+    const TriMesh::HalfedgeHandle start = ring_start(work, v, star.closed);
+    if (!start.is_valid()) return false;
+    thread_local std::vector<double> theta, scaled;
+    walk_ring(work, start, star, theta);
+    const int k = static_cast<int>(star.ring.size());
+    if (k < 2 || (star.closed && k < 3)) return false;
+    if (type == VertexType::Curve && (star.curve_forward < 0 || star.curve_backward < 0)) return false;
+    if (!scale_angles(star, type == VertexType::Curve, theta, scaled)) return false;
 
     star.phi.resize(k);
     star.p.resize(k);
@@ -115,7 +152,7 @@ bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star
     for (int j = 0; j < k; ++j) {
         star.phi[j] = phi;
         star.p[j] = polar(star.radius[j], phi);
-        if (j < n_tri) phi += scaled[j];
+        if (j < static_cast<int>(theta.size())) phi += scaled[j];
     }
     double sum_r = 0.0;
     for (double r : star.radius) sum_r += r;
@@ -187,6 +224,56 @@ double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarM
     return worst;
 }
 
+// The point of M_O a move of a curve vertex to `goal` (its x, in the map) reaches: by arc length
+// along the original curve (ALGORITHM.md §6.4). Refused when one of its two curve edges would
+// pass farther from the curve it stands for than Tuning::curve_chord_gap of its length (face
+// normals do not see a chord cutting across a bend of a boundary spread over a few input edges:
+// blobby_3cc, seed 42, had one 9.1e-3 of the diagonal off a boundary turning 100 deg over four
+// edges), unless the gap shrinks (docs/DESIGN.md#curve-chords).
+MoveRefusal lift_along_curve(const WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& goal,
+                             const MoveOptions& options, SurfacePoint& new_point, double& new_arc)
+{
+    const TriMesh& m = work.mesh;
+    const auto v = star.center;
+    const double t = goal.x();
+    const int toward = t > 0.0 ? star.curve_forward : star.curve_backward;
+    const double r = star.radius[toward];
+    const double lambda = std::min(r > 0.0 ? std::abs(t) / r : 0.0, 0.9);
+    const double unwrapped = work.arc(v) + lambda * map.arc_offset(work, v, star.ring[toward]);
+    new_arc = map.wrap_arc(work.curve(v), unwrapped);
+    new_point = map.point_on_curve(work.curve(v), new_arc);
+    const Vec3 moved = map.position(new_point);
+    for (int side : {star.curve_forward, star.curve_backward}) {
+        const auto u = star.ring[side];
+        const double su = work.arc(v) + map.arc_offset(work, v, u);
+        const Vec3& xu = m.point(u);
+        const double gap = map.curve_chord_gap(work.curve(v), unwrapped, su, moved, xu);
+        if (gap > options.curve_chord_gap * (xu - moved).norm() &&
+            gap > map.curve_chord_gap(work.curve(v), work.arc(v), su, m.point(v), xu))
+            return MoveRefusal::Inadmissible;
+    }
+    return MoveRefusal::None;
+}
+
+// With options.keep_min_angle: the star's smallest 3-D angle at new_x is not below the one at
+// the vertex's place, or stays above the floor (smooth vertices only: with it, boundary vertices
+// sliding along the rim raised the mushroom's error 4.3 -> 4.6e-3, seeds 1-3, for 0.02 deg).
+// Smallest angles compared by their tangents (min_angle_tan).
+bool keeps_min_angle(const TriMesh& m, const StarMap& star, const Vec3& new_x, const MoveOptions& options, bool on_curve)
+{
+    if (!options.keep_min_angle) return true;
+    const Vec3& old_x = m.point(star.center);
+    double before = HUGE_VAL, after = HUGE_VAL;
+    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+        const Vec3& xa = m.point(star.ring[j]);
+        const Vec3& xb = m.point(star.ring[star.next(static_cast<int>(j))]);
+        before = std::min(before, min_angle_tan(old_x, xa, xb));
+        after = std::min(after, min_angle_tan(new_x, xa, xb));
+    }
+    const double floor = on_curve ? HUGE_VAL : min_angle_tan_bound(options.min_angle_floor_rad);
+    return !(after < before && after < floor);
+}
+
 // One attempt of move_vertex at `goal` (inside the kernel): lift, validate, apply or leave v as
 // it was. `old_worst`: star_worst_error before the move, for move_vertex's second try (faces no
 // worse than it times 1 + no_worse_tolerance are accepted); 0 for the first try (admissible
@@ -201,29 +288,8 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     SurfacePoint new_point;
     double new_arc = work.arc(v);
     if (on_curve) {
-        // 1-D, by arc length along the original curve (ALGORITHM.md §6.4)
-        const double t = goal.x();
-        const int toward = t > 0.0 ? star.curve_forward : star.curve_backward;
-        const double r = star.radius[toward];
-        const double lambda = std::min(r > 0.0 ? std::abs(t) / r : 0.0, 0.9);
-        const double unwrapped = work.arc(v) + lambda * map.arc_offset(work, v, star.ring[toward]);
-        new_arc = map.wrap_arc(work.curve(v), unwrapped);
-        new_point = map.point_on_curve(work.curve(v), new_arc);
-        // Its two curve edges must stay near the curve they stand for: face normals do not see
-        // a chord cutting across a bend of a boundary spread over a few input edges (blobby_3cc,
-        // seed 42: 9.1e-3 of the diagonal off a boundary turning 100 deg over four edges). A
-        // move may make a gap over options.curve_chord_gap x the edge only where it shrinks one
-        // (docs/DESIGN.md#curve-chords).
-        const Vec3 moved = map.position(new_point);
-        for (int side : {star.curve_forward, star.curve_backward}) {
-            const auto u = star.ring[side];
-            const double su = work.arc(v) + map.arc_offset(work, v, u);
-            const Vec3& xu = m.point(u);
-            const double gap = map.curve_chord_gap(work.curve(v), unwrapped, su, moved, xu);
-            if (gap > options.curve_chord_gap * (xu - moved).norm() &&
-                gap > map.curve_chord_gap(work.curve(v), work.arc(v), su, m.point(v), xu))
-                return MoveRefusal::Inadmissible;
-        }
+        const MoveRefusal r = lift_along_curve(work, map, star, goal, options, new_point, new_arc);
+        if (r != MoveRefusal::None) return r;
     } else {
         Bary b;
         const int j = containing_triangle(star, goal, b);
@@ -234,27 +300,11 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     const Vec3 new_x = map.position(new_point);
 
     // validate the 3-D star: no fold-over, every face admissible (§4.1, §4.3)
-    const Vec3 old_x = m.point(v);
-    if (options.keep_min_angle) {
-        // smallest angles compared by their tangents (min_angle_tan)
-        double before = HUGE_VAL, after = HUGE_VAL;
-        for (std::size_t j = 0; j < star.triangle_count(); ++j) {
-            const Vec3& xa = m.point(star.ring[j]);
-            const Vec3& xb = m.point(star.ring[star.next(static_cast<int>(j))]);
-            before = std::min(before, min_angle_tan(old_x, xa, xb));
-            after = std::min(after, min_angle_tan(new_x, xa, xb));
-        }
-        // the floor is for smooth vertices: with it, boundary vertices sliding along the rim
-        // raised the mushroom's error 4.3 -> 4.6e-3 (seeds 1-3) for 0.02 deg
-        const double floor = on_curve ? HUGE_VAL : min_angle_tan_bound(options.min_angle_floor_rad);
-        if (after < before && after < floor) return MoveRefusal::NoGain;
-    }
-    const SurfacePoint old_point = work.surface(v);
-    const Vec3 old_normal = work.surface_normal(v);
-    const double old_arc = work.arc(v);
+    if (!keeps_min_angle(m, star, new_x, options, on_curve)) return MoveRefusal::NoGain;
+    const VertexPlace old_place = VertexPlace::of(work, v);
     for (std::size_t j = 0; j < star.triangle_count(); ++j) {
         const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
-        const Vec3 old_n = (m.point(a) - old_x) % (m.point(b) - old_x);
+        const Vec3 old_n = (m.point(a) - old_place.x) % (m.point(b) - old_place.x);
         const Vec3 new_n = (m.point(a) - new_x) % (m.point(b) - new_x);
         if (!((old_n | new_n) > 0.0)) return MoveRefusal::FoldOver;
     }
@@ -278,9 +328,7 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
                      (relaxed && fidelity_error(f, options.fidelity) <= old_worst * (1.0 + options.no_worse_tolerance));
     }
     if (!admissible) {
-        work.set_surface(v, old_point, old_normal);
-        if (on_curve) work.set_curve_position(v, work.curve(v), old_arc);
-        m.point(v) = old_x;
+        old_place.restore(work, v);
         return MoveRefusal::Inadmissible;
     }
     return MoveRefusal::None;
@@ -341,14 +389,10 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
     if (r == MoveRefusal::Inadmissible && options.relaxed_gap_fraction > 0.0) {
         // the second try: faces no worse than the star's worst, if the gap to M_O stays small
         const double limit = std::max(star_gap(work, map, v), options.relaxed_gap_fraction * star.mean_radius);
-        const SurfacePoint old_point = work.surface(v);
-        const Vec3 old_normal = work.surface_normal(v), old_x = work.mesh.point(v);
-        const double old_arc = work.arc(v);
+        const VertexPlace old_place = VertexPlace::of(work, v);
         r = attempts(star_worst_error(work, map, star, options.fidelity));
         if (r == MoveRefusal::None && star_gap(work, map, v) > limit) {
-            work.set_surface(v, old_point, old_normal);
-            if (on_curve) work.set_curve_position(v, work.curve(v), old_arc);
-            work.mesh.point(v) = old_x;
+            old_place.restore(work, v);
             r = MoveRefusal::Inadmissible;
         }
     }

@@ -39,6 +39,18 @@ struct StarMap {
 /// fall outside (1e-6, pi - 1e-6), e.g. a valence-3 vertex with one dominant angle.
 bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star);
 
+/// Where a vertex of M is, on M_O (surface point and normal), along its curve and in 3-D: what
+/// a move changes, so that a move taken back is exactly undone.
+struct VertexPlace {
+    SurfacePoint point;
+    Vec3 normal;
+    double arc = 0.0;
+    Vec3 x;
+
+    static VertexPlace of(const WorkMesh& work, TriMesh::VertexHandle v);
+    void restore(WorkMesh& work, TriMesh::VertexHandle v) const;
+};
+
 /// Why a move was not made. A refused move leaves M exactly as it was.
 enum class MoveRefusal {
     None,

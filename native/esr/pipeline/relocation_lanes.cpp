@@ -49,6 +49,19 @@ void relocate_vertex(StageContext& ctx, SurfaceMap& map, TriMesh::VertexHandle v
     if (ok) move_vertex(ctx.work, map, star, target, options, stats);
 }
 
+// Each lane starts its sweep at a place the seed picks. The outcome of a run depends on the
+// visiting order far more than on the walks' random starts (the horse's irregular share spans
+// 6.4-7.0 % over five starting points), so only this makes seeds sample it
+// (docs/DESIGN.md#visiting-order).
+void start_where_the_seed_says(RelocationSplit& split, std::uint64_t seed)
+{
+    for (std::size_t lane = 0; lane < split.lanes.size(); ++lane) {
+        auto& list = split.lanes[lane];
+        const auto start = static_cast<std::size_t>(unit_hash(seed, lane + 0x632BE59BD9B4E019ull) * list.size());
+        std::rotate(list.begin(), list.begin() + std::min(start, list.size()), list.end());
+    }
+}
+
 }  // namespace
 
 RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes)
@@ -117,14 +130,7 @@ MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOpti
     maps.insert(maps.end(), ctx.lane_maps.begin(), ctx.lane_maps.end());
     const std::size_t n_lanes = maps.size();
     RelocationSplit split = split_for_relocation(ctx.work, n_lanes);
-    // Each lane starts its sweep at a place the seed picks. The outcome of a run depends on the
-    // visiting order far more than on the walks' random starts (the horse's irregular share
-    // spans 6.4-7.0 % over five starting points), so only this makes seeds sample it.
-    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
-        auto& list = split.lanes[lane];
-        const auto start = static_cast<std::size_t>(unit_hash(ctx.options.random_seed, lane + 0x632BE59BD9B4E019ull) * list.size());
-        std::rotate(list.begin(), list.begin() + std::min(start, list.size()), list.end());
-    }
+    start_where_the_seed_says(split, ctx.options.random_seed);
     ctx.progress.poll(ctx.stage);
     std::vector<MoveStats> stats(n_lanes);
     std::vector<std::exception_ptr> failures(n_lanes);

@@ -247,25 +247,11 @@ std::size_t thin_cone_tips(const TriMesh& m, std::vector<std::pair<double, TriMe
     return demoted;
 }
 
-}  // namespace
-
-Features detect_features(const TriMesh& m, const FeatureOptions& options,
-                         const std::vector<std::pair<int, int>>& marked_edges, Progress* progress)
+// Feature edges: boundary edges, edges whose faces' normals differ by more than the feature angle
+// (less noise chains, short isolated creases and wedges), and the caller's marked edges.
+void find_feature_edges(const TriMesh& m, const std::vector<Vec3>& fn, const FeatureOptions& options,
+                        const std::vector<std::pair<int, int>>& marked_edges, Poller& poll, Features& out)
 {
-    Poller poll(progress);
-    Features out;
-    out.is_feature_edge.assign(m.n_edges(), 0);
-    out.vertex_type.assign(m.n_vertices(), VertexType::Smooth);
-    out.curve_of_edge.assign(m.n_edges(), -1);
-    out.corner_normal.assign(m.n_halfedges(), Vec3(0.0));
-
-    std::vector<Vec3> fn(m.n_faces());
-    for (auto f : m.faces()) {
-        poll();
-        fn[f.idx()] = face_normal(m, f);
-    }
-
-    // feature edges: boundary, dihedral angle, marked
     for (auto e : m.edges()) {
         poll();
         if (m.is_boundary(e)) {
@@ -295,8 +281,12 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
         out.is_feature_edge[m.edge_handle(h).idx()] = 1;
     }
     for (char f : out.is_feature_edge) out.feature_edge_count += f != 0;
+}
 
-    // vertex classes
+// Vertex classes: curve vertices on two feature edges, corners on one or three or more, at sharp
+// turns of a curve and at cone tips; the rest smooth.
+void classify_vertices(const TriMesh& m, const FeatureOptions& options, Poller& poll, Features& out)
+{
     std::vector<std::pair<double, TriMesh::VertexHandle>> cone_tips;  // (deficit, vertex)
     poll.now();
     for (auto v : m.vertices()) {
@@ -332,14 +322,11 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
     }
 
     out.corner_count -= thin_cone_tips(m, cone_tips, options.min_cone_tip_spacing, out.vertex_type);
+}
 
-    // sector normals
-    for (auto v : m.vertices()) {
-        poll();
-        sector_normals(m, out.is_feature_edge, fn, v, out.corner_normal);
-    }
-
-    // feature curves: chains from a corner to a corner, then closed loops
+// Feature curves: chains from a corner to a corner, then closed loops.
+void trace_curves(const TriMesh& m, Features& out)
+{
     auto walk = [&](TriMesh::HalfedgeHandle h) {
         FeatureCurve curve;
         curve.arc_length.push_back(0.0);
@@ -369,6 +356,33 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
     }
     for (auto e : m.edges())
         if (out.is_feature_edge[e.idx()] && out.curve_of_edge[e.idx()] < 0) walk(m.halfedge_handle(e, 0));
+}
+
+}  // namespace
+
+Features detect_features(const TriMesh& m, const FeatureOptions& options,
+                         const std::vector<std::pair<int, int>>& marked_edges, Progress* progress)
+{
+    Poller poll(progress);
+    Features out;
+    out.is_feature_edge.assign(m.n_edges(), 0);
+    out.vertex_type.assign(m.n_vertices(), VertexType::Smooth);
+    out.curve_of_edge.assign(m.n_edges(), -1);
+    out.corner_normal.assign(m.n_halfedges(), Vec3(0.0));
+
+    std::vector<Vec3> fn(m.n_faces());
+    for (auto f : m.faces()) {
+        poll();
+        fn[f.idx()] = face_normal(m, f);
+    }
+    find_feature_edges(m, fn, options, marked_edges, poll, out);
+    classify_vertices(m, options, poll, out);
+    // sector normals
+    for (auto v : m.vertices()) {
+        poll();
+        sector_normals(m, out.is_feature_edge, fn, v, out.corner_normal);
+    }
+    trace_curves(m, out);
     return out;
 }
 
