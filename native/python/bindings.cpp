@@ -286,7 +286,7 @@ PYBIND11_MODULE(esr_native, m)
     // cannot drift apart.
     py::class_<esr::RemeshOptions> options(m, "RemeshOptions",
                                            "Parameters of the remesher; defaults from the paper "
-                                           "and ALGORITHM.md section 17.");
+                                           "where it gives them, else measured (docs/DESIGN.md).");
     options.def(py::init<>());
     py::list names;
     esr::for_each_option([&](const char* name, auto member, const char* doc) {

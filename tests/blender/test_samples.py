@@ -31,8 +31,8 @@ COUNT_TOLERANCE_RATIO = 0.02
 # Output vertices on a feature curve sit on the original's edge, up to the float32 positions
 # Blender stores (~1e-7 relative): measured < 1e-7 of the bbox diagonal for all 698 of them.
 ON_CURVE_TOL_OVER_DIAG = 1e-6
-# A vertex where a feature curve turns by more than this is a CORNER (ALGORITHM.md §2.4,
-# theta_corner = 45 deg) and is kept; at gentler bends the remesher places curve vertices
+# A vertex where a feature curve turns by more than this is a CORNER (docs/DESIGN.md#corners,
+# 45 deg) and is kept; at gentler bends the remesher places curve vertices
 # anywhere on the curve, so an output edge is a chord that may cut the bend.
 CORNER_TURN_DEG = 45.0
 SAMPLES_PER_SHARP_EDGE = 7  # both ends and 5 points between

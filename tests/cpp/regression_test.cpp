@@ -133,9 +133,8 @@ TEST(Models, DistanceOfAModelToItselfIsZeroAndToAShiftedCopyIsTheShift)
 
 // ---------------------------------------------------------------------------------------------
 // The remesher on the paper's models at Table 1's vertex counts, and on the open and
-// multi-component models. Bounds are the quality measured when they were written with a
-// margin (see the closing notes of the pipeline issue); the paper's own numbers are the goal
-// recorded in bench/run_benchmark.py, not asserted here yet.
+// multi-component models. Bounds are the measured quality with a margin; the comparison with
+// the paper's own numbers and CGAL's is bench/run_benchmark.py's (README, "Quality").
 
 namespace {
 
@@ -146,41 +145,16 @@ struct RemeshCase {
 };
 
 const RemeshCase kRemeshCases[] = {
-    // measured with the default seed (session 4, after the best-angle passes): cow 8.6 % / 49.1
-    // deg mean / 11.7 deg min, helmet 8.1 / 50.9 / 9.5, triceratops 14.0 / 45.9 / 5.2, fandisk
-    // 5.4 / 50.1 / 18.6, horse 7.0 / 52.5 / 12.3, feline 8.4 / 50.6 / 6.8, mushroom 5.6 / 51.6 /
-    // 26.6, blobby_3cc 10.1 / 51.1 / 20.9, elephant-with-holes 35.1 / 45.4 / 14.0 (session 3's
-    // errors: cow 6.1e-3, helmet 7.1, triceratops 6.4, fandisk 2.9, horse 4.1, feline 3.7,
-    // mushroom 4.2, blobby 4.3, elephant-with-holes 6.7). The bounds leave about 3 points,
-    // 1.5 deg and 1.5e-3 (fandisk 0.7e-3: without the bridge test of local_ops its error was
-    // 4.0e-3); the min-angle bounds leave a quarter or so (fandisk's 16 guards the last sliver
-    // stage: 14.8 deg without it, 3 seeds; the cow's 8 the wedge rule: 2.8 without it). The
-    // mean bounds rose 0.5 deg with the best-angle passes (+0.55-0.8 deg on every model here).
-    // Splitting long edges before decimation then gave triceratops 11.6 % / 47.9 deg (bounds
-    // 15 % and 46) and cost elephant-with-holes min angle 14.0 -> 9.1 deg (bound 8).
-    // Session 7 (flip search at the end of walks, three rounds, cone tips as corners, the curve
-    // chord rule), default seed: cow 7.8 % / 49.9 deg / 10.1 deg / 5.2e-3, helmet 5.5 / 52.4 /
-    // 14.8 / 5.7, triceratops 10.0 / 49.7 / 7.0 / 5.9, fandisk 4.9 / 50.6 / 20.6 / 2.4, horse
-    // 5.5 / 53.7 / 8.6 / 3.6, feline 6.7 / 51.3 / 7.1 / 3.1, mushroom 4.0 / 51.7 / 27.7 / 4.0,
-    // blobby_3cc 8.7 / 51.9 / 20.2 / 3.7, elephant-with-holes 35.5 / 45.7 / 9.0 / 5.8. The
-    // irregular and error bounds were tightened to about 2-2.5 points and 1.5e-3 over the worst
-    // of seeds 1-8 where that left room; the horse's min angle spans 6.5-12.7 deg over seeds 1-16.
-    // Session 8 (the sliver moves' worsening tolerance and every candidate tried), default seed,
-    // min angle: cow 12.6 (10.1 before), helmet 18.8 (14.8), triceratops 11.8 (7.0), horse 12.7
-    // (8.6), feline 13.0 (7.1), elephant-with-holes 9.95 (9.0); the rest unchanged. The min-angle
-    // bounds of those five rose to about three quarters of it.
-    // Session 9 (no smoothing after each regularization operation), default seed: cow 7.9 / 49.8
-    // / 12.3 / 6.1, helmet 6.5 / 52.7 / 12.1 / 6.6, triceratops 10.5 / 49.6 / 11.8 / 7.1, fandisk
-    // 5.0 / 51.4 / 20.5 / 2.7, horse 5.1 / 53.8 / 12.7 / 3.3, feline 6.9 / 51.7 / 12.3 / 3.3. The
-    // helmet's 12.1 deg is one cap at a valence-11 vertex of a sharp rim; over seeds 1-24 its min
-    // angle spans 14.0-21.4 deg (mean 19.0, 18.5 before), so its bound fell to 11.
-    // Session 10 (the seed picks stage 1's orders), default seed, errors by esr-remesh --stats:
-    // cow 7.2 / 50.2 / 10.1 / 4.9, helmet 5.4 / 52.5 / 20.9 / 6.1, triceratops 10.1 / 49.7 /
-    // 10.9 / 5.4, fandisk 5.2 / 51.4 / 20.3 / 3.5, horse 5.2 / 53.3 / 12.7 / 4.4, feline 6.7 /
-    // 51.9 / 10.7 / 3.5; bounds unchanged (fandisk's error over seeds 1-8: 2.7-3.3).
-    // Session 12 (overfull corner fans thinned, no two cone tips within half an edge, the sliver
-    // tolerance for admissible stars), default seed: cow 7.8 / 50.0 / 12.8 / 5.3, feline 6.4 /
-    // 52.0 / 14.0 / 3.4; bounds unchanged.
+    // Bounds over the default seed's results, leaving about 2-3 points of irregular share,
+    // 1.5 deg of mean min angle and 1.5e-3 of error over the worst of seeds 1-8 where there was
+    // room, and a quarter or so of the min angle (which is one face's and spans several degrees
+    // over seeds: the horse 6.5-12.7 deg over seeds 1-16, the helmet 14.0-21.4 over seeds 1-24).
+    // Default seed when last measured: cow 7.8 % / 50.0 deg mean / 12.8 deg min / 5.3e-3,
+    // helmet 5.4 / 52.5 / 20.9 / 6.1, triceratops 10.1 / 49.7 / 10.9 / 5.4, fandisk 5.2 / 51.4 /
+    // 20.3 / 3.5 (2.7-3.3 over seeds 1-8), horse 5.2 / 53.3 / 12.7 / 4.4, feline 6.4 / 52.0 /
+    // 14.0 / 3.4. Some bounds guard one decision each (docs/DESIGN.md): fandisk's error the
+    // bridging-edge test (4.0e-3 without it), its min angle the sliver moves (14.8 deg without
+    // them), the cow's min angle the wedge rule (2.8 deg without it).
     {"cow", 4551, 10.0, 47.5, 7.0e-3, 9.5},        {"helmet", 2728, 8.0, 49.0, 8.0e-3, 11.0},
     {"triceratops", 2758, 12.5, 46.0, 8e-3, 8.5},  {"fandisk", 5135, 7.0, 48.0, 3.6e-3, 16.0},
     {"horse", 5695, 7.5, 50.5, 5.5e-3, 9.5},       {"feline", 10825, 8.5, 49.0, 4.5e-3, 9.5},
@@ -235,13 +209,10 @@ TEST(RemeshModels, FandiskKeepsEveryCorner)
     EXPECT_GE(found, 20u);
 }
 
-// The issue's contrast bar (paper §3.3.3 and its Venus rows): with gamma = 1 the cow is sampled
-// densely where it is curved, and its Hausdorff error is lower than uniform sampling's.
-// Curvature of an output edge is |K| (angle deficit) at the original vertex nearest its
-// midpoint; the mean length of the most curved tenth of the edges must be at most 0.6 of the
-// flattest half's. The error is a maximum over one point, and a run's depends on its seed
-// (uniform 5.0-8.9e-3 over seeds 1-16), so it is compared as a mean over seeds 1-4 (uniform
-// 6.0, gamma = 1 5.4e-3 when written; seeds 1-16: 6.36 against 5.68).
+// Curvature-sensitive sampling (paper §3.3.3 and its Venus rows): with gamma = 1 the cow is
+// sampled densely where it is curved. Curvature of an output edge is |K| (angle deficit) at the
+// original vertex nearest its midpoint; the mean length of the most curved tenth of the edges
+// must be at most 0.6 of the flattest half's.
 namespace {
 
 double curved_over_flat_edge_length(const TriMesh& original, const TriMesh& result)
@@ -291,11 +262,10 @@ TEST(RemeshModels, ContrastOneAdaptsTheCowToCurvature)
     std::printf("cow contrast 1: curved/flat edge length %.3f (uniform %.3f)\n", ratio_adaptive, ratio_uniform);
 }
 
-// Session 6 asserted a lower error with contrast 1 (5.41 against 6.02e-3, seeds 1-4). Session 7
-// made the uniform run's worst places, the cow's cone tips, corners: over seeds 1-16 both are
-// now 5.5e-3 (contrast 5.45, uniform 5.49), so only "no higher" is asserted. Session 10 let the
-// seed pick stage 1's refinement order too, and four seeds became too few: seeds 1-4 gave 5.79
-// against 5.09e-3, seeds 1-16 5.35 against 5.45 (per seed 4.4-6.4 and 4.6-6.7).
+// With its cone tips kept as corners (docs/DESIGN.md#cone-tips) the uniform run's worst places
+// are no longer where the contrast helps: over seeds 1-16 both errors are about 5.4e-3
+// (contrast 5.35, uniform 5.45; per seed 4.4-6.4 and 4.6-6.7), so only "no higher" is asserted,
+// as a mean over 16 seeds (four gave 5.79 against 5.09: the error is one point's).
 TEST(RemeshModels, ContrastOneDoesNotRaiseTheCowsError)
 {
     REQUIRE_MODEL("cow");

@@ -1,7 +1,7 @@
 // esr/core/angles.h: angles between vectors and in triangles, the one place that evaluates atan2.
-// Angles come from atan2(|a x b|, a . b), accurate near 0 and pi where acos is not (ALGORITHM.md
-// §0). They are the remesher's most frequent computation (about 1 in 8 of the cow's CPU samples
-// went to libm's atan2), hence an inline atan2 of the same accuracy.
+// Angles come from atan2(|a x b|, a . b), accurate near 0 and pi where acos is not. They are the
+// remesher's most frequent computation (about 1 in 8 of the cow's CPU samples went to libm's
+// atan2), hence an inline atan2 of the same accuracy (docs/DESIGN.md#speed).
 #pragma once
 
 #include "esr/core/mesh.h"

@@ -1,5 +1,6 @@
 // esr/core/options.h: RemeshOptions, the one set of parameters of the method, mirrored one to one by
-// the Python module and the Blender add-on. Defaults are ALGORITHM.md §17; change both together.
+// the Python module and the Blender add-on. Defaults are the paper's where it gives them, else
+// measured (docs/DESIGN.md#defaults-that-differ-from-the-paper).
 #pragma once
 
 #include <cstdint>
@@ -7,12 +8,11 @@
 namespace esr {
 
 struct RemeshOptions {
-    std::int64_t target_vertex_count = 0;  // N_target, §3.4; 0 keeps the input's count
+    std::int64_t target_vertex_count = 0;  // N_target, paper §3.4; 0 keeps the input's count
     double feature_angle_rad = 1.0471975511965976;    // theta_feat 60 deg: crease if face normals differ more
     bool keep_boundaries = true;         // sharp turns of open boundaries stay as fixed corners
-    // theta_smth 54 deg (Eq. 1) and theta_dist 72 deg (Eq. 2): measured against 45 / 60 deg
-    // (README "Fidelity thresholds"): fewer irregular vertices and larger angles on every paper
-    // model, the cow's Hausdorff error still below the paper's on six seeds
+    // theta_smth 54 deg (Eq. 1) and theta_dist 72 deg (Eq. 2), measured against 45 / 60 deg and
+    // others (docs/DESIGN.md#fidelity-thresholds)
     double smoothness_angle_rad = 0.9424777960769379;
     double distance_angle_rad = 1.2566370614359172;
     double curvature_alpha = 0.5;        // alpha in Psi = 1/(alpha|K| + beta H^2), beta = 1 - alpha
@@ -21,10 +21,10 @@ struct RemeshOptions {
     int density_smoothing_iterations = 5;  // k_smooth Laplacian passes on Psi
     int area_steps = 6;                  // n_step, paper 5-10
     int area_iterations_per_step = 2;    // n_area, paper 1-3
-    bool regularize = true;              // §5 connectivity regularization
+    bool regularize = true;              // paper §5 connectivity regularization
     int angle_iterations = 6;            // m_step, paper 5-10
-    int regularization_rounds = 3;       // stage 3 + stage 4 alternations (paper: one; README)
-    double patch_lifetime_factor = 1.0;  // tau, §4.4: x result face count (paper 0.1-0.3; 1 measured 2x faster)
+    int regularization_rounds = 3;       // stage 3 + stage 4 alternations (paper: one; docs/DESIGN.md#rounds)
+    double patch_lifetime_factor = 1.0;  // tau, paper §4.4: x result face count (paper 0.1-0.3; docs/DESIGN.md#patch-lifetime)
     std::uint64_t random_seed = 42;      // walks and visiting orders are reproducible
 };
 

@@ -74,9 +74,8 @@ private:
 
 // Items 0 .. count-1 grouped by key(item), a vertex index in [0, n_keys): the items of vertex k
 // are ids[start[k] .. start[k + 1]), in increasing order (a counting sort). The validation below
-// sorts such indices and reads the rest from the triangles. With 32-byte records and sorted
-// copies of them it touched about 600 MB for a 1.6-million-face input: build_mesh took 2.8 s
-// there, now 1.75 (0.8 of it OpenMesh's add_face); the 100k-face feline 0.17 -> 0.07 s.
+// sorts such indices and reads the rest from the triangles, which touches a fraction of the
+// memory that sorted records would (docs/DESIGN.md#input-validation).
 struct VertexBuckets {
     std::vector<std::size_t> start;
     std::vector<std::size_t> ids;

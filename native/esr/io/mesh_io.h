@@ -1,5 +1,6 @@
 // esr/io/mesh_io.h: the door of the library. Every mesh enters here, from arrays or from a file,
-// and is checked before anything else sees it (ALGORITHM.md §2.1, STYLE.md §6).
+// and is checked before anything else sees it (docs/DESIGN.md#input-validation): bad input is
+// an InvalidInputError naming what is wrong and where, never a crash inside Blender.
 #pragma once
 
 #include "esr/core/mesh.h"

@@ -1,5 +1,6 @@
-// esr/metrics/metrics.h: the quality measures of the paper's Table 1 (ALGORITHM.md §18) and the topology
-// of a mesh. Used for the CLI report, the regression bounds and the add-on's summary.
+// esr/metrics/metrics.h: the quality measures of the paper's Table 1 (§6: irregular vertices, the
+// smallest angles, the Hausdorff error over the bounding-box diagonal as Metro measures it) and
+// the topology of a mesh. Used for the CLI report, the regression bounds and the add-on's summary.
 #pragma once
 
 #include "esr/core/angles.h"
@@ -47,7 +48,7 @@ MeshQuality measure_quality(const TriMesh& mesh, Progress* progress = nullptr);
 /// Length of the diagonal of the axis-aligned bounding box of the live vertices (0 if none).
 double bbox_diagonal(const TriMesh& mesh);
 
-/// The three interior angles of triangle (a, b, c) in radians, via atan2 (ALGORITHM.md §0).
+/// The three interior angles of triangle (a, b, c) in radians, via atan2 (accurate near 0 and pi).
 void triangle_angles(const Vec3& a, const Vec3& b, const Vec3& c, double angles_rad[3]);
 
 struct DistanceOptions {

@@ -1,6 +1,6 @@
-// esr/pipeline/angle_smoothing.h: stage 4 (paper §3.1, §3.4, ALGORITHM.md §15), angle-based
-// smoothing: relocation passes that polish the triangles' angles without changing the
-// connectivity, each followed by a Delaunay pass that keeps the regularity.
+// esr/pipeline/angle_smoothing.h: stage 4 (paper §3.1, §3.4), angle-based smoothing: relocation
+// passes that polish the triangles' angles without changing the connectivity, each followed by a
+// Delaunay pass that keeps the regularity (docs/DESIGN.md#angle-smoothing).
 #pragma once
 
 #include "esr/pipeline/delaunay_flips.h"
@@ -12,14 +12,11 @@ namespace esr {
 /// Whether a smoothing move may lower the smallest angle of its star.
 enum class StarAngles { MayFall, NeverFall };
 
-/// pass that keeps the regularity. Angle-based passes alone left the mean min angle 0.5-1 deg
-/// below CGAL's; every pass a centroid one raised it by 0.3-0.6 deg but the irregular share of
-/// triceratops and cow by 0.5 and 0.25 points; taking turns kept the irregular share and gained
-/// 0.2-0.6 deg (10 models, 2-3 seeds each).
-/// StarAngles::NeverFall: a move may not lower its star's smallest angle (ALGORITHM.md §15). Stage 4 runs
-/// without it: on cow, helmet, triceratops and horse (3 seeds each) the mean min angle rose by
-/// 0.5-0.7 deg and the min angle did not fall; only the passes after the sliver repair use it,
-/// so that they cannot undo a repair.
+/// `passes` (m_step) relocation passes, angle-based and centroid in turn, angle first
+/// (docs/DESIGN.md#centroid-passes), each followed by a Delaunay pass that keeps the regularity.
+/// Stage 4 runs with StarAngles::MayFall; only the passes after the final repair's sliver
+/// removal use NeverFall, so that they cannot undo a repair. A move refused for fidelity gets a
+/// second try within Tuning::smoothing_gap_fraction (docs/DESIGN.md#frozen-stars).
 void angle_based_smoothing(StageContext& ctx, int passes, StarAngles star_angles, KeepRegularity flips);
 
 }  // namespace esr

@@ -1,6 +1,6 @@
-// esr/pipeline/area_remeshing.h: stage 2 (paper §3.3, ALGORITHM.md §12), area equalization alternated
-// with Delaunay flips: passes of area-based relocations in the star maps of §3.1, lifted back
-// onto M_O.
+// esr/pipeline/area_remeshing.h: stage 2 (paper §3.3), area equalization alternated with Delaunay
+// flips: passes of area-based relocations (Eq. 3-4, with the density's ratios) in the star maps
+// of §3.1, lifted back onto M_O (docs/DESIGN.md#area-remeshing).
 #pragma once
 
 #include "esr/pipeline/delaunay_flips.h"

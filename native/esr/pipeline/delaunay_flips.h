@@ -9,13 +9,15 @@
 namespace esr {
 
 /// The passes after the regularization keep what it did: a flip that raises the valence energy
-/// R (§5) is made only to repair a triangle whose smallest angle is below `repair_angle_rad`.
+/// R (paper §5) is made only to repair a triangle whose smallest angle is below
+/// `repair_angle_rad` (docs/DESIGN.md#repair-angles).
 struct KeepRegularity {
     double repair_angle_rad;
 };
 
 /// Flips every non-feature edge whose flip raises the smallest of its six angles by more than
-/// Tuning::delaunay_min_gain_rad (§11.3), until none does; bounded by 20 x the edge count.
+/// Tuning::delaunay_min_gain_rad, until none does (paper §3.4: "until a Delaunay edge-flip can no
+/// longer be applied"); bounded by 20 x the edge count.
 /// Returns the number of flips.
 std::size_t delaunay_flip_pass(StageContext& ctx);
 /// The same, keeping the regularity.

@@ -45,10 +45,7 @@ std::size_t improve_sliver_round(StageContext& ctx, double max_angle_rad, const 
         for_each_nearby_point(star, {0.05, 0.15, 0.3}, 12,
                               [&](const Eigen::Vector2d& c) { candidates.push_back(c); });
         // every candidate that beats the centre, best first, until one is kept: the best alone
-        // was often refused where a shorter or sideways step passed (seeds 1-8, min angle:
-        // helmet 16.6 -> 18.2 deg over seeds 1-16, triceratops 7.5 -> 9.7, horse 11.6 -> 12.6,
-        // feline 10.7 -> 12.4, camel 6.5 -> 12.4, cow 12.8 -> 13.9; errors and irregular share
-        // unchanged)
+        // was often refused where a shorter or sideways step passed (docs/DESIGN.md#sliver-moves)
         const double now = star_min_angle(star, Eigen::Vector2d::Zero());
         ranked.clear();
         for (const auto& cand : candidates) {
@@ -57,10 +54,9 @@ std::size_t improve_sliver_round(StageContext& ctx, double max_angle_rad, const 
         }
         if (ranked.empty()) continue;  // nothing to try: spare the star's fidelity errors
         std::stable_sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
-        // The star's worst fidelity error (err of §4.1, admissible up to 1) may grow only up to
-        // Tuning::sliver_error_budget: admissible moves chosen by angle alone raised triceratops'
-        // Hausdorff error from 4.7 to 7.4e-3 (seed 1); never raising it kept fandisk's min
-        // angle at 16.8 deg (3 seeds), this budget 19.8 with the same errors.
+        // The star's worst fidelity error (err, admissible up to 1) may grow only up to
+        // Tuning::sliver_error_budget: admissible moves chosen by angle alone raised the
+        // Hausdorff error (triceratops 4.7 -> 7.4e-3), never raising it left fandisk's slivers.
         auto worst_error = [&] {
             double e = 0.0;
             for (auto f : m.vf_range(v)) e = std::max(e, ctx.ops.face_error(f));
@@ -134,10 +130,7 @@ std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds,
     // Where the star already fails the fidelity test (an input face kept whole between vertices
     // whose normals differ by more than theta_dist, a crease end), no move can pass it: a
     // refused move is tried again accepting faces no worse than the star's worst, if the star's
-    // gap to M_O stays small. Over seeds 1-6, min angle: cow 8.0 -> 9.2 deg, helmet 9.1 ->
-    // 10.2, triceratops 5.1 -> 5.8, horse 10.9 -> 11.1, feline 5.8 -> 5.9; irregular share and
-    // Hausdorff errors unchanged (within 0.07 points and 0.04e-3); fandisk, camel, elephant,
-    // mushroom and the open meshes within 0.3 deg.
+    // gap to M_O stays small (docs/DESIGN.md#frozen-stars).
     move.relaxed_gap_fraction = ctx.tuning.sliver_gap_fraction;
     move.no_worse_tolerance = worsening_tolerance;
     MoveStats stats;
@@ -149,9 +142,8 @@ std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds,
 
 void final_repair(StageContext& ctx)
 {
-    // valence-3 vertices that fidelity kept through regularization (3 seeds: feline min angle
-    // 5.2 -> 5.9 deg, the rest unchanged); then the slivers that smoothing and flips left (a
-    // little: cow min angle 1.5 -> 1.9 deg)
+    // valence-3 vertices that fidelity kept through regularization, then the slivers that
+    // smoothing and flips left
     const Tuning& tuning = ctx.tuning;
     const KeepRegularity repair_flips{radians(tuning.final_repair_angle_deg)};
     const std::size_t threes = remove_valence_three(ctx);

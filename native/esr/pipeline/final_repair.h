@@ -1,6 +1,7 @@
-// esr/pipeline/final_repair.h: what the method does after its four stages: the slivers that
+// esr/pipeline/final_repair.h: what we do after the paper's four stages: the slivers that
 // smoothing and flips left are removed or moved, and every vertex goes to the best of a few
-// nearby points by its star's angles, without undoing the regularization.
+// nearby points by its star's angles, without undoing the regularization
+// (docs/DESIGN.md#final-repair).
 #pragma once
 
 #include "esr/pipeline/stage_context.h"

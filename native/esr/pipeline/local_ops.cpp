@@ -130,8 +130,7 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, FlipRule rule, FaceRule faces)
     if (!((unit_normal(xc, xa, xd) | old_n) > 0.0) || !((unit_normal(xd, xb, xc) | old_n) > 0.0))
         return refuse(OpRefusal::Geometry);
     // Flips must give admissible faces: letting every flip be merely "no worse" (as collapses
-    // may) measured a higher Hausdorff error on the cow (6.4e-3 against 5.4e-3); only the
-    // repair of caps may.
+    // may) raised the Hausdorff error (docs/DESIGN.md#no-worse-rules); only the repair of caps may.
     const double old_error = repair ? std::max(face_error(m.face_handle(h)), face_error(m.face_handle(o))) : 1.0;
     bool faithful = face_admissible(c, xc, a, xa, d, xd, old_error) && face_admissible(d, xd, b, xb, c, xc, old_error);
     if (!faithful && repair) {
@@ -255,7 +254,7 @@ OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created,
 // collapse
 
 // Topology (the link condition, OpenMesh's boundary rules, the valences that result) and the
-// feature rules of collapse(h) (ALGORITHM.md §13.4 rule 3).
+// feature rules of collapse(h) (docs/DESIGN.md#local-operations).
 OpRefusal LocalOps::check_collapse_connectivity(TriMesh::HalfedgeHandle h) const
 {
     const TriMesh& m = work_.mesh;
@@ -276,7 +275,7 @@ OpRefusal LocalOps::check_collapse_connectivity(TriMesh::HalfedgeHandle h) const
     for (auto x : {c, d})
         if (x.is_valid() && valence(m, x) - 1 < min_valence(x)) return OpRefusal::Topology;
 
-    // feature rules (ALGORITHM.md §13.4 rule 3)
+    // feature rules: a corner never goes, a curve vertex only along its own curve
     const VertexType ta = work_.type(a), tb = work_.type(b);
     if (ta == VertexType::Corner) return OpRefusal::Feature;
     if (ta == VertexType::Curve) {
@@ -307,8 +306,7 @@ OpRefusal LocalOps::check_collapse_faces(TriMesh::HalfedgeHandle h, double* min_
     // An edge far shorter than a's others joins two vertices that are one point of the surface
     // (seams of scans and CAD exports): the collapse moves M by at most its length, and the
     // normals of the needles around it say nothing, so only topology and fold-over decide.
-    // Camel (its seam at x = 0 has four vertices within 3e-4 of one another): min angle 1.1 ->
-    // 2.1 deg over 3 seeds; the paper's six models do not change.
+    // (docs/DESIGN.md#tiny-edges)
     int tiny_state = -1;  // computed when a test would refuse
     auto tiny = [&] {
         if (tiny_state < 0) {

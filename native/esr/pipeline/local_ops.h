@@ -1,4 +1,4 @@
-// esr/pipeline/local_ops.h: edge flip, split and collapse on M, each checked in layers (STYLE.md §5):
+// esr/pipeline/local_ops.h: edge flip, split and collapse on M, each checked in layers (docs/DESIGN.md#local-operations):
 // topology (OpenMesh's is_flip_ok / is_collapse_ok, valences, feature rules), then geometry
 // (no fold-over, a convex hinge for flips, a min-angle gain in the Delaunay pass), then fidelity
 // (E_smth and E_dist on every created or changed face). They keep the surface tracking in sync.
@@ -53,12 +53,12 @@ struct LocalOpStats {
 
 /// What a flip must do for the angles of its two faces.
 enum class FlipRule {
-    AnyAngles,       // the connectivity flips of the regularization (§5)
-    RaisesMinAngle,  // the Delaunay rule (§3): the smallest of the six angles grows by more
+    AnyAngles,       // the connectivity flips of the regularization (paper §5)
+    RaisesMinAngle,  // the Delaunay rule (paper §3): the smallest of the six angles grows by more
                      // than Tuning::delaunay_min_gain_rad
 };
 
-/// How an operation judges the faces it creates or changes (§2.2).
+/// How an operation judges the faces it creates or changes (paper §2.2, docs/DESIGN.md#fidelity).
 enum class FaceRule {
     Faithful,  // the fidelity test, as each operation states it
     Repair,    // for removing caps and needles: faces judged by their distance to the surface
@@ -93,11 +93,11 @@ public:
     //             d          d       midpoint of the curve for a feature edge.
     /// Returns the new vertex through `created` when applied. With `max_error` the new faces need
     /// not be admissible, only of fidelity error below it (refinement of faces that are
-    /// inadmissible from the start, ALGORITHM.md §4.4).
+    /// inadmissible from the start, paper §3.4; docs/DESIGN.md#refinement).
     OpRefusal split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created = nullptr,
                     std::optional<double> max_error = std::nullopt);
 
-    /// err(f) of ALGORITHM.md §4.1 for a face of M (with the side normals facing it).
+    /// The fidelity error err(f) of a face of M (with the side normals facing it).
     double face_error(TriMesh::FaceHandle f) const;
     /// The fidelity test for a face of M as it is (cheaper than face_error: no angles).
     bool face_is_admissible(TriMesh::FaceHandle f) const;
@@ -127,7 +127,7 @@ private:
     /// collapse(h) once check_collapse(h) has passed: OpenMesh's collapse, feature edges merged.
     void apply_collapse(TriMesh::HalfedgeHandle h);
     /// The face (a, b, c) at the given positions passes the fidelity test, or, where the faces it
-    /// replaces already fail it, is no worse than the worst of them (`old_error`, err of §4.1):
+    /// replaces already fail it, is no worse than the worst of them (`old_error`, their err):
     /// so an operation may repair a bad region without making fidelity worse anywhere.
     /// A new edge p-q that is not a feature edge but joins two feature vertices bridges over the
     /// surface where the corner-normal test cannot see it (each end offers the side normal facing

@@ -150,16 +150,9 @@ private:
 
     // After an operation around `seeds`: bump versions in the 2-ring (lifting tabus) and
     // re-classify the edges of the 2-ring. The paper (§5.2) also smooths the touched region once
-    // by angles after each operation, lest the error condition block the next ones. Here it did
-    // block some (cow: 1,240 -> 1,612 refused operations) but the queue found other ways down
-    // (R after 263 -> 258; feline 749 -> 750), and without it the stage takes half the time
-    // (cow 0.89 -> 0.60e9 instructions, feline 0.63 -> 0.38 s). Seeds 1-24, cow and helmet:
-    // irregular 7.42 -> 7.49 % and 5.78 -> 5.62 %, mean min angle +0.3 deg, Hausdorff errors
-    // within 0.07e-3; seeds 1-8 on triceratops, horse, feline, camel, elephant, mushroom:
-    // irregular and errors within the seeds' spread; over 16 seeds fandisk's error 2.64 ->
-    // 2.82e-3 and blobby_3cc's 4.03 -> 4.18e-3 (spreads 2.0-3.3 and 3.5-5.3). Session 7 measured
-    // only 0.3 % fewer instructions without it, on an earlier build; why that differed is not
-    // known.
+    // by angles after each operation, lest the error condition block the next ones; without it
+    // the queue found other ways down and the stage takes half the time
+    // (docs/DESIGN.md#no-smoothing-after-each-operation).
     void after_change(const std::vector<TriMesh::VertexHandle>& seeds);
     // every edge with an end in `vs`, once each, in handle order
     std::vector<TriMesh::EdgeHandle> edges_around(const std::vector<TriMesh::VertexHandle>& vs) const
@@ -249,10 +242,10 @@ void Regularizer::easy_flips_around(TriMesh::VertexHandle v, std::vector<TriMesh
     }
 }
 
-// The R change of collapsing e (either direction: the merged vertex is the same), ALGORITHM.md
-// §14.2 made generic for boundary edges: the merged vertex has valence d_a + d_b - 2 - (faces of
-// e), is a boundary vertex if a or b was, and a corner (not counted) if a or b was; the vertex
-// opposite e in each of its faces loses one.
+// The exact R change of collapsing e (either direction: the merged vertex is the same), boundary
+// edges included: the merged vertex has valence d_a + d_b - 2 - (faces of e), is a boundary
+// vertex if a or b was, and a corner (not counted) if a or b was; the vertex opposite e in each
+// of its faces loses one.
 int Regularizer::collapse_energy_change(TriMesh::EdgeHandle e) const
 {
     const auto h = mesh_.halfedge_handle(e, 0), o = mesh_.halfedge_handle(e, 1);
@@ -346,8 +339,7 @@ bool Regularizer::split_long_edge(TriMesh::EdgeHandle e, int energy, std::vector
 // Flips that lower R in the end: an easy one (energy + its change < 0) among the edges of
 // `around`, or one that keeps energy <= 0 followed by such a search, one level shallower, around
 // its quad (the pair stepping aside, or a defect moving towards another). Whatever does not
-// end lower is undone. Depth 5 at the end of walks, seeds 1-8 with three rounds: irregular
-// helmet 7.6 -> 5.8 %, cow 8.9 -> 7.4, horse 6.7 -> 5.4, feline 8.1 -> 6.5 (README).
+// end lower is undone (docs/DESIGN.md#flip-search).
 bool Regularizer::flip_search(const std::vector<TriMesh::VertexHandle>& around, int energy, int depth,
                               std::vector<TriMesh::VertexHandle>& touched)
 {
@@ -379,7 +371,7 @@ bool Regularizer::flip_search(const std::vector<TriMesh::VertexHandle>& around, 
 // puzzle (paper §5.1) goes on with the easy, short or long edge that appeared there. The walk is
 // kept when that one operation makes the total change of R negative; a tentative split is undone
 // exactly (its easy flips back, then the new vertex collapsed into its first end), a collapse is
-// only applied when its exact R change (§14.2) already decides. Failing those, a short search of
+// only applied when its exact R change (collapse_energy_change) already decides. Failing those, a short search of
 // flips (flip_search) may still find a way down.
 bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, int energy,
                               std::vector<TriMesh::VertexHandle>& touched)
@@ -418,7 +410,7 @@ bool Regularizer::finish_walk(const std::vector<TriMesh::VertexHandle>& near, in
     return flip_search(near, energy, ctx_.tuning.flip_search_depth, touched);
 }
 
-// One side of a drifting-edge walk (ALGORITHM.md §14.4). The pair (high, low), a drifting edge,
+// One side of a drifting-edge walk (paper §5, Fig. 4). The pair (high, low), a drifting edge,
 // moves across the face (high, low, apex) by flipping (high, apex), and on in the same direction. The
 // walk is kept only if it lowers R, counting the easy flips it makes possible at its end and the
 // one operation that finishes it (finish_walk); otherwise every flip is undone, so a pair never
@@ -641,8 +633,8 @@ void Regularizer::drain_queue(std::size_t start_count)
             break;
         case EdgeKind::Long: {
             // unchecked: a split that raises R at first often opens easy flips and walks later
-            // (keeping it only when R ends lower, as finish_walk does, cost the helmet 1.1
-            // points of irregularity on seeds 9-16)
+            // (keeping it only when R ends lower, as finish_walk does, cost the helmet a point
+            // of irregular share)
             TriMesh::VertexHandle created;
             ok = split(e, &created) == OpRefusal::None;
             if (ok) {
@@ -657,10 +649,7 @@ void Regularizer::drain_queue(std::size_t start_count)
         }
         case EdgeKind::Short: {
             // never the vertex of a split of this stage: a split and a collapse can undo each
-            // other until the budget runs out (the helmet, seed 11: 22,590 of each, 1.5 s, 18 %
-            // irregular). Refusing collapses that raise R instead changed most runs and cost
-            // the cow's contrast run 0.6e-3 of error (seeds 1-4); this rule changed no cow,
-            // horse or feline run of seeds 1-4.
+            // other until the budget runs out (docs/DESIGN.md#split-collapse-cycles)
             const auto kept = split_here(a) || split_here(b) ? TriMesh::VertexHandle() : collapse(e);
             ok = kept.is_valid();
             if (ok) {
@@ -698,8 +687,7 @@ void Regularizer::run()
     drain_queue(start_count);
     // When the queue is empty only isolated irregular vertices are left (paper §5.1); moving
     // them (§5.3) makes new easy, short, long and drifting edges. Each kept move lowers R. One
-    // round: on the cow a second and more found nothing more (11.2 % irregular after one, 11.4
-    // after two, 11.2 after four).
+    // round: a second found nothing more (docs/DESIGN.md#isolated-vertices).
     stats_.energy_at_queue_end = valence_energy(ctx_.work);
     if (stats_.stopped_by_budget || stats_.stopped_by_vertex_drift) return;
     if (move_isolated_vertices() > 0) drain_queue(start_count);
@@ -708,15 +696,11 @@ void Regularizer::run()
 }  // namespace
 
 // Corners are not in R (their valence follows their angles), and stages 1-2 leave some with far
-// more faces than their angles hold: the cow's cone tips (angle sums of about 100 deg) came with
-// 10-12 faces and ended with up to 9, faces of 9-13 deg that were the run's smallest angle on
-// five of eight seeds. Flips cannot take such faces away (a spoke flip makes the ring vertex's
-// two angles one face's), a collapse of a ring edge can: here the shortest first, judged by
-// distance as the sliver repairs are (the tips' faces fail the corner-normal test), until the
-// corner has at most corner_face_cap faces or no collapse passes. Seeds 1-16, cow: min angle
-// 13.0 -> 14.5 deg (worst seed 9.2 -> 12.2), irregular 7.54 -> 7.42 %, mean min angle 50.35 ->
-// 50.36 deg, error 5.46 -> 5.63e-3 (its largest distances far from the tips; seeds 1-8 5.35 ->
-// 5.37); camel min angle 12.2 -> 12.4 deg; seeds 1-8 of the nine other models within 0.02.
+// more faces than their angles hold, faces of small angles (docs/DESIGN.md#corner-fans). Flips
+// cannot take such faces away (a spoke flip makes the ring vertex's two angles one face's), a
+// collapse of a ring edge can: here the shortest first, judged by distance as the sliver repairs
+// are (the tips' faces fail the corner-normal test), until the corner has at most
+// corner_face_cap faces or no collapse passes.
 std::size_t thin_corner_fans(StageContext& ctx)
 {
     TriMesh& m = ctx.work.mesh;

@@ -1,7 +1,8 @@
-// esr/pipeline/regularization.h: stage 3, connectivity regularization (paper §5, ALGORITHM.md §14): the
-// valence "puzzle" solved with easy flips, splits of long edges, collapses of short edges and
-// walks of drifting edges, all in one priority queue, with budgets that make it terminate.
-// Unlike the paper, no smoothing after each operation (Regularizer::after_change says why).
+// esr/pipeline/regularization.h: stage 3, connectivity regularization (paper §5,
+// docs/DESIGN.md#regularization): the valence "puzzle" solved with easy flips, splits of long
+// edges, collapses of short edges and walks of drifting edges, all in one priority queue, with
+// budgets that make it terminate. Unlike the paper, no smoothing after each operation
+// (docs/DESIGN.md#no-smoothing-after-each-operation).
 #pragma once
 
 #include "esr/core/stats_fields.h"

@@ -225,7 +225,7 @@ double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarM
 }
 
 // The point of M_O a move of a curve vertex to `goal` (its x, in the map) reaches: by arc length
-// along the original curve (ALGORITHM.md §6.4). Refused when one of its two curve edges would
+// along the original curve. Refused when one of its two curve edges would
 // pass farther from the curve it stands for than Tuning::curve_chord_gap of its length (face
 // normals do not see a chord cutting across a bend of a boundary spread over a few input edges:
 // blobby_3cc, seed 42, had one 9.1e-3 of the diagonal off a boundary turning 100 deg over four
@@ -257,7 +257,7 @@ MoveRefusal lift_along_curve(const WorkMesh& work, SurfaceMap& map, const StarMa
 
 // With options.keep_min_angle: the star's smallest 3-D angle at new_x is not below the one at
 // the vertex's place, or stays above the floor (smooth vertices only: with it, boundary vertices
-// sliding along the rim raised the mushroom's error 4.3 -> 4.6e-3, seeds 1-3, for 0.02 deg).
+// sliding along the rim raised the mushroom's error; docs/DESIGN.md#best-angle-passes).
 // Smallest angles compared by their tangents (min_angle_tan).
 bool keeps_min_angle(const TriMesh& m, const StarMap& star, const Vec3& new_x, const MoveOptions& options, bool on_curve)
 {
@@ -299,7 +299,7 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     }
     const Vec3 new_x = map.position(new_point);
 
-    // validate the 3-D star: no fold-over, every face admissible (§4.1, §4.3)
+    // validate the 3-D star: no fold-over, every face admissible (paper §2.2)
     if (!keeps_min_angle(m, star, new_x, options, on_curve)) return MoveRefusal::NoGain;
     const VertexPlace old_place = VertexPlace::of(work, v);
     for (std::size_t j = 0; j < star.triangle_count(); ++j) {
@@ -315,14 +315,12 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     bool admissible = true;
     for (std::size_t j = 0; j < star.triangle_count() && admissible; ++j) {
         const FaceSample f = star_face(work, map, star, j, new_x);
-        // A "no worse than before" rule for every move, as collapses have, measured a worse
-        // Hausdorff error on the helmet (10.5e-3 against 7.4e-3): moves give admissible faces
-        // except in move_vertex's second try (old_worst > 0), which checks the gap to M_O, for
-        // stars that fail the test already (old_worst > 1) or, with a worsening tolerance, for
-        // any star: the camel's and feline's thin parts had stars just admissible (worst 0.998)
-        // whose every move made one face a little worse than 1, so no tolerance ever applied
-        // there. Seeds 1-16: min angle camel 12.4 -> 14.9 deg, feline 13.7 -> 15.6 (seeds
-        // 1-8 14.2 -> 16.6), errors camel 3.37 -> 3.55e-3 (one seed 5.9), feline 3.26 -> 3.22.
+        // Moves give admissible faces (a "no worse" rule for every move, as collapses have,
+        // raised the error: docs/DESIGN.md#no-worse-rules), except in move_vertex's second try
+        // (old_worst > 0), which checks the gap to M_O, for stars that fail the test already
+        // (old_worst > 1) or, with a worsening tolerance, for any star: thin parts had stars just
+        // admissible whose every move made one face a little worse than 1
+        // (docs/DESIGN.md#worsening-tolerance).
         const bool relaxed = old_worst > 1.0 || (old_worst > 0.0 && options.no_worse_tolerance > 0.0);
         admissible = is_admissible(f, options.fidelity, map.min_twice_area()) ||
                      (relaxed && fidelity_error(f, options.fidelity) <= old_worst * (1.0 + options.no_worse_tolerance));
@@ -357,7 +355,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
     const bool on_curve = work.type(v) == VertexType::Curve;
     Eigen::Vector2d goal = on_curve ? Eigen::Vector2d(target.x(), 0.0) : target;
 
-    // §6.5: back off towards the current position until the target is in the kernel
+    // back off towards the current position until the target is in the kernel
     bool inside = in_kernel(star, goal, options.kernel_epsilon);
     int halvings = 0;
     while (!inside && halvings < options.max_halvings) {
@@ -373,9 +371,8 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
 
     // A step refused for fidelity or for the smallest angle is retried at half length
     // (`refused_step_halvings` times): a shorter move in the same direction often passes
-    // where the full one cannot, which is what a line search would find. Two halvings against
-    // none, 3 seeds each: mean min angle +0.4 deg on cow and helmet, +0.25 on horse, -0.1 on
-    // triceratops, irregular share within +-0.3 points.
+    // where the full one cannot, which is what a line search would find
+    // (docs/DESIGN.md#step-halvings).
     auto attempts = [&](double old_worst) {
         MoveRefusal r = MoveRefusal::None;
         Eigen::Vector2d step = goal;

@@ -1,6 +1,6 @@
-// esr/pipeline/relocation.h: the local 2-D map of a vertex star (paper §3.1, ALGORITHM.md §5) and the
-// relocation primitive that moves a vertex inside that map and lifts it back onto M_O
-// (§3.2, ALGORITHM.md §6.4-6.5, §7).
+// esr/pipeline/relocation.h: the local 2-D map of a vertex star (paper §3.1) and the relocation
+// primitive that moves a vertex inside that map and lifts it back onto M_O (§3.2), with the
+// targets of the stages (docs/DESIGN.md#relocation).
 #pragma once
 
 #include "esr/core/stats_fields.h"
@@ -68,7 +68,7 @@ struct MoveStats {
     std::size_t fold_over = 0;
     std::size_t inadmissible = 0;
     std::size_t no_gain = 0;
-    std::size_t backed_off = 0;  // moved, but only part of the way (§6.5 halving)
+    std::size_t backed_off = 0;  // moved, but only part of the way (the target halved into the kernel)
 
     std::size_t refused() const { return outside_kernel + patch_failed + fold_over + inadmissible + no_gain; }
     MoveStats& operator+=(const MoveStats& o)
@@ -95,7 +95,7 @@ struct MoveOptions {
     FidelityThresholds fidelity;
     int max_halvings = Tuning{}.kernel_halvings;  // back-off: try p + tau (p_new - p), tau = 1/2, 1/4, ...
     double kernel_epsilon = 1e-6;  // orient(p_new, p_j, p_j+1) > eps * mean_radius^2
-    bool keep_min_angle = false;   // refuse moves that lower the star's smallest 3-D angle (§15)
+    bool keep_min_angle = false;   // refuse moves that lower the star's smallest 3-D angle
     double min_angle_floor_rad = HUGE_VAL;  // ... unless it stays at or above this (smooth vertices)
     int refused_step_halvings = Tuning{}.refused_step_halvings;  // a move refused for fidelity or angle is retried this often at half length
     /// A curve edge may pass at most this fraction of its length from its input curve.
@@ -120,9 +120,10 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
 /// The largest distance between the centroid of a face around v and its lift onto M_O.
 double star_gap(const WorkMesh& work, SurfaceMap& map, TriMesh::VertexHandle v);
 
-/// Area-based target of Eq. 3-4 (ALGORITHM.md §6.3): the point whose star triangles' areas best
-/// match mu[j] x (total area), mu summing to 1, one per star triangle. Curve vertices get the
-/// 1-D minimiser on the x-axis (§6.4). False when the system is singular.
+/// Area-based target of paper §3.3.2 (Eq. 3-4): the point whose star triangles' areas best match
+/// mu[j] x (total area), mu summing to 1, one per star triangle; the least-squares problem is
+/// linear in the point. Curve vertices get the 1-D minimiser on the x-axis. False when the
+/// system is singular.
 bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vector2d& target);
 
 /// Tangential relaxation: the centroid of the star's triangles weighted by their areas in the
@@ -144,8 +145,9 @@ void for_each_nearby_point(const StarMap& star, std::initializer_list<double> ra
 /// triangles' smallest angles in the map. False when none beats the centre by 1e-3 rad.
 bool best_angle_target(const StarMap& star, Eigen::Vector2d& target);
 
-/// Weighted angle-based target (ALGORITHM.md §6.2, Surazhsky & Gotsman 2002): each neighbour
-/// proposes the point on the bisector of its star-polygon angle, weighted by 1/angle^2.
+/// Weighted angle-based target (paper §3.1, its reference [25]: Surazhsky & Gotsman): each
+/// neighbour proposes the point on the bisector of its star-polygon angle, weighted by
+/// 1/angle^2.
 bool angle_target(const StarMap& star, Eigen::Vector2d& target);
 
 template <class Visit>

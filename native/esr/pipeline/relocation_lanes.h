@@ -20,12 +20,12 @@ struct RelocationSplit {
 };
 RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes);
 
-/// Area: Eq. 3-4 with density; Angle: weighted angle-based (§3.1); Centroid: the area-weighted
+/// Area: Eq. 3-4 with density; Angle: weighted angle-based (paper §3.1); Centroid: the area-weighted
 /// centroid of the star (tangential relaxation, as in CGAL's isotropic remeshing).
 enum class RelocationMode { Area, Angle, Centroid, BestAngle };
 
 /// Moves every smooth and curve vertex once (Gauss-Seidel) to its area- or angle-based target.
-/// Area targets use mu_i from Psi at the star's vertices (§10.5). The vertices are split into
+/// Area targets use mu_i from Psi at the star's vertices (§3.3.3). The vertices are split into
 /// slabs (split_for_relocation) whose inner vertices move in parallel, one lane per surface map
 /// (ctx.map and ctx.lane_maps), each lane in vertex order from a seed-chosen start; the border
 /// between the slabs moves last. The result depends on the seed and the number of lanes, not

@@ -103,9 +103,8 @@ FidelityThresholds fidelity_thresholds(const RemeshOptions& options)
 }
 
 // M and its maps onto M_O (paper §3.2, §4), and the local operations on M. Two relocation lanes,
-// each with its own surface map (patch pool and walk state), because we measure on two cores; a
-// fixed number keeps results machine-independent (feline: area remeshing 0.75 -> 0.49 s, angle
-// smoothing 0.59 -> 0.37 s).
+// each with its own surface map (patch pool and walk state); a fixed number keeps results
+// machine-independent (docs/DESIGN.md#lanes).
 struct Tracking {
     Tracking(const TriMesh& original, const Reference& reference, const RemeshOptions& options, const Tuning& tuning,
              std::int64_t target, Progress& progress)
@@ -148,14 +147,10 @@ void reach_vertex_count(StageContext& ctx, std::int64_t target, VertexCountStats
 {
     refine_violating_regions(ctx, stats);
     const SizeField size(ctx.map.original(), ctx.density, target);
-    // Decimation alone would keep the input's long edges (triceratops: three times the target
-    // length), so where the input has more vertices than the target those over 4/3 of it
-    // (CGAL's threshold) are split first, and decimation takes the extra vertices away where
-    // edges are short. Seeds 4-8: triceratops 13.5 -> 12.6 % irregular and 46.9 -> 48.6 deg
-    // mean min angle, camel 7.4 -> 6.9 % and +0.6 deg, horse 7.0 -> 6.7 %, elephant 10.5 ->
-    // 9.5 %; Hausdorff errors +0.3-0.75e-3 (still under the paper's and CGAL's). When refining,
-    // the splits are the count's own, longest first; forcing them beyond the target made the
-    // cow's dense, curved regions give up vertices (error 5.7 -> 7.2e-3).
+    // Decimation alone would keep the input's long edges, so where the input has more vertices
+    // than the target those over Tuning::long_edge_ratio of the size field are split first, and
+    // decimation takes the extra vertices away where edges are short; when refining, the splits
+    // are the count's own (docs/DESIGN.md#long-edges).
     if (static_cast<std::int64_t>(ctx.work.live_vertex_count()) > target)
         split_long_edges(ctx, size, ctx.tuning.long_edge_ratio, stats);
     adjust_vertex_count(ctx, size, target, stats);

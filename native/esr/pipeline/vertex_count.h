@@ -1,4 +1,4 @@
-// esr/pipeline/vertex_count.h: stage 1 of paper §3.4 (ALGORITHM.md §13, §4.4): refine the regions that
+// esr/pipeline/vertex_count.h: stage 1 of paper §3.4 (docs/DESIGN.md#vertex-count): refine the regions that
 // violate the fidelity criteria, then reach the requested vertex count by rounds of splits or
 // collapses on independent edge sets, with one area-remeshing step before every round.
 #pragma once
@@ -33,7 +33,7 @@ private:
 struct VertexCountStats {
     int rounds = 0;
     std::size_t splits = 0, collapses = 0;
-    std::size_t refinement_splits = 0;       // §4.4
+    std::size_t refinement_splits = 0;       // refine_violating_regions
     std::size_t long_splits = 0;             // split_long_edges
     std::size_t inadmissible_faces_before = 0, inadmissible_faces_after = 0;
     bool reached = false;

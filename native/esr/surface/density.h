@@ -1,4 +1,4 @@
-// esr/surface/density.h: the density function Psi of paper §3.3.3 (ALGORITHM.md §10): a target relative
+// esr/surface/density.h: the density function Psi of paper §3.3.3 (docs/DESIGN.md#density): a target relative
 // triangle area per original vertex, from discrete curvature (Dyn et al. 2001), truncated,
 // smoothed, raised to the contrast gamma and scaled by the user's painted weights.
 #pragma once

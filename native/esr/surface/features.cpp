@@ -175,9 +175,7 @@ std::size_t drop_short_isolated_creases(const TriMesh& m, std::vector<char>& fea
 
 // A face whose two feature edges meet at an angle under max_angle is a wedge between two
 // creases that no remesh keeping both can widen: the edge of the lower dihedral angle stops
-// being a feature. Returns the number dropped. At 15 deg (3 seeds): cow min angle 2.8 -> 8.8
-// deg with H 5.76 -> 5.71e-3, triceratops 2.0 -> 5.1 deg and 14.0 -> 13.2 % irregular, helmet
-// 8.4 -> 9.4 deg with mean min angle 51.1 -> 50.7; 10 deg left the cow at 6.5, 20 at 7.7.
+// being a feature (docs/DESIGN.md#wedges). Returns the number dropped.
 std::size_t drop_wedges(const TriMesh& m, std::vector<char>& feature, const std::vector<Vec3>& fn, double max_angle)
 {
     auto dihedral = [&](TriMesh::EdgeHandle e) {

@@ -1,5 +1,5 @@
 // esr/surface/features.h: feature edges, vertex classes, feature curves and per-corner (sector)
-// normals of the original mesh M_O (paper §2, ALGORITHM.md §2.2-2.5).
+// normals of the original mesh M_O (paper §2, docs/DESIGN.md#features).
 #pragma once
 
 #include "esr/core/angles.h"
@@ -15,7 +15,7 @@
 
 namespace esr {
 
-/// How a vertex may move (ALGORITHM.md §2.4).
+/// How a vertex may move.
 enum class VertexType : std::uint8_t {
     Smooth,  // no feature edge: moves in 2-D on the surface
     Curve,   // exactly two feature edges: slides along its curve

@@ -1,5 +1,5 @@
 // esr/surface/fidelity.h: the fidelity tests E_smth (Eq. 1) and E_dist (Eq. 2) of paper §2.2, with the
-// inequalities the right way round (ALGORITHM.md §4.1): a face of M is admissible when its
+// inequalities the right way round (docs/DESIGN.md#fidelity): a face of M is admissible when its
 // normal is close to the surface normals at its corners and those normals are close to each other.
 #pragma once
 
@@ -12,7 +12,7 @@
 namespace esr {
 
 struct FidelityThresholds {
-    // defaults are RemeshOptions' (one source): theta_smth 45 deg, theta_dist 60 deg
+    // defaults are RemeshOptions' (one source): theta_smth 54 deg, theta_dist 72 deg
     double theta_smoothness_rad = RemeshOptions{}.smoothness_angle_rad;
     double theta_distance_rad = RemeshOptions{}.distance_angle_rad;
     double cos_smoothness = std::cos(theta_smoothness_rad);
@@ -41,7 +41,8 @@ struct FaceSample {
 /// min_twice_area scaled to its local edge length.
 bool is_admissible(const FaceSample& face, const FidelityThresholds& t, double min_twice_area);
 
-/// err(f) of ALGORITHM.md §4.1, the larger of the two angle ratios; admissible => err <= 1.
+/// err(f), the fidelity error: the larger of the two ratios (largest angle / its threshold) of
+/// Eq. 1 and 2, so admissible => err <= 1 (docs/DESIGN.md#fidelity).
 /// A degenerate face has an infinite error.
 double fidelity_error(const FaceSample& face, const FidelityThresholds& t);
 

@@ -30,8 +30,8 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions
     patches_.reserve(m.n_faces());
     const double diagonal = bbox_diagonal(m);
     const double max_tilt_sine = std::sin(options.max_tilt_rad);
-    // Straight edges once per edge, face normals once per face (each face used to compute both
-    // for each of its six control points: the feline's preparation 0.26 -> 0.23 s).
+    // Straight edges once per edge, face normals once per face (not for each of a face's six
+    // control points: the feline's preparation 0.26 -> 0.23 s).
     std::vector<Vec3> face_normals(m.n_faces());
     for (auto f : m.faces()) {
         poll();
@@ -116,7 +116,7 @@ Vec3 PnSurface::normal(TriMesh::FaceHandle f, const Bary& bary) const
 {
     const Patch& p = patches_[f.idx()];
     const double u = bary[0], v = bary[1], w = bary[2];
-    // The published normal patch: no factor 2 on the mixed terms (ALGORITHM.md §3).
+    // The published normal patch (Vlachos et al. 2001): no factor 2 on the mixed terms.
     const Vec3 n = p.n[0] * (u * u) + p.n[1] * (v * v) + p.n[2] * (w * w) + p.n[3] * (u * v) +
                    p.n[4] * (v * w) + p.n[5] * (u * w);
     const double len = n.norm();

@@ -1,5 +1,5 @@
 // esr/surface/pn_triangles.h: the smooth reconstruction of M_O, one cubic PN triangle per original face
-// (paper §2.1, Vlachos et al. 2001; ALGORITHM.md §3).
+// (paper §2.1, Vlachos et al. 2001), with straight creases and clamped bulges (docs/DESIGN.md#pn-surface).
 #pragma once
 
 #include "esr/surface/features.h"
@@ -38,7 +38,7 @@ class PnSurface {
 public:
     /// Builds the patches from the corner (sector) normals of `features`. Feature and boundary
     /// edges get straight control points, so both faces of a crease meet on the original edge
-    /// (no PN crack, ALGORITHM.md §19) and a point on a feature edge is the same for either face.
+    /// (no PN crack) and a point on a feature edge is the same for either face.
     /// `progress`, when given, is polled for cancellation as it goes.
     PnSurface(const TriMesh& original, const Features& features, const PnOptions& options = {},
               Progress* progress = nullptr);

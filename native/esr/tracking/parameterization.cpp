@@ -54,8 +54,9 @@ void PatchBuilder::reset()
     touched_vertices_.clear();
 }
 
-// The disk test of ALGORITHM.md §8.1: with s the number of edges g shares with D, accept
-// s = 1 when g's third vertex is new, and s = 2 (two consecutive boundary edges of D close up).
+// The disk test of the BFS (paper §4.1: adding a face must keep the patch a disk): with s the
+// number of edges g shares with D, accept s = 1 when g's third vertex is new, and s = 2 (two
+// consecutive boundary edges of D close up).
 bool PatchBuilder::can_add(TriMesh::FaceHandle g) const
 {
     if (members_.empty()) return true;
@@ -145,7 +146,7 @@ bool PatchBuilder::grow(const std::array<TriMesh::FaceHandle, 3>& seeds, PatchFa
 }
 
 // Removes true ears (two boundary edges) other than the seeds, in one pass over the initial
-// ear list (ALGORITHM.md §8.2): bridges and iterated trimming would break the disk or eat strips.
+// ear list (paper §4.1): bridges and iterated trimming would break the disk or eat strips.
 void PatchBuilder::trim_ears(const std::array<TriMesh::FaceHandle, 3>& keep)
 {
     auto boundary_edges = [&](TriMesh::FaceHandle g) {

@@ -1,7 +1,7 @@
 // esr/tracking/parameterization.h: the overlapping local parameterization of paper §4.1-4.2
-// (ALGORITHM.md §8.1-8.4, §9): a patch of original faces that is a topological disk, flattened
+// (docs/DESIGN.md#tracking): a patch of original faces that is a topological disk, flattened
 // with its boundary on the unit circle and Floater's mean-value coordinates inside, and point
-// location by walking in it.
+// location by walking in it (paper §3.2).
 #pragma once
 
 #include "esr/core/mesh.h"

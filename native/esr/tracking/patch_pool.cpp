@@ -43,7 +43,8 @@ void PatchPool::unlink(int id)
     s.listed = false;
 }
 
-// The delta-timer list of ALGORITHM.md §8.6 (Tanenbaum): one tick per access, O(1) per event.
+// The delta-timer list of paper §4.4 (the operating-system technique it cites, Tanenbaum): one
+// tick per access, O(1) per event.
 void PatchPool::access(int id)
 {
     if (slots_[id].listed) unlink(id);

@@ -1,4 +1,4 @@
-// esr/tracking/patch_pool.h: the pool of patches of paper §4.3-4.4 (ALGORITHM.md §8.5-8.6). Every original
+// esr/tracking/patch_pool.h: the pool of patches of paper §4.3-4.4 (docs/DESIGN.md#tracking). Every original
 // face f keeps a short list L(f) of the patches that contain it, most recently used first; a
 // patch unused for `lifetime` look-ups is freed through a delta-timer list, so memory stays
 // bounded however long the remesher runs.
@@ -55,7 +55,7 @@ struct PatchPoolStats {
 
 class PatchPool {
 public:
-    /// `lifetime` = T of §4.4, in clock ticks (one tick per look-up hit or creation).
+    /// `lifetime` = T of paper §4.4, in clock ticks (one tick per look-up hit or creation).
     PatchPool(const TriMesh& original, std::size_t lifetime, PatchOptions options = {});
     ~PatchPool();
     PatchPool(const PatchPool&) = delete;

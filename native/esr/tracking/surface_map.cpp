@@ -22,7 +22,7 @@ std::optional<SurfacePoint> SurfaceMap::lift(const WorkMesh& work, const std::ar
 {
     ++stats_.lifts;
     const SurfacePoint* s[3] = {&work.surface(u[0]), &work.surface(u[1]), &work.surface(u[2])};
-    // same original face: the map is affine there (§7 step 3)
+    // same original face: the map is affine there, no patch is needed
     if (s[0]->face == s[1]->face && s[1]->face == s[2]->face) {
         ++stats_.same_face_lifts;
         SurfacePoint out;

@@ -1,4 +1,4 @@
-// esr/tracking/surface_map.h: exact tracking of M's vertices on M_O (paper §3.2, ALGORITHM.md §7):
+// esr/tracking/surface_map.h: exact tracking of M's vertices on M_O (paper §3.2, docs/DESIGN.md#tracking):
 // lifts points of M back onto the original surface through the patch pool, evaluates positions
 // and normals on the PN surface, and walks feature curves by arc length.
 #pragma once
@@ -45,7 +45,7 @@ struct TrackingStats {
 
 class SurfaceMap {
 public:
-    /// `patch_lifetime`: T of §4.4 in look-ups (tau x the result's face count).
+    /// `patch_lifetime`: T of paper §4.4 in look-ups (tau x the result's face count).
     SurfaceMap(const TriMesh& original, const Features& features, const PnSurface& pn,
                std::size_t patch_lifetime, std::uint64_t random_seed, PatchOptions patch_options = {});
 

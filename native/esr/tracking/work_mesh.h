@@ -1,6 +1,8 @@
-// esr/tracking/work_mesh.h: the working mesh M and what each of its vertices knows about M_O
-// (ALGORITHM.md §1, "per-vertex data of M"). STYLE.md §5: status and properties are requested
-// once here and never released mid-pipeline; names start with "esr:".
+// esr/tracking/work_mesh.h: the working mesh M and what each of its vertices knows about M_O (its
+// place there, paper §3.2, its class and its curve; docs/DESIGN.md#tracking). OpenMesh's status
+// flags and our properties are requested once here and never released mid-pipeline (deletion and
+// the collapse test need the status); property names start with "esr:", since OpenMesh treats
+// names starting "v:", "e:" or "f:" as its own.
 #pragma once
 
 #include "esr/surface/features.h"

@@ -183,7 +183,7 @@ TEST(Relocation, FoldingMovesAreRefusedAndCounted)
               MoveRefusal::OutsideKernel);
     EXPECT_EQ(stats.outside_kernel, 1u);
     EXPECT_EQ(r.work->mesh.point(v), before);
-    // with the back-off of ALGORITHM.md §6.5 the same target is reached part of the way
+    // with the back-off (the target halved into the kernel) the same target is reached part of the way
     EXPECT_EQ(move_vertex(*r.work, *r.map, star, Eigen::Vector2d(1.0, 0.0), MoveOptions{}, stats), MoveRefusal::None);
     EXPECT_EQ(stats.backed_off, 1u);
 }
@@ -516,7 +516,7 @@ TEST(RelocationTargets, BestAngleTargetRaisesTheSumOfSmallestAngles)
 
 TEST(RelocationTargets, AreaTargetOfATriangleIsTheBarycentricPoint)
 {
-    // k = 3: A_i / A is the barycentric weight of the vertex opposite edge (p_i, p_i+1)
+    // k = 3: A_i / A is a barycentric weight, that of the vertex opposite edge (p_i, p_i+1)
     const StarMap s = regular_star(3);
     const std::vector<double> mu{0.5, 0.3, 0.2};
     Eigen::Vector2d t;

@@ -96,7 +96,7 @@ TEST(Parameterization, RandomPatchesOnAMeshWithBoundaryAreDisks)
 
 // Every interior vertex of a flattening is the mean-value average of its neighbours (Floater
 // 2003), to 1e-10 of the unit disk: the solver's answer, checked on small and large patches
-// (a dense solve for the small ones was tried, README "Patch solver").
+// (a dense solve for the small ones was tried: docs/EXPERIMENTS.md#tracking).
 TEST(Parameterization, InteriorVerticesAreTheirMeanValueAverage)
 {
     const TriMesh mesh = mesh_of(icosphere(5));
@@ -202,7 +202,7 @@ TEST(Parameterization, WalkFindsTheFaceBruteForceFinds)
         if (q.norm() > 0.95) continue;  // inside the boundary polygon
         const PatchLocation loc = locate_in_patch(p, q, start(rng), state);
         ASSERT_GE(loc.local_face, 0);
-        // q is reproduced by the barycentrics in the face found
+        // the face found reproduces q by its barycentric coordinates
         EXPECT_NEAR((p.uv_of(loc.local_face, loc.bary) - q).norm(), 0.0, 1e-9);
         EXPECT_FALSE(loc.outside);
     }
