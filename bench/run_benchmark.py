@@ -2,7 +2,7 @@
 """Benchmark esr-remesh against CGAL's isotropic remeshing at the same vertex count.
 
 For every model both remeshers run as whole processes (read, remesh, write), and both outputs are
-measured by the same code: ``esr-remesh --stats ORIGINAL OUTPUT`` (ALGORITHM.md §18). The paper's
+measured by the same code: ``esr-remesh --stats ORIGINAL OUTPUT`` (the paper's Table 1 measures). The paper's
 Table 1 row is printed beside them where it exists. See bench/README.md.
 
     /usr/bin/python3 bench/run_benchmark.py [--models cow,feline] [--json results.json]
@@ -27,7 +27,7 @@ DEFAULT_MODELS_DIR = REPO_ROOT.parent / "shared" / "models"
 DEFAULT_ESR = REPO_ROOT / "build" / "bin" / "esr-remesh"
 BENCH_BUILD_DIR = REPO_ROOT / "build-bench"
 DEFAULT_CGAL = BENCH_BUILD_DIR / "esr-cgal-remesh"
-PAPER_MODEL_SECONDS = 1.0  # the issue's bar: each paper model in under 1 s (whole process)
+PAPER_MODEL_SECONDS = 1.0  # the speed target: each paper model in under 1 s (whole process)
 
 # (model, target vertex count); None = the input's own vertex count.
 # The first six are the paper's Table 1 targets.
@@ -324,7 +324,7 @@ def bench_model(args, name, target, out_dir):
     if ours.get("available") and cgal.get("available"):
         # the timed runs alternate, ours then CGAL, --repeats times, each keeping its fastest:
         # this machine's speed drifts by tens of percent within minutes, and both then drift
-        # together (until session 5 the two were timed minutes apart)
+        # together
         timing_path = out_dir / f"{name}.timing.off"
         ours_cmd = [str(args.esr), str(model_path), str(timing_path),
                     "--target-vertices", str(target), "--seed", str(args.seeds[0]), *set_arguments(args)]
@@ -430,8 +430,9 @@ def print_row(row):
     print("\n".join(lines), flush=True)
 
 
-def bar_checks(row):
-    """The issue's comparisons for one row: (name, holds) pairs; None where a side is missing."""
+def target_checks(row):
+    """The project's targets for one row, as (name, holds) pairs: the paper's columns met,
+    half CGAL's irregular share, its mean min angle, 1.1 times its error, its time."""
     ours, paper, cgal = row["ours"], row["paper"], row["cgal"]
     have = lambda r: bool(r) and r.get("available", True) and "irregular_percent" in r
     checks = []
@@ -452,12 +453,12 @@ def bar_checks(row):
     return checks
 
 
-def print_bar_summary(rows):
-    """One line per model: the comparisons of the issue's bar that fail (paper columns only for
-    the paper's models; fandisk's paper H is of another file)."""
-    print("\nbar (issue #4): failing comparisons per model")
+def print_target_summary(rows):
+    """One line per model: the targets that fail (paper columns only for the paper's models;
+    fandisk's paper H is of another file)."""
+    print("\ntargets: failing comparisons per model")
     for row in rows:
-        checks = bar_checks(row)
+        checks = target_checks(row)
         if row["model"] == "fandisk":
             checks = [(n, ok) for n, ok in checks if n != "H<=paper"]
         failing = [n for n, ok in checks if not ok]
@@ -550,7 +551,7 @@ def main(argv=None):
             rows.append(row)
             print_row(row)
 
-    print_bar_summary(rows)
+    print_target_summary(rows)
 
     if args.json:
         args.json.write_text(json.dumps(
