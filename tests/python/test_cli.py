@@ -91,7 +91,7 @@ def test_set_reaches_options_and_tuning_values(cli, models, tmp_path):
         return r, out
     r, default = remesh("default.off")
     assert r.returncode == 0, r.stderr
-    r, same = remesh("same.off", "corner_angle_deg=45", "angle_iterations=6")  # the defaults, spelt out
+    r, same = remesh("same.off", "wedge_angle_deg=15", "angle_iterations=6")  # the defaults, spelt out
     assert r.returncode == 0, r.stderr
     assert same.read_bytes() == default.read_bytes()
     r, other = remesh("other.off", "best_angle_passes=0")
@@ -99,5 +99,5 @@ def test_set_reaches_options_and_tuning_values(cli, models, tmp_path):
     assert other.read_bytes() != default.read_bytes()
     r, _ = remesh("nope.off", "nope=1")
     assert r.returncode == 2 and "'nope'" in r.stderr
-    r, _ = remesh("bad.off", "corner_angle_deg=200")
-    assert r.returncode == 2 and "corner_angle_deg" in r.stderr and "200" in r.stderr
+    r, _ = remesh("bad.off", "wedge_angle_deg=200")
+    assert r.returncode == 2 and "wedge_angle_deg" in r.stderr and "200" in r.stderr

@@ -10,9 +10,6 @@ namespace esr {
 
 struct Tuning {
     // --- features of M_O (paper §2), docs/DESIGN.md#features
-    /// A feature curve turning more than this at a vertex makes the vertex a corner.
-    /// docs/DESIGN.md#corners
-    double corner_angle_deg = 45.0;
     /// Detected creases that end in the open within this many edges are dropped: on scanned and
     /// sculpted meshes they are folds of single slivers. docs/DESIGN.md#noise-chains
     int noise_chain_edges = 4;
@@ -137,7 +134,6 @@ template <class Visitor>
 void for_each_tuning(Visitor&& visit)
 {
     using T = Tuning;
-    visit("corner_angle_deg", &T::corner_angle_deg);
     visit("noise_chain_edges", &T::noise_chain_edges);
     visit("wedge_angle_deg", &T::wedge_angle_deg);
     visit("cone_deficit_deg", &T::cone_deficit_deg);

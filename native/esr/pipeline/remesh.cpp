@@ -213,8 +213,8 @@ FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& orig
 {
     FeatureOptions f;
     f.feature_angle_rad = options.feature_angle_rad;
+    f.corner_angle_rad = options.corner_angle_rad;
     f.boundary_corners = options.keep_boundaries;
-    f.corner_angle_rad = radians(tuning.corner_angle_deg);
     f.max_noise_chain_edges = tuning.noise_chain_edges;
     f.min_wedge_angle_rad = radians(tuning.wedge_angle_deg);
     f.cone_deficit_rad = radians(tuning.cone_deficit_deg);

@@ -52,8 +52,9 @@ struct Features {
 
 /// The defaults are RemeshOptions' and Tuning's; remesh() sets every field (feature_options).
 struct FeatureOptions {
-    double feature_angle_rad = RemeshOptions{}.feature_angle_rad;  // theta_feat: crease if normals differ more
-    double corner_angle_rad = radians(Tuning{}.corner_angle_deg);  // theta_corner: curve turning angle => corner
+    // theta_feat: crease if normals differ more; theta_corner: a curve turning more => corner
+    double feature_angle_rad = RemeshOptions{}.feature_angle_rad;
+    double corner_angle_rad = RemeshOptions{}.corner_angle_rad;
     /// Detected creases that end in the open after at most this many edges are dropped: on
     /// scanned and sculpted meshes they are folds of single slivers, not creases.
     int max_noise_chain_edges = Tuning{}.noise_chain_edges;

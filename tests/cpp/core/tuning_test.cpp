@@ -19,7 +19,7 @@ TEST(Tuning, DefaultsAreValidAndEveryValueHasItsOwnName)
         ++count;
     });
     EXPECT_EQ(static_cast<std::size_t>(count), names.size());
-    EXPECT_EQ(count, 40);  // a new Tuning field must be added to for_each_tuning too
+    EXPECT_EQ(count, 39);  // a new Tuning field must be added to for_each_tuning too
 }
 
 TEST(Tuning, ValidateNamesTheValueOutOfRange)
@@ -33,8 +33,8 @@ TEST(Tuning, ValidateNamesTheValueOutOfRange)
         return "";
     };
     Tuning t;
-    t.corner_angle_deg = 200.0;
-    EXPECT_NE(message(t).find("corner_angle_deg must be in [0, 180], got 200"), std::string::npos) << message(t);
+    t.wedge_angle_deg = 200.0;
+    EXPECT_NE(message(t).find("wedge_angle_deg must be in [0, 180], got 200"), std::string::npos) << message(t);
     t = Tuning{};
     t.best_angle_passes = -1;
     EXPECT_NE(message(t).find("best_angle_passes"), std::string::npos);
