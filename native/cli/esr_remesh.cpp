@@ -74,7 +74,7 @@ std::string usage()
            "  INPUT OUTPUT              remesh INPUT into OUTPUT (format from the extension)\n"
            "  --target-vertices N       number of output vertices (> 0)\n"
            "  --feature-angle DEG       crease angle between face normals, degrees (" +
-           number_text(d.feature_angle_rad / esr::kRadiansPerDegree) +
+           number_text(esr::degrees(d.feature_angle_rad)) +
            ")\n"
            "  --contrast G              curvature adaptivity gamma, 0 = uniform (" +
            number_text(d.density_contrast) +

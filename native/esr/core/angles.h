@@ -5,6 +5,7 @@
 #pragma once
 
 #include "esr/core/mesh.h"
+#include "esr/core/units.h"
 
 #include <cmath>
 
@@ -36,11 +37,6 @@ inline double fast_atan2(double y, double x)
     if (std::signbit(x)) r = M_PI - r;
     return std::copysign(r, y);
 }
-
-/// `deg` degrees in radians, computed as deg x pi / 180.
-inline constexpr double radians(double deg) { return deg * M_PI / 180.0; }
-/// `rad` radians in degrees, computed as rad x (180 / pi).
-inline constexpr double degrees(double rad) { return rad * (180.0 / M_PI); }
 
 /// The angle between a and b in [0, pi] (0 if either is zero).
 inline double angle_between(const Vec3& a, const Vec3& b) { return fast_atan2((a % b).norm(), a | b); }

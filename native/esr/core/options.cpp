@@ -37,7 +37,7 @@ std::string range_text(const OptionSpec<T>& spec)
             s << "]";
         }
         if (spec.unit == OptionUnit::Angle)
-            s << " radians (" << spec.min / kRadiansPerDegree << " to " << spec.max / kRadiansPerDegree
+            s << " radians (" << degrees(spec.min) << " to " << degrees(spec.max)
               << " degrees)";
     }
     return s.str();
@@ -49,7 +49,7 @@ std::string value_text(const OptionSpec<T>& spec, T value)
     std::ostringstream s;
     put(s, value);
     if constexpr (std::is_floating_point_v<T>)
-        if (spec.unit == OptionUnit::Angle) s << " (" << value / kRadiansPerDegree << " degrees)";
+        if (spec.unit == OptionUnit::Angle) s << " (" << degrees(value) << " degrees)";
     return s.str();
 }
 

@@ -6,6 +6,8 @@
 // paper's where it gives them, else measured (docs/DESIGN.md#defaults-that-differ-from-the-paper).
 #pragma once
 
+#include "esr/core/units.h"
+
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -33,8 +35,6 @@ struct RemeshOptions {
     std::uint64_t random_seed = 42;      // walks and visiting orders are reproducible
     double corner_angle_rad = 0.7853981633974483;  // theta_corner 45 deg: a feature curve turning more has a corner (docs/DESIGN.md#corners)
 };
-
-constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
 
 /// What an option's number measures: how interfaces show it (and Blender's property subtype).
 enum class OptionUnit {
@@ -68,7 +68,7 @@ struct OptionSpec {
     /// An angle given here in degrees; stored, checked and passed on in radians.
     constexpr OptionSpec degrees(double lo, double hi) const
     {
-        return ranged(OptionUnit::Angle, lo * kRadiansPerDegree, hi * kRadiansPerDegree);
+        return ranged(OptionUnit::Angle, radians(lo), radians(hi));
     }
     constexpr OptionSpec slider(T lo, T hi) const
     {

@@ -73,7 +73,7 @@ TEST(Remesh, TheCornerAngleOptionDecidesWhichBoundaryTurnsAreCorners)
     const TriMesh disk = mesh_of(grid(8, 8));
     const auto corners_at = [&](double degrees) {
         RemeshOptions o;
-        o.corner_angle_rad = degrees * kRadiansPerDegree;
+        o.corner_angle_rad = radians(degrees);
         return detect_features(disk, feature_options(o, disk)).corner_count;
     };
     EXPECT_EQ(corners_at(45.0), 4u);   // the square's 90-degree turns
