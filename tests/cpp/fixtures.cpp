@@ -95,6 +95,19 @@ TriangleSoup grid(int nx, int ny, double sx, double sy, double z)
     return s;
 }
 
+TriangleSoup jittered_grid(int n, double amplitude)
+{
+    TriangleSoup s = grid(n, n);
+    for (std::size_t i = 0; i < s.vertices.size(); ++i) {
+        auto& x = s.vertices[i];
+        if (x[0] > 0 && x[0] < 1 && x[1] > 0 && x[1] < 1) {
+            x[0] += amplitude * std::sin(12.9898 * i);
+            x[1] += amplitude * std::cos(78.233 * i);
+        }
+    }
+    return s;
+}
+
 TriangleSoup torus(int n, int m, double major_radius, double minor_radius)
 {
     TriangleSoup s;

@@ -15,6 +15,9 @@ TriangleSoup cube();                     // unit cube, 12 triangles, closed
 TriangleSoup icosphere(int level);       // unit sphere, 12 vertices of valence 5, others 6
 /// (nx x ny) quads over [0, sx] x [0, sy] at height z, each split by the diagonal (i,j)-(i+1,j+1).
 TriangleSoup grid(int nx, int ny, double sx = 1.0, double sy = 1.0, double z = 0.0);
+/// grid(n, n) over the unit square with its interior vertices moved in the plane by up to
+/// `amplitude` in x and in y (a fixed pseudo-random pattern).
+TriangleSoup jittered_grid(int n, double amplitude);
 /// A closed torus of (n x m) quads, each split the same way: every vertex has valence 6.
 TriangleSoup torus(int n, int m, double major_radius = 1.0, double minor_radius = 0.3);
 /// The surface of the unit cube [0,1]^3 with an n x n grid on each side: 12 crease edges

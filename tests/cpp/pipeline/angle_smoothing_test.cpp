@@ -12,27 +12,9 @@
 using namespace esr;
 using namespace esr::test;
 
-namespace {
-
-// A flat grid whose interior vertices are jittered by up to a quarter of a cell.
-TriangleSoup jittered_grid()
-{
-    TriangleSoup s = grid(10, 10);
-    for (std::size_t i = 0; i < s.vertices.size(); ++i) {
-        auto& x = s.vertices[i];
-        if (x[0] > 0 && x[0] < 1 && x[1] > 0 && x[1] < 1) {
-            x[0] += 0.025 * std::sin(12.9898 * i);
-            x[1] += 0.025 * std::cos(78.233 * i);
-        }
-    }
-    return s;
-}
-
-}  // namespace
-
 TEST(AngleSmoothing, RaisesTheMeanSmallestAngleAndKeepsTheGridFlat)
 {
-    Pipeline p(mesh_of(jittered_grid()));
+    Pipeline p(mesh_of(jittered_grid(10, 0.025)));  // up to a quarter of a cell
     const double before = measure_quality(p.work->mesh).mean_min_angle_deg;
     angle_based_smoothing(*p.ctx, 4, StarAngles::MayFall, KeepRegularity{radians(10.0)});
     EXPECT_GT(measure_quality(p.work->mesh).mean_min_angle_deg, before + 1.0);
@@ -42,7 +24,7 @@ TEST(AngleSmoothing, RaisesTheMeanSmallestAngleAndKeepsTheGridFlat)
 
 TEST(AngleSmoothing, MonotonePassesNeverLowerTheSmallestAngle)
 {
-    Pipeline p(mesh_of(jittered_grid()));
+    Pipeline p(mesh_of(jittered_grid(10, 0.025)));  // up to a quarter of a cell
     const double before = measure_quality(p.work->mesh).min_angle_deg;
     angle_based_smoothing(*p.ctx, 4, StarAngles::NeverFall, KeepRegularity{radians(10.0)});
     EXPECT_GE(measure_quality(p.work->mesh).min_angle_deg, before);

@@ -13,15 +13,7 @@ using namespace esr::test;
 TEST(AreaRemeshing, EqualizesTriangleAreasOnAFlatSquare)
 {
     // a grid with jittered interior vertices: area equalization lowers the spread of areas
-    TriangleSoup s = grid(10, 10);
-    for (std::size_t i = 0; i < s.vertices.size(); ++i) {
-        auto& p = s.vertices[i];
-        if (p[0] > 0 && p[0] < 1 && p[1] > 0 && p[1] < 1) {
-            p[0] += 0.03 * std::sin(12.9898 * i);
-            p[1] += 0.03 * std::cos(78.233 * i);
-        }
-    }
-    Pipeline p(mesh_of(s));
+    Pipeline p(mesh_of(jittered_grid(10, 0.03)));
     auto spread = [&] {
         double sum = 0, sq = 0;
         std::size_t n = 0;
