@@ -30,28 +30,34 @@ struct Tuning {
     /// Edge curves bulge off M_O by at most this fraction of the bounding-box diagonal (coarse
     /// inputs: the helmet's unclamped patches sat 4e-2 diagonals off). docs/DESIGN.md#pn-surface
     double pn_max_bulge_over_diagonal = 0.01;
-    /// ... and follow a corner normal tilted at most this far against the edge.
+    /// ... and follow a corner normal tilted at most this far against the edge (the same clamp,
+    /// relative to the edge). docs/DESIGN.md#pn-surface
     double pn_max_tilt_deg = 15.0;
-    /// Edges whose faces' normals differ by more than this stay straight (sharp edges that are
-    /// not creases would bulge far off the mesh).
+    /// Edges whose faces' normals differ by more than this stay straight: sharp edges that are
+    /// not creases would bulge far off the mesh. docs/DESIGN.md#pn-surface
     double pn_straight_edge_deg = 30.0;
 
     // --- the density Psi (paper §3.3.3), docs/DESIGN.md#density
     /// The target areas may differ at most this many times before the contrast (rho_max): at
     /// 100 the flat half of the cow was starved. docs/DESIGN.md#density-truncation
     double density_max_ratio = 30.0;
-    /// Curvature values are truncated to these percentiles of the smooth vertices' values.
+    /// Curvature values are truncated to these percentiles of the smooth vertices' values, as
+    /// the paper asks (extreme values of the discrete curvature are noise).
+    /// docs/DESIGN.md#density-truncation
     double density_low_percentile = 0.05;
     double density_high_percentile = 0.95;
-    /// lambda of each Laplacian smoothing step of Psi.
+    /// lambda of each Laplacian smoothing step of Psi (a plain low-pass filter, paper §3.3.3).
+    /// docs/DESIGN.md#density
     double density_smoothing_step = 0.5;
 
     // --- tracking (paper §4), docs/DESIGN.md#tracking
-    /// P_max: faces a patch may hold before the build gives up.
+    /// P_max: faces a patch may hold before the build gives up, a bound far above what the
+    /// models need (the feline's largest patch has 257 interior vertices). docs/DESIGN.md#tracking
     std::size_t patch_max_faces = 2000;
 
     // --- relocation (paper §3.1-3.2), docs/DESIGN.md#relocation
     /// A target outside the star's kernel is halved towards the centre at most this often.
+    /// docs/DESIGN.md#relocation
     int kernel_halvings = 4;
     /// A step refused for fidelity or angle is retried this often at half length.
     /// docs/DESIGN.md#step-halvings
@@ -61,7 +67,8 @@ struct Tuning {
     double curve_chord_gap = 0.1;
 
     // --- local operations, docs/DESIGN.md#local-operations
-    /// A Delaunay flip must raise the smallest of its six angles by more than this (radians).
+    /// A Delaunay flip must raise the smallest of its six angles by more than this (radians), so
+    /// that rounding cannot make two flips undo each other. docs/DESIGN.md#local-operations
     double delaunay_min_gain_rad = 1e-3;
     /// An edge shorter than this times the mean of its removed end's other edges joins two
     /// points of one place (seams): it collapses on topology and fold-over alone.
@@ -79,18 +86,22 @@ struct Tuning {
     // --- stage 3, regularization (paper §5), docs/DESIGN.md#regularization
     /// Depth of the flip search that finishes walks. docs/DESIGN.md#flip-search
     int flip_search_depth = 5;
-    /// Checked flips one search may try (the most any search used on five models was 95).
+    /// Checked flips one search may try: the depth alone bounds it only exponentially (the most
+    /// any search used on five models was 95). docs/DESIGN.md#flip-search
     int flip_search_budget = 500;
     /// A corner keeps at most (its angle sum) / this many faces. docs/DESIGN.md#corner-fans
     double corner_fan_angle_deg = 24.0;
     /// Steps a walk that moves an isolated irregular vertex may take (§5.3).
     /// docs/DESIGN.md#isolated-vertices
     int isolated_walk_steps = 12;
-    /// kappa: accepted operations per vertex before the stage stops.
+    /// kappa: accepted operations per vertex before the stage stops, a bound that makes it
+    /// terminate; normally its queue runs empty first. docs/DESIGN.md#regularization
     int regularization_budget_per_vertex = 10;
-    /// Splits and collapses only while |V| stays within this fraction of the target.
+    /// Splits and collapses only while |V| stays within this fraction of the target, which the
+    /// paper asks the stage to keep ("only a small change in the total number of vertices").
+    /// docs/DESIGN.md#regularization
     double regularization_count_slack = 0.005;
-    /// The stage stops when |V| has drifted by this fraction of its start.
+    /// The stage stops when |V| has drifted by this fraction of its start. docs/DESIGN.md#regularization
     double regularization_max_drift = 0.02;
 
     // --- stage 4, angle-based smoothing (paper §3.4), docs/DESIGN.md#angle-smoothing
@@ -102,26 +113,31 @@ struct Tuning {
     double smoothing_gap_fraction = 0.01;
 
     // --- the final repair, docs/DESIGN.md#final-repair
-    /// Triangles with a smallest angle under this are flipped or collapsed away.
+    /// Triangles with a smallest angle under this are flipped or collapsed away (the paper's
+    /// bar for a high-quality mesh, §6). docs/DESIGN.md#final-repair
     double sliver_angle_deg = 10.0;
     /// The final repair's Delaunay passes repair faces under this. docs/DESIGN.md#repair-angles
     double final_repair_angle_deg = 13.5;
-    /// Monotone smoothing passes after the slivers were removed.
+    /// Monotone smoothing passes after the slivers were removed (an angle and a centroid pass).
+    /// docs/DESIGN.md#final-repair
     int final_smoothing_passes = 2;
     /// Passes that move each vertex to the best of a few nearby points by its star's angles.
     /// docs/DESIGN.md#best-angle-passes
     int best_angle_passes = 5;
-    /// In those passes a move may lower its star's smallest angle while it stays above this.
+    /// In those passes a move may lower its star's smallest angle while it stays above this
+    /// (strictly monotone passes refused most of their moves). docs/DESIGN.md#best-angle-passes
     double best_angle_floor_deg = 40.0;
     /// The vertices of faces still under this angle move where their smallest angle grows.
     /// docs/DESIGN.md#sliver-moves
     double sliver_move_angle_deg = 20.0;
-    /// Rounds of those moves.
+    /// Rounds of those moves, at most (they stop when a round moves nothing).
+    /// docs/DESIGN.md#sliver-moves
     int sliver_move_rounds = 3;
     /// In their second call a face may end this fraction worse than its star's worst.
     /// docs/DESIGN.md#worsening-tolerance
     double sliver_worsening_tolerance = 0.3;
-    /// A sliver move may raise its star's worst fidelity error up to this (admissible: 1).
+    /// A sliver move may raise its star's worst fidelity error up to this (admissible: 1):
+    /// moves chosen by angle alone raised the Hausdorff error. docs/DESIGN.md#sliver-moves
     double sliver_error_budget = 0.5;
     /// A sliver move refused for fidelity gets a second try if the star's gap to M_O stays under
     /// this fraction of its mean radius. docs/DESIGN.md#frozen-stars
