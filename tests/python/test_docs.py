@@ -2,7 +2,6 @@
 cite is a heading of that document, and no document outside the repository is cited."""
 import pathlib
 import re
-import subprocess
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -17,12 +16,16 @@ def anchors(document):
     return {slug(m.group(1)) for m in re.finditer(r"^#+ (.+)$", text, re.M)}
 
 
+SOURCE_FOLDERS = ("native", "tests", "bench", "scripts", "addon", "docs", "blend_samples")
+
+
 def tracked_text_files():
-    names = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
-    for name in names.split():
-        path = ROOT / name
-        if path.suffix in {".cpp", ".h", ".py", ".md", ".sh", ".txt", ".toml"} and path.is_file():
-            yield path
+    """The repository's sources and documents (not its build folders, which may hold copies)."""
+    yield ROOT / "README.md"
+    for folder in SOURCE_FOLDERS:
+        for path in sorted((ROOT / folder).rglob("*")):
+            if path.suffix in {".cpp", ".h", ".py", ".md", ".sh", ".txt", ".toml"} and path.is_file():
+                yield path
 
 
 def test_every_cited_anchor_exists():
