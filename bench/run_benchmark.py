@@ -2,7 +2,7 @@
 """Benchmark esr-remesh against CGAL's isotropic remeshing at the same vertex count.
 
 For every model both remeshers run as whole processes (read, remesh, write), and both outputs are
-measured by the same code: ``esr-remesh --stats ORIGINAL OUTPUT`` (ALGORITHM.md §18). The paper's
+measured by the same code: ``esr-remesh --stats ORIGINAL OUTPUT`` (the paper's Table 1 measures). The paper's
 Table 1 row is printed beside them where it exists. See bench/README.md.
 
     /usr/bin/python3 bench/run_benchmark.py [--models cow,feline] [--json results.json]
@@ -27,7 +27,7 @@ DEFAULT_MODELS_DIR = REPO_ROOT.parent / "shared" / "models"
 DEFAULT_ESR = REPO_ROOT / "build" / "bin" / "esr-remesh"
 BENCH_BUILD_DIR = REPO_ROOT / "build-bench"
 DEFAULT_CGAL = BENCH_BUILD_DIR / "esr-cgal-remesh"
-PAPER_MODEL_SECONDS = 1.0  # the issue's bar: each paper model in under 1 s (whole process)
+PAPER_MODEL_SECONDS = 1.0  # the speed target: each paper model in under 1 s (whole process)
 
 # (model, target vertex count); None = the input's own vertex count.
 # The first six are the paper's Table 1 targets.
@@ -132,6 +132,11 @@ def run_best_of(cmd, timeout_s, repeats):
         if best is None or run.seconds < best.seconds:
             best = run
     return best
+
+
+def set_arguments(args):
+    """--set NAME=VALUE for every --set given to the benchmark (options and tuning values)."""
+    return [a for item in args.set for a in ("--set", item)]
 
 
 def first_line(text, fallback="no message"):
@@ -271,7 +276,7 @@ def bench_model(args, name, target, out_dir):
     for seed in args.seeds:
         ours_path.unlink(missing_ok=True)  # a kept file from an earlier run must not be measured
         cmd = [str(args.esr), str(model_path), str(ours_path),
-               "--target-vertices", str(target), "--seed", str(seed)]
+               "--target-vertices", str(target), "--seed", str(seed), *set_arguments(args)]
         run = run_timed(cmd, args.timeout)
         if run.returncode != 0 or not ours_path.exists():
             reason = (first_line(run.stderr, f"exit status {run.returncode}")
@@ -319,10 +324,10 @@ def bench_model(args, name, target, out_dir):
     if ours.get("available") and cgal.get("available"):
         # the timed runs alternate, ours then CGAL, --repeats times, each keeping its fastest:
         # this machine's speed drifts by tens of percent within minutes, and both then drift
-        # together (until session 5 the two were timed minutes apart)
+        # together
         timing_path = out_dir / f"{name}.timing.off"
         ours_cmd = [str(args.esr), str(model_path), str(timing_path),
-                    "--target-vertices", str(target), "--seed", str(args.seeds[0])]
+                    "--target-vertices", str(target), "--seed", str(args.seeds[0]), *set_arguments(args)]
         ours_runs, cgal_runs = [], []
         try:
             for _ in range(args.repeats):
@@ -425,8 +430,9 @@ def print_row(row):
     print("\n".join(lines), flush=True)
 
 
-def bar_checks(row):
-    """The issue's comparisons for one row: (name, holds) pairs; None where a side is missing."""
+def target_checks(row):
+    """The project's targets for one row, as (name, holds) pairs: the paper's columns met,
+    half CGAL's irregular share, its mean min angle, 1.1 times its error, its time."""
     ours, paper, cgal = row["ours"], row["paper"], row["cgal"]
     have = lambda r: bool(r) and r.get("available", True) and "irregular_percent" in r
     checks = []
@@ -447,12 +453,12 @@ def bar_checks(row):
     return checks
 
 
-def print_bar_summary(rows):
-    """One line per model: the comparisons of the issue's bar that fail (paper columns only for
-    the paper's models; fandisk's paper H is of another file)."""
-    print("\nbar (issue #4): failing comparisons per model")
+def print_target_summary(rows):
+    """One line per model: the targets that fail (paper columns only for the paper's models;
+    fandisk's paper H is of another file)."""
+    print("\ntargets: failing comparisons per model")
     for row in rows:
-        checks = bar_checks(row)
+        checks = target_checks(row)
         if row["model"] == "fandisk":
             checks = [(n, ok) for n, ok in checks if n != "H<=paper"]
         failing = [n for n, ok in checks if not ok]
@@ -483,6 +489,9 @@ def parse_args(argv):
                         help="timed runs per remesher, alternating ours and CGAL's; the fastest "
                              "of each counts (default 1)")
     parser.add_argument("--timeout", type=float, default=1800.0, help="seconds per process")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="passed to every run of ours: an option or a tuning value "
+                             "(native/esr/core/tuning.h), e.g. --set best_angle_passes=3")
     parser.add_argument("--seeds", default="1,2,3,4,5,6,7,8",
                         help="our runs, one per seed; quality is their mean (default 1-8: a run "
                              "depends on its visiting order, which the seed picks, by up to a "
@@ -542,7 +551,7 @@ def main(argv=None):
             rows.append(row)
             print_row(row)
 
-    print_bar_summary(rows)
+    print_target_summary(rows)
 
     if args.json:
         args.json.write_text(json.dumps(

@@ -8,6 +8,8 @@ target_include_directories(esr_test_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 # Unit tests: meshes built in code, seconds in all. One file per module, in the layers of native/esr.
 add_executable(esr_unit_tests
   cpp/core/options_test.cpp
+  cpp/core/tuning_test.cpp
+  cpp/core/stats_fields_test.cpp
   cpp/core/record_test.cpp
   cpp/io/mesh_io_test.cpp
   cpp/metrics/metrics_test.cpp
@@ -16,8 +18,18 @@ add_executable(esr_unit_tests
   cpp/surface/fidelity_test.cpp
   cpp/surface/density_test.cpp
   cpp/tracking/parameterization_test.cpp
-  cpp/pipeline/relocation_test.cpp
+  cpp/tracking/patch_pool_test.cpp
   cpp/pipeline/local_ops_test.cpp
+  cpp/pipeline/relocation_test.cpp
+  cpp/pipeline/relocation_lanes_test.cpp
+  cpp/pipeline/delaunay_flips_test.cpp
+  cpp/pipeline/vertex_count_test.cpp
+  cpp/pipeline/area_remeshing_test.cpp
+  cpp/pipeline/regularization_test.cpp
+  cpp/pipeline/angle_smoothing_test.cpp
+  cpp/pipeline/final_repair_test.cpp
+  cpp/pipeline/memory_guard_test.cpp
+  cpp/pipeline/remesh_stats_test.cpp
   cpp/pipeline/remesh_test.cpp
 )
 target_compile_definitions(esr_unit_tests PRIVATE ESR_MODELS_DIR="${ESR_MODELS_DIR}")

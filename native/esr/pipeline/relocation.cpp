@@ -20,28 +20,105 @@ void MoveStats::count(MoveRefusal r)
     }
 }
 
-MoveStats& MoveStats::operator+=(const MoveStats& o)
+namespace {
+
+constexpr double kMinScaledAngle = 1e-6;
+
+Eigen::Vector2d polar(double r, double phi) { return {r * std::cos(phi), r * std::sin(phi)}; }
+
+}  // namespace
+
+VertexPlace VertexPlace::of(const WorkMesh& work, TriMesh::VertexHandle v)
 {
-    moved += o.moved;
-    outside_kernel += o.outside_kernel;
-    patch_failed += o.patch_failed;
-    fold_over += o.fold_over;
-    inadmissible += o.inadmissible;
-    no_gain += o.no_gain;
-    backed_off += o.backed_off;
-    return *this;
+    return {work.surface(v), work.surface_normal(v), work.arc(v), work.mesh.point(v)};
+}
+
+void VertexPlace::restore(WorkMesh& work, TriMesh::VertexHandle v) const
+{
+    work.set_surface(v, point, normal);
+    if (work.type(v) == VertexType::Curve) work.set_curve_position(v, work.curve(v), arc);
+    work.mesh.point(v) = x;
 }
 
 namespace {
 
-constexpr double kMinScaledAngle = 1e-6;
-// Largest distance of the input curve from a curve edge, over the edge's length (a circular arc
-// turning 45 deg, the corner angle, has 0.1). Seeds 1-8: blobby_3cc's error 5.4 -> 3.8e-3,
-// mushroom's 4.6 -> 4.0; fandisk unchanged. The same test on collapses along curves raised
-// fandisk's and elephant-with-holes' errors and was not kept.
-constexpr double kCurveChordGap = 0.1;
+// The outgoing halfedge of v the star's ring starts at, counter-clockwise: after the gap of a
+// boundary fan; at a feature edge for a curve vertex, so that its curve neighbours land at
+// phi = 0 and phi = pi; anywhere for a smooth vertex.
+TriMesh::HalfedgeHandle ring_start(const WorkMesh& work, TriMesh::VertexHandle v, bool closed)
+{
+    const TriMesh& m = work.mesh;
+    TriMesh::HalfedgeHandle start;
+    if (!closed) {
+        for (auto h : m.voh_range(v))
+            if (!m.face_handle(h).is_valid()) start = m.ccw_rotated_halfedge_handle(h);
+    } else if (work.type(v) == VertexType::Curve) {
+        for (auto h : m.voh_range(v))
+            if (work.is_feature(m.edge_handle(h))) {
+                start = h;
+                break;
+            }
+    } else {
+        start = m.halfedge_handle(v);
+    }
+    return start;
+}
 
-Eigen::Vector2d polar(double r, double phi) { return {r * std::cos(phi), r * std::sin(phi)}; }
+// The ring of star.center from `start`, its radii and its curve neighbours, and in `theta` the
+// 3-D angle at the centre of each star triangle (v, v_j, v_j+1).
+void walk_ring(const WorkMesh& work, TriMesh::HalfedgeHandle start, StarMap& star, std::vector<double>& theta)
+{
+    const TriMesh& m = work.mesh;
+    const bool curve = work.type(star.center) == VertexType::Curve;
+    theta.clear();
+    const Vec3& x = m.point(star.center);
+    auto h = start;
+    // once around (bounded as valence() is, though a valid mesh always comes back to start)
+    for (std::size_t step = 0; step == 0 || (h != start && step < m.n_halfedges()); ++step) {
+        star.ring.push_back(m.to_vertex_handle(h));
+        star.radius.push_back((m.point(m.to_vertex_handle(h)) - x).norm());
+        if (curve && work.is_feature(m.edge_handle(h))) {
+            if (star.curve_forward < 0) star.curve_forward = static_cast<int>(star.ring.size() - 1);
+            else star.curve_backward = static_cast<int>(star.ring.size() - 1);
+        }
+        if (m.face_handle(h).is_valid()) {
+            const auto next = m.ccw_rotated_halfedge_handle(h);
+            theta.push_back(angle_between(m.point(m.to_vertex_handle(h)) - x, m.point(m.to_vertex_handle(next)) - x));
+        }
+        h = m.ccw_rotated_halfedge_handle(h);
+    }
+}
+
+// The star's angles scaled (paper §3.1): to 2 pi all round, to pi on each side of a curve, to pi
+// for a boundary fan (whose ends become its curve neighbours). False when a scaled angle leaves
+// (kMinScaledAngle, pi - kMinScaledAngle).
+bool scale_angles(StarMap& star, bool curve, const std::vector<double>& theta, std::vector<double>& scaled)
+{
+    scaled.assign(theta.size(), 0.0);
+    auto scale_range = [&](int from, int to, double total) {  // triangles [from, to)
+        double sum = 0.0;
+        for (int j = from; j < to; ++j) sum += theta[j];
+        if (!(sum > 0.0)) return false;
+        for (int j = from; j < to; ++j) scaled[j] = theta[j] * total / sum;
+        return true;
+    };
+    const int n_tri = static_cast<int>(theta.size());
+    bool ok;
+    if (!star.closed) {
+        // a boundary vertex of M is always a curve vertex (boundary edges are features)
+        ok = scale_range(0, n_tri, M_PI);
+        star.curve_forward = 0;
+        star.curve_backward = static_cast<int>(star.ring.size()) - 1;
+    } else if (curve) {
+        ok = scale_range(0, star.curve_backward, M_PI) && scale_range(star.curve_backward, n_tri, M_PI);
+    } else {
+        ok = scale_range(0, n_tri, 2.0 * M_PI);
+    }
+    if (!ok) return false;
+    for (double a : scaled)
+        if (!(a > kMinScaledAngle && a < M_PI - kMinScaledAngle)) return false;
+    return true;
+}
 
 }  // namespace
 
@@ -59,72 +136,15 @@ bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star
     star.center = v;
     const VertexType type = work.type(v);
     if (type == VertexType::Corner) return false;
-
-    // Outgoing halfedges counter-clockwise. Boundary fans start after the gap; curve stars
-    // start at a feature edge so that the curve neighbours land at phi = 0 and phi = pi.
-    TriMesh::HalfedgeHandle start;
     star.closed = !m.is_boundary(v);
-    if (!star.closed) {
-        for (auto h : m.voh_range(v))
-            if (!m.face_handle(h).is_valid()) start = m.ccw_rotated_halfedge_handle(h);
-    } else if (type == VertexType::Curve) {
-        for (auto h : m.voh_range(v))
-            if (work.is_feature(m.edge_handle(h))) {
-                start = h;
-                break;
-            }
-    } else {
-        start = m.halfedge_handle(v);
-    }
+    const TriMesh::HalfedgeHandle start = ring_start(work, v, star.closed);
     if (!start.is_valid()) return false;
-
-    thread_local std::vector<double> theta;  // 3-D angle at v of triangle (v, v_j, v_j+1)
-    theta.clear();
-    const Vec3& x = m.point(v);
-    auto h = start;
-    // once around (bounded as valence() is, though a valid mesh always comes back to start)
-    for (std::size_t step = 0; step == 0 || (h != start && step < m.n_halfedges()); ++step) {
-        star.ring.push_back(m.to_vertex_handle(h));
-        star.radius.push_back((m.point(m.to_vertex_handle(h)) - x).norm());
-        if (type == VertexType::Curve && work.is_feature(m.edge_handle(h))) {
-            if (star.curve_forward < 0) star.curve_forward = static_cast<int>(star.ring.size() - 1);
-            else star.curve_backward = static_cast<int>(star.ring.size() - 1);
-        }
-        if (m.face_handle(h).is_valid()) {
-            const auto next = m.ccw_rotated_halfedge_handle(h);
-            theta.push_back(angle_between(m.point(m.to_vertex_handle(h)) - x, m.point(m.to_vertex_handle(next)) - x));
-        }
-        h = m.ccw_rotated_halfedge_handle(h);
-    }
+    thread_local std::vector<double> theta, scaled;
+    walk_ring(work, start, star, theta);
     const int k = static_cast<int>(star.ring.size());
     if (k < 2 || (star.closed && k < 3)) return false;
     if (type == VertexType::Curve && (star.curve_forward < 0 || star.curve_backward < 0)) return false;
-
-    // scaled angles: 2 pi all round; pi for each side of a curve; pi for a boundary fan
-    thread_local std::vector<double> scaled;
-    scaled.assign(theta.size(), 0.0);
-    auto scale_range = [&](int from, int to, double total) {  // triangles [from, to)
-        double sum = 0.0;
-        for (int j = from; j < to; ++j) sum += theta[j];
-        if (!(sum > 0.0)) return false;
-        for (int j = from; j < to; ++j) scaled[j] = theta[j] * total / sum;
-        return true;
-    };
-    const int n_tri = static_cast<int>(theta.size());
-    bool ok;
-    if (!star.closed) {
-        // a boundary vertex of M is always a curve vertex (boundary edges are features)
-        ok = scale_range(0, n_tri, M_PI);
-        star.curve_forward = 0;
-        star.curve_backward = k - 1;
-    } else if (type == VertexType::Curve) {
-        ok = scale_range(0, star.curve_backward, M_PI) && scale_range(star.curve_backward, n_tri, M_PI);
-    } else {
-        ok = scale_range(0, n_tri, 2.0 * M_PI);
-    }
-    if (!ok) return false;
-    for (double a : scaled)
-        if (!(a > kMinScaledAngle && a < M_PI - kMinScaledAngle)) return false;
+    if (!scale_angles(star, type == VertexType::Curve, theta, scaled)) return false;
 
     star.phi.resize(k);
     star.p.resize(k);
@@ -132,7 +152,7 @@ bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star
     for (int j = 0; j < k; ++j) {
         star.phi[j] = phi;
         star.p[j] = polar(star.radius[j], phi);
-        if (j < n_tri) phi += scaled[j];
+        if (j < static_cast<int>(theta.size())) phi += scaled[j];
     }
     double sum_r = 0.0;
     for (double r : star.radius) sum_r += r;
@@ -204,6 +224,56 @@ double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarM
     return worst;
 }
 
+// The point of M_O a move of a curve vertex to `goal` (its x, in the map) reaches: by arc length
+// along the original curve. Refused when one of its two curve edges would
+// pass farther from the curve it stands for than Tuning::curve_chord_gap of its length (face
+// normals do not see a chord cutting across a bend of a boundary spread over a few input edges:
+// blobby_3cc, seed 42, had one 9.1e-3 of the diagonal off a boundary turning 100 deg over four
+// edges), unless the gap shrinks (docs/DESIGN.md#curve-chords).
+MoveRefusal lift_along_curve(const WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& goal,
+                             const MoveOptions& options, SurfacePoint& new_point, double& new_arc)
+{
+    const TriMesh& m = work.mesh;
+    const auto v = star.center;
+    const double t = goal.x();
+    const int toward = t > 0.0 ? star.curve_forward : star.curve_backward;
+    const double r = star.radius[toward];
+    const double lambda = std::min(r > 0.0 ? std::abs(t) / r : 0.0, 0.9);
+    const double unwrapped = work.arc(v) + lambda * map.arc_offset(work, v, star.ring[toward]);
+    new_arc = map.wrap_arc(work.curve(v), unwrapped);
+    new_point = map.point_on_curve(work.curve(v), new_arc);
+    const Vec3 moved = map.position(new_point);
+    for (int side : {star.curve_forward, star.curve_backward}) {
+        const auto u = star.ring[side];
+        const double su = work.arc(v) + map.arc_offset(work, v, u);
+        const Vec3& xu = m.point(u);
+        const double gap = map.curve_chord_gap(work.curve(v), unwrapped, su, moved, xu);
+        if (gap > options.curve_chord_gap * (xu - moved).norm() &&
+            gap > map.curve_chord_gap(work.curve(v), work.arc(v), su, m.point(v), xu))
+            return MoveRefusal::Inadmissible;
+    }
+    return MoveRefusal::None;
+}
+
+// With options.keep_min_angle: the star's smallest 3-D angle at new_x is not below the one at
+// the vertex's place, or stays above the floor (smooth vertices only: with it, boundary vertices
+// sliding along the rim raised the mushroom's error; docs/DESIGN.md#best-angle-passes).
+// Smallest angles compared by their tangents (min_angle_tan).
+bool keeps_min_angle(const TriMesh& m, const StarMap& star, const Vec3& new_x, const MoveOptions& options, bool on_curve)
+{
+    if (!options.keep_min_angle) return true;
+    const Vec3& old_x = m.point(star.center);
+    double before = HUGE_VAL, after = HUGE_VAL;
+    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+        const Vec3& xa = m.point(star.ring[j]);
+        const Vec3& xb = m.point(star.ring[star.next(static_cast<int>(j))]);
+        before = std::min(before, min_angle_tan(old_x, xa, xb));
+        after = std::min(after, min_angle_tan(new_x, xa, xb));
+    }
+    const double floor = on_curve ? HUGE_VAL : min_angle_tan_bound(options.min_angle_floor_rad);
+    return !(after < before && after < floor);
+}
+
 // One attempt of move_vertex at `goal` (inside the kernel): lift, validate, apply or leave v as
 // it was. `old_worst`: star_worst_error before the move, for move_vertex's second try (faces no
 // worse than it times 1 + no_worse_tolerance are accepted); 0 for the first try (admissible
@@ -218,28 +288,8 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     SurfacePoint new_point;
     double new_arc = work.arc(v);
     if (on_curve) {
-        // 1-D, by arc length along the original curve (ALGORITHM.md §6.4)
-        const double t = goal.x();
-        const int toward = t > 0.0 ? star.curve_forward : star.curve_backward;
-        const double r = star.radius[toward];
-        const double lambda = std::min(r > 0.0 ? std::abs(t) / r : 0.0, 0.9);
-        const double unwrapped = work.arc(v) + lambda * map.arc_offset(work, v, star.ring[toward]);
-        new_arc = map.wrap_arc(work.curve(v), unwrapped);
-        new_point = map.point_on_curve(work.curve(v), new_arc);
-        // Its two curve edges must stay near the curve they stand for: face normals do not see
-        // a chord cutting across a bend of a boundary spread over a few input edges (blobby_3cc,
-        // seed 42: 9.1e-3 of the diagonal off a boundary turning 100 deg over four edges). A
-        // move may make a gap over kCurveChordGap x the edge only where it shrinks one.
-        const Vec3 moved = map.position(new_point);
-        for (int side : {star.curve_forward, star.curve_backward}) {
-            const auto u = star.ring[side];
-            const double su = work.arc(v) + map.arc_offset(work, v, u);
-            const Vec3& xu = m.point(u);
-            const double gap = map.curve_chord_gap(work.curve(v), unwrapped, su, moved, xu);
-            if (gap > kCurveChordGap * (xu - moved).norm() &&
-                gap > map.curve_chord_gap(work.curve(v), work.arc(v), su, m.point(v), xu))
-                return MoveRefusal::Inadmissible;
-        }
+        const MoveRefusal r = lift_along_curve(work, map, star, goal, options, new_point, new_arc);
+        if (r != MoveRefusal::None) return r;
     } else {
         Bary b;
         const int j = containing_triangle(star, goal, b);
@@ -249,28 +299,12 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     }
     const Vec3 new_x = map.position(new_point);
 
-    // validate the 3-D star: no fold-over, every face admissible (§4.1, §4.3)
-    const Vec3 old_x = m.point(v);
-    if (options.keep_min_angle) {
-        // smallest angles compared by their tangents (min_angle_tan)
-        double before = HUGE_VAL, after = HUGE_VAL;
-        for (std::size_t j = 0; j < star.triangle_count(); ++j) {
-            const Vec3& xa = m.point(star.ring[j]);
-            const Vec3& xb = m.point(star.ring[star.next(static_cast<int>(j))]);
-            before = std::min(before, min_angle_tan(old_x, xa, xb));
-            after = std::min(after, min_angle_tan(new_x, xa, xb));
-        }
-        // the floor is for smooth vertices: with it, boundary vertices sliding along the rim
-        // raised the mushroom's error 4.3 -> 4.6e-3 (seeds 1-3) for 0.02 deg
-        const double floor = on_curve ? HUGE_VAL : min_angle_tan_bound(options.min_angle_floor_rad);
-        if (after < before && after < floor) return MoveRefusal::NoGain;
-    }
-    const SurfacePoint old_point = work.surface(v);
-    const Vec3 old_normal = work.surface_normal(v);
-    const double old_arc = work.arc(v);
+    // validate the 3-D star: no fold-over, every face admissible (paper §2.2)
+    if (!keeps_min_angle(m, star, new_x, options, on_curve)) return MoveRefusal::NoGain;
+    const VertexPlace old_place = VertexPlace::of(work, v);
     for (std::size_t j = 0; j < star.triangle_count(); ++j) {
         const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
-        const Vec3 old_n = (m.point(a) - old_x) % (m.point(b) - old_x);
+        const Vec3 old_n = (m.point(a) - old_place.x) % (m.point(b) - old_place.x);
         const Vec3 new_n = (m.point(a) - new_x) % (m.point(b) - new_x);
         if (!((old_n | new_n) > 0.0)) return MoveRefusal::FoldOver;
     }
@@ -281,22 +315,18 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     bool admissible = true;
     for (std::size_t j = 0; j < star.triangle_count() && admissible; ++j) {
         const FaceSample f = star_face(work, map, star, j, new_x);
-        // A "no worse than before" rule for every move, as collapses have, measured a worse
-        // Hausdorff error on the helmet (10.5e-3 against 7.4e-3): moves give admissible faces
-        // except in move_vertex's second try (old_worst > 0), which checks the gap to M_O, for
-        // stars that fail the test already (old_worst > 1) or, with a worsening tolerance, for
-        // any star: the camel's and feline's thin parts had stars just admissible (worst 0.998)
-        // whose every move made one face a little worse than 1, so no tolerance ever applied
-        // there. Seeds 1-16: min angle camel 12.4 -> 14.9 deg, feline 13.7 -> 15.6 (seeds
-        // 1-8 14.2 -> 16.6), errors camel 3.37 -> 3.55e-3 (one seed 5.9), feline 3.26 -> 3.22.
+        // Moves give admissible faces (a "no worse" rule for every move, as collapses have,
+        // raised the error: docs/DESIGN.md#no-worse-rules), except in move_vertex's second try
+        // (old_worst > 0), which checks the gap to M_O, for stars that fail the test already
+        // (old_worst > 1) or, with a worsening tolerance, for any star: thin parts had stars just
+        // admissible whose every move made one face a little worse than 1
+        // (docs/DESIGN.md#worsening-tolerance).
         const bool relaxed = old_worst > 1.0 || (old_worst > 0.0 && options.no_worse_tolerance > 0.0);
         admissible = is_admissible(f, options.fidelity, map.min_twice_area()) ||
                      (relaxed && fidelity_error(f, options.fidelity) <= old_worst * (1.0 + options.no_worse_tolerance));
     }
     if (!admissible) {
-        work.set_surface(v, old_point, old_normal);
-        if (on_curve) work.set_curve_position(v, work.curve(v), old_arc);
-        m.point(v) = old_x;
+        old_place.restore(work, v);
         return MoveRefusal::Inadmissible;
     }
     return MoveRefusal::None;
@@ -325,7 +355,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
     const bool on_curve = work.type(v) == VertexType::Curve;
     Eigen::Vector2d goal = on_curve ? Eigen::Vector2d(target.x(), 0.0) : target;
 
-    // §6.5: back off towards the current position until the target is in the kernel
+    // back off towards the current position until the target is in the kernel
     bool inside = in_kernel(star, goal, options.kernel_epsilon);
     int halvings = 0;
     while (!inside && halvings < options.max_halvings) {
@@ -341,9 +371,8 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
 
     // A step refused for fidelity or for the smallest angle is retried at half length
     // (`refused_step_halvings` times): a shorter move in the same direction often passes
-    // where the full one cannot, which is what a line search would find. Two halvings against
-    // none, 3 seeds each: mean min angle +0.4 deg on cow and helmet, +0.25 on horse, -0.1 on
-    // triceratops, irregular share within +-0.3 points.
+    // where the full one cannot, which is what a line search would find
+    // (docs/DESIGN.md#step-halvings).
     auto attempts = [&](double old_worst) {
         MoveRefusal r = MoveRefusal::None;
         Eigen::Vector2d step = goal;
@@ -357,14 +386,10 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
     if (r == MoveRefusal::Inadmissible && options.relaxed_gap_fraction > 0.0) {
         // the second try: faces no worse than the star's worst, if the gap to M_O stays small
         const double limit = std::max(star_gap(work, map, v), options.relaxed_gap_fraction * star.mean_radius);
-        const SurfacePoint old_point = work.surface(v);
-        const Vec3 old_normal = work.surface_normal(v), old_x = work.mesh.point(v);
-        const double old_arc = work.arc(v);
+        const VertexPlace old_place = VertexPlace::of(work, v);
         r = attempts(star_worst_error(work, map, star, options.fidelity));
         if (r == MoveRefusal::None && star_gap(work, map, v) > limit) {
-            work.set_surface(v, old_point, old_normal);
-            if (on_curve) work.set_curve_position(v, work.curve(v), old_arc);
-            work.mesh.point(v) = old_x;
+            old_place.restore(work, v);
             r = MoveRefusal::Inadmissible;
         }
     }
@@ -372,48 +397,6 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
     if (halvings > 0) ++stats.backed_off;
     stats.count(MoveRefusal::None);
     return MoveRefusal::None;
-}
-
-RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes)
-{
-    const TriMesh& m = work.mesh;
-    RelocationSplit split;
-    n_lanes = std::max<std::size_t>(n_lanes, 1);
-    split.lanes.resize(n_lanes);
-    std::vector<TriMesh::VertexHandle> movable;
-    Vec3 lo(HUGE_VAL, HUGE_VAL, HUGE_VAL), hi(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
-    for (auto v : m.vertices()) {
-        if (work.type(v) == VertexType::Corner) continue;
-        movable.push_back(v);
-        lo.minimize(m.point(v));
-        hi.maximize(m.point(v));
-    }
-    if (movable.empty()) return split;
-    const Vec3 extent = hi - lo;
-    const int axis = extent[0] >= extent[1] && extent[0] >= extent[2] ? 0 : (extent[1] >= extent[2] ? 1 : 2);
-    // slab of every vertex by rank along the axis (ties by index: the same split on any machine);
-    // slab i holds the ranks r with floor(r lanes / n) = i, i.e. up to ceil((i + 1) n / lanes),
-    // found by partitioning, not sorting
-    std::vector<TriMesh::VertexHandle> ranked = movable;
-    auto before = [&](auto a, auto b) {
-        const double xa = m.point(a)[axis], xb = m.point(b)[axis];
-        return xa < xb || (xa == xb && a.idx() < b.idx());
-    };
-    std::vector<int> slab(m.n_vertices(), -1);  // corners stay -1: they never move
-    auto from = ranked.begin();
-    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
-        const auto to = ranked.begin() + static_cast<std::ptrdiff_t>(((lane + 1) * ranked.size() + n_lanes - 1) / n_lanes);
-        if (lane + 1 < n_lanes) std::nth_element(from, to, ranked.end(), before);
-        for (auto it = from; it != to; ++it) slab[it->idx()] = static_cast<int>(lane);
-        from = to;
-    }
-    for (auto v : movable) {
-        bool inner = true;
-        for (auto w : m.vv_range(v))
-            if (slab[w.idx()] >= 0 && slab[w.idx()] != slab[v.idx()]) inner = false;
-        (inner ? split.lanes[slab[v.idx()]] : split.border).push_back(v);
-    }
-    return split;
 }
 
 bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vector2d& target)

@@ -1,8 +1,10 @@
-// esr/pipeline/relocation.h: the local 2-D map of a vertex star (paper §3.1, ALGORITHM.md §5) and the
-// relocation primitive that moves a vertex inside that map and lifts it back onto M_O
-// (§3.2, ALGORITHM.md §6.4-6.5, §7).
+// esr/pipeline/relocation.h: the local 2-D map of a vertex star (paper §3.1) and the relocation
+// primitive that moves a vertex inside that map and lifts it back onto M_O (§3.2), with the
+// targets of the stages (docs/DESIGN.md#relocation).
 #pragma once
 
+#include "esr/core/stats_fields.h"
+#include "esr/core/tuning.h"
 #include "esr/surface/fidelity.h"
 #include "esr/tracking/surface_map.h"
 #include "esr/tracking/work_mesh.h"
@@ -37,6 +39,18 @@ struct StarMap {
 /// fall outside (1e-6, pi - 1e-6), e.g. a valence-3 vertex with one dominant angle.
 bool build_star_map(const WorkMesh& work, TriMesh::VertexHandle v, StarMap& star);
 
+/// Where a vertex of M is, on M_O (surface point and normal), along its curve and in 3-D: what
+/// a move changes, so that a move taken back is exactly undone.
+struct VertexPlace {
+    SurfacePoint point;
+    Vec3 normal;
+    double arc = 0.0;
+    Vec3 x;
+
+    static VertexPlace of(const WorkMesh& work, TriMesh::VertexHandle v);
+    void restore(WorkMesh& work, TriMesh::VertexHandle v) const;
+};
+
 /// Why a move was not made. A refused move leaves M exactly as it was.
 enum class MoveRefusal {
     None,
@@ -54,20 +68,38 @@ struct MoveStats {
     std::size_t fold_over = 0;
     std::size_t inadmissible = 0;
     std::size_t no_gain = 0;
-    std::size_t backed_off = 0;  // moved, but only part of the way (§6.5 halving)
+    std::size_t backed_off = 0;  // moved, but only part of the way (the target halved into the kernel)
 
     std::size_t refused() const { return outside_kernel + patch_failed + fold_over + inadmissible + no_gain; }
-    MoveStats& operator+=(const MoveStats& o);
+    MoveStats& operator+=(const MoveStats& o)
+    {
+        combine(*this, o);
+        return *this;
+    }
     void count(MoveRefusal r);
+
+    template <class Visit>
+    static void for_each_field(Visit&& visit)
+    {
+        visit("moved", &MoveStats::moved);
+        visit("refused_outside_kernel", &MoveStats::outside_kernel);
+        visit("refused_patch", &MoveStats::patch_failed);
+        visit("refused_fold_over", &MoveStats::fold_over);
+        visit("refused_fidelity", &MoveStats::inadmissible);
+        visit("refused_min_angle", &MoveStats::no_gain);
+        visit("backed_off", &MoveStats::backed_off);
+    }
 };
 
 struct MoveOptions {
     FidelityThresholds fidelity;
-    int max_halvings = 4;          // §6.5 back-off: try p + tau (p_new - p), tau = 1/2, 1/4, ...
+    int max_halvings = Tuning{}.kernel_halvings;  // back-off: try p + tau (p_new - p), tau = 1/2, 1/4, ...
     double kernel_epsilon = 1e-6;  // orient(p_new, p_j, p_j+1) > eps * mean_radius^2
-    bool keep_min_angle = false;   // refuse moves that lower the star's smallest 3-D angle (§15)
+    bool keep_min_angle = false;   // refuse moves that lower the star's smallest 3-D angle
     double min_angle_floor_rad = HUGE_VAL;  // ... unless it stays at or above this (smooth vertices)
-    int refused_step_halvings = 2; // a move refused for fidelity or angle is retried this often at half length
+    int refused_step_halvings = Tuning{}.refused_step_halvings;  // a move refused for fidelity or angle is retried this often at half length
+    /// A curve edge may pass at most this fraction of its length from its input curve.
+    double curve_chord_gap = Tuning{}.curve_chord_gap;
     /// When > 0, a move refused for fidelity is tried again accepting, where the star already
     /// fails the fidelity test, faces no worse (in fidelity error) than its worst, and kept if
     /// the star's gap to M_O (star_gap) stays under max(its gap before, this x mean radius).
@@ -88,20 +120,10 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
 /// The largest distance between the centroid of a face around v and its lift onto M_O.
 double star_gap(const WorkMesh& work, SurfaceMap& map, TriMesh::VertexHandle v);
 
-/// M's smooth and curve vertices split for parallel relocation: `lanes[i]` are the vertices of
-/// slab i of M (cut across the longest side of its bounding box, equal counts) that have no
-/// neighbour in another slab, in vertex order; `border` are the others, in vertex order. A move
-/// reads its star and writes only its centre, so the lanes can be moved at the same time
-/// without touching each other, and the border after them.
-struct RelocationSplit {
-    std::vector<std::vector<TriMesh::VertexHandle>> lanes;
-    std::vector<TriMesh::VertexHandle> border;
-};
-RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes);
-
-/// Area-based target of Eq. 3-4 (ALGORITHM.md §6.3): the point whose star triangles' areas best
-/// match mu[j] x (total area), mu summing to 1, one per star triangle. Curve vertices get the
-/// 1-D minimiser on the x-axis (§6.4). False when the system is singular.
+/// Area-based target of paper §3.3.2 (Eq. 3-4): the point whose star triangles' areas best match
+/// mu[j] x (total area), mu summing to 1, one per star triangle; the least-squares problem is
+/// linear in the point. Curve vertices get the 1-D minimiser on the x-axis. False when the
+/// system is singular.
 bool area_target(const StarMap& star, const std::vector<double>& mu, Eigen::Vector2d& target);
 
 /// Tangential relaxation: the centroid of the star's triangles weighted by their areas in the
@@ -123,8 +145,9 @@ void for_each_nearby_point(const StarMap& star, std::initializer_list<double> ra
 /// triangles' smallest angles in the map. False when none beats the centre by 1e-3 rad.
 bool best_angle_target(const StarMap& star, Eigen::Vector2d& target);
 
-/// Weighted angle-based target (ALGORITHM.md §6.2, Surazhsky & Gotsman 2002): each neighbour
-/// proposes the point on the bisector of its star-polygon angle, weighted by 1/angle^2.
+/// Weighted angle-based target (paper §3.1, its reference [25]: Surazhsky & Gotsman): each
+/// neighbour proposes the point on the bisector of its star-polygon angle, weighted by
+/// 1/angle^2.
 bool angle_target(const StarMap& star, Eigen::Vector2d& target);
 
 template <class Visit>

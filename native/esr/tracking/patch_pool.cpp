@@ -6,23 +6,6 @@
 
 namespace esr {
 
-PatchPoolStats& PatchPoolStats::operator+=(const PatchPoolStats& o)
-{
-    lookups += o.lookups;
-    hits += o.hits;
-    first_element_hits += o.first_element_hits;
-    list_entries_scanned += o.list_entries_scanned;
-    built += o.built;
-    build_failures += o.build_failures;
-    tutte_fallbacks += o.tutte_fallbacks;
-    evicted += o.evicted;
-    alive += o.alive;
-    peak_alive += o.peak_alive;
-    bytes += o.bytes;
-    peak_bytes += o.peak_bytes;
-    return *this;
-}
-
 PatchPool::PatchPool(const TriMesh& original, std::size_t lifetime, PatchOptions options)
     : original_(original), lifetime_(std::max<std::size_t>(lifetime, 1)), builder_(original, options),
       lists_(original.n_faces())
@@ -60,7 +43,8 @@ void PatchPool::unlink(int id)
     s.listed = false;
 }
 
-// The delta-timer list of ALGORITHM.md §8.6 (Tanenbaum): one tick per access, O(1) per event.
+// The delta-timer list of paper §4.4 (the operating-system technique it cites, Tanenbaum): one
+// tick per access, O(1) per event.
 void PatchPool::access(int id)
 {
     if (slots_[id].listed) unlink(id);
