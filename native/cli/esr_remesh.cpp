@@ -3,6 +3,7 @@
 //   esr-remesh INPUT OUTPUT --target-vertices N [...]   remesh INPUT, write OUTPUT
 //   esr-remesh --stats ORIGINAL [OTHER]   quality of one mesh, or of OTHER against ORIGINAL,
 //                                         as one JSON object on stdout
+//   esr-remesh --check [...]              check the remeshing options, remesh nothing
 //
 // Exit status: 0 success, 2 bad input or usage (message on stderr), 1 internal error.
 #include "esr/core/errors.h"
@@ -69,6 +70,7 @@ std::string usage()
            "                  [--density-weights FILE] [--stats-json FILE] [--seed S] [--no-regularize]\n"
            "                  [--features-out FILE.obj] [--set NAME=VALUE ...]\n"
            "       esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
+           "       esr-remesh --check --target-vertices N [...]\n"
            "\n"
            "  INPUT OUTPUT              remesh INPUT into OUTPUT (format from the extension)\n"
            "  --target-vertices N       number of output vertices (> 0)\n"
@@ -101,6 +103,10 @@ std::string usage()
            std::to_string(esr::DistanceOptions{}.random_seed) +
            ")\n"
            "  --compact                 JSON on one line\n"
+           "\n"
+           "  --check                   check the remeshing options as a run would, read and write\n"
+           "                            nothing: exit 0 when they are valid, 2 naming the first\n"
+           "                            bad one (esr-batch checks its options so before it starts)\n"
            "  --help, --version\n"
            "\n"
            "Options (NAME=default, range):\n" +
@@ -209,13 +215,20 @@ void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options,
     if (!out) throw esr::RemeshError("cannot write '" + path + "'");
 }
 
+// The checks of the options a run makes before it reads anything (--check makes only these).
+void check_remesh_options(const esr::RemeshOptions& options, bool target_given)
+{
+    if (!target_given) throw UsageError("give --target-vertices N");
+    if (options.target_vertex_count <= 0)
+        throw esr::InvalidInputError("--target-vertices must be > 0, got " + std::to_string(options.target_vertex_count));
+    esr::validate(options);
+}
+
 int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options, bool target_given,
                const std::string& weights_path, const std::string& stats_path, const std::string& features_path)
 {
     if (files.size() != 2) throw UsageError("remeshing takes INPUT and OUTPUT");
-    if (!target_given) throw UsageError("give --target-vertices N");
-    if (options.target_vertex_count <= 0)
-        throw esr::InvalidInputError("--target-vertices must be > 0, got " + std::to_string(options.target_vertex_count));
+    check_remesh_options(options, target_given);
     const esr::InputMesh input = esr::read_mesh(files[0]);
     if (!features_path.empty()) write_features(input.mesh, options, features_path);
     std::vector<double> weights;
@@ -245,7 +258,7 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
 int run(const std::vector<std::string>& args)
 {
     std::vector<std::string> files;
-    bool stats = false, compact = false, target_given = false;
+    bool stats = false, compact = false, target_given = false, check = false;
     esr::DistanceOptions distance;
     esr::RemeshOptions options;
     std::string weights_path, stats_path, features_path;
@@ -263,6 +276,8 @@ int run(const std::vector<std::string>& args)
             return kExitOk;
         } else if (a == "--stats") {
             stats = true;
+        } else if (a == "--check") {
+            check = true;
         } else if (a == "--samples") {
             distance.min_area_samples = parse_count(a, value());
         } else if (a == "--seed") {
@@ -298,6 +313,11 @@ int run(const std::vector<std::string>& args)
         } else {
             files.push_back(a);
         }
+    }
+    if (check) {
+        if (!files.empty()) throw UsageError("--check takes no files");
+        check_remesh_options(options, target_given);
+        return kExitOk;
     }
     if (!stats) return run_remesh(files, options, target_given, weights_path, stats_path, features_path);
     if (files.empty() || files.size() > 2) throw UsageError("--stats takes one or two mesh files");

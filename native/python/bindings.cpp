@@ -243,6 +243,16 @@ PYBIND11_MODULE(esr_native, m)
     });
 
     m.def(
+        "memory_estimate",
+        [](std::size_t input_faces, std::int64_t target_vertices) {
+            return esr::memory_needed(input_faces, target_vertices);
+        },
+        py::arg("input_faces"), py::arg("target_vertices"),
+        "Bytes of memory a remesh of `input_faces` triangles to `target_vertices` vertices needs "
+        "at its peak: the estimate remesh() checks against the machine's memory before it "
+        "starts (esr-batch runs files side by side while their estimates fit).");
+
+    m.def(
         "validate_mesh",
         [](const py::array& vertices, const py::array& faces) {
             esr::TriangleSoup soup = soup_from_arrays(vertices, faces, "vertices", "faces");

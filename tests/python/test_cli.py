@@ -81,3 +81,17 @@ def test_features_out_lists_the_detected_creases_and_corners(cli, models, tmp_pa
     assert len(corners) == expected["corners"] > 0
     assert all(1 <= i <= n_vertices for e in edges for i in e) and all(1 <= i <= n_vertices for i in corners)
     assert lines[0].startswith("# esr-remesh features: %d feature edges" % expected["feature_edges"])
+
+
+def test_check_validates_the_options_and_touches_no_file(cli, tmp_path):
+    """--check runs the option checks of a remesh (esr-batch relies on it before starting)."""
+    r = run(cli, "--check", "--target-vertices", 500, "--contrast", 1, "--set", "area_steps=3")
+    assert (r.returncode, r.stdout, r.stderr) == (0, "", "")
+    for args, expected in [(("--target-vertices", 0), "--target-vertices must be > 0"),
+                           (("--target-vertices", 10, "--set", "area_steps=0"), "area_steps must be in"),
+                           (("--contrast", 1), "give --target-vertices N"),
+                           (("--target-vertices", 10, "--bogus"), "unknown option '--bogus'"),
+                           (("--target-vertices", 10, tmp_path / "a.off"), "--check takes no files")]:
+        r = run(cli, "--check", *args)
+        assert r.returncode == 2 and expected in r.stderr, (args, r.stderr)
+    assert list(tmp_path.iterdir()) == []

@@ -208,3 +208,12 @@ def read_off(path):
     v = np.array(tokens[4:4 + 3 * nv], dtype=np.float64).reshape(nv, 3)
     rest = np.array(tokens[4 + 3 * nv:], dtype=np.int64).reshape(nf, 4)
     return v, rest[:, 1:]
+
+
+def test_memory_estimate_grows_with_faces_and_target(native):
+    """The estimate remesh() refuses a run by: about 1 kB a face and 2 kB a target vertex."""
+    assert native.memory_estimate(1000, 0) == pytest.approx(1.0e6)
+    assert native.memory_estimate(1000, 500) == pytest.approx(1.0e6 + 500 * 2048)
+    assert native.memory_estimate(2000, 500) > native.memory_estimate(1000, 500)
+    with pytest.raises(TypeError):
+        native.memory_estimate(-1, 10)

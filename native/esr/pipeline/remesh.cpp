@@ -158,6 +158,11 @@ private:
 
 }  // namespace
 
+double memory_needed(std::size_t input_faces, std::int64_t target)
+{
+    return static_cast<double>(input_faces) * kBytesPerInputFace + static_cast<double>(target) * kBytesPerVertex;
+}
+
 void check_memory(std::size_t input_faces, std::int64_t target, double machine_bytes)
 {
     const double for_target = static_cast<double>(target) * kBytesPerVertex;
@@ -166,7 +171,7 @@ void check_memory(std::size_t input_faces, std::int64_t target, double machine_b
                                 " is more than this machine can hold (about " +
                                 std::to_string(static_cast<long long>(machine_bytes / kBytesPerVertex)) + " vertices)");
     // A run past physical memory would swap for hours or be killed, and Blender with it.
-    const double needed = static_cast<double>(input_faces) * kBytesPerInputFace + for_target;
+    const double needed = memory_needed(input_faces, target);
     if (needed > machine_bytes)
         throw InvalidInputError("remeshing " + std::to_string(input_faces) + " faces needs about " + gigabytes(needed) +
                                 ", more than this machine's " + gigabytes(machine_bytes) +

@@ -46,6 +46,10 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
                     const std::vector<std::pair<int, int>>& marked_edges = {},
                     const std::vector<double>& density_weights = {}, Progress* progress = nullptr);
 
+/// Bytes of memory a run on `input_faces` faces to `target` vertices needs at its peak, by the
+/// estimate check_memory() applies (esr-batch runs files side by side while their sum fits).
+double memory_needed(std::size_t input_faces, std::int64_t target);
+
 /// Throws InvalidInputError when a run cannot fit in `machine_bytes` of memory: about 1 kB per
 /// input face (the 1.6-million-face feline peaked at 1.73 GB) and 2 kB per target vertex.
 /// remesh() checks this against the machine's physical memory before it allocates anything large.

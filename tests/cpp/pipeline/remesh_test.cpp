@@ -255,6 +255,16 @@ TEST(Remesh, InputTooLargeForTheMachineIsRefusedBeforeWork)
     EXPECT_THROW(check_memory(1000, std::int64_t(1) << 40, 8e9), InvalidInputError);
 }
 
+TEST(Remesh, MemoryEstimateIsTheBoundCheckMemoryApplies)
+{
+    // 1 kB a face and 2 kB a target vertex; a machine of exactly that size is enough
+    EXPECT_DOUBLE_EQ(memory_needed(1000, 0), 1000.0 * 1000.0);
+    EXPECT_DOUBLE_EQ(memory_needed(1000, 500), 1000.0 * 1000.0 + 500.0 * 2048.0);
+    const double needed = memory_needed(1600000, 50000);
+    EXPECT_NO_THROW(check_memory(1600000, 50000, needed));
+    EXPECT_THROW(check_memory(1600000, 50000, 0.999 * needed), InvalidInputError);
+}
+
 TEST(Regularization, EasyFlipRestoresARegularTorus)
 {
     // flip one edge of a fully regular torus: two valence-5 and two valence-7 vertices appear,
