@@ -56,6 +56,18 @@ if(ESR_BUILD_PYTHON)
     # every Blender").
     BUILD_RPATH "$ORIGIN"
     INSTALL_RPATH "$ORIGIN")
+
+  # esr-batch (docs/DESIGN.md, "Batches"): the package copied beside the module, and a
+  # launcher in bin/ that runs it with the interpreter the module is built for. configure_file
+  # makes CMake copy a file again whenever it changes.
+  foreach(file __init__.py __main__.py cli.py inputs.py mesh_size.py job.py manifest.py
+               local_pool.py dask_pool.py progress.py)
+    configure_file(python/esr_batch/${file} ${CMAKE_BINARY_DIR}/python/esr_batch/${file} COPYONLY)
+  endforeach()
+  configure_file(python/esr-batch.in ${CMAKE_BINARY_DIR}/launcher/esr-batch @ONLY)
+  file(COPY ${CMAKE_BINARY_DIR}/launcher/esr-batch DESTINATION ${CMAKE_BINARY_DIR}/bin
+       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                        WORLD_READ WORLD_EXECUTE)
 endif()
 
 # Measurement tools (they only report; speed goals are not tests).

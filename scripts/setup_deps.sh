@@ -12,6 +12,8 @@ PACKAGES=(
   build-essential cmake ninja-build
   libopenmesh-dev libeigen3-dev pybind11-dev
   python3-dev python3-numpy python3-pytest python3-venv
+  # Dask distributed, for esr-batch --scheduler (bookworm 2022.12, trixie 2024.12)
+  python3-distributed
   blender
   # X libraries PyPI's bpy links to that Debian's blender does not pull in (scripts/setup_bpy.sh)
   libx11-6 libxi6 libxrender1 libxfixes3 libxkbcommon0 libsm6 libice6
