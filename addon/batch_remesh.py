@@ -1,9 +1,18 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Remesh every OBJ/PLY/STL file of a folder, headless.
+"""Remesh every OBJ/PLY/STL file of a folder, or one file of any format Blender reads, headless.
 
     blender -b --python addon/batch_remesh.py -- IN_DIR OUT_DIR --target-vertices N
     blender -b --python addon/batch_remesh.py -- IN_DIR OUT_DIR --ratio 0.5 \\
         --set feature_angle=0.6 --set density_contrast=1
+    blender -b --python addon/batch_remesh.py -- IN_FILE OUT_FILE --target-vertices N \\
+        [--stats-json FILE]
+
+With a file (how esr-batch runs .blend, .glb, .gltf and .fbx files, each in a Blender of its
+own), every mesh of it is remeshed in place (a .blend keeps its objects, names, transforms and
+everything else; an imported file is written back in its format, .gltf as .glb) and
+--stats-json writes {"objects": {name: stats}}. esr-remesh's own options are understood too,
+so esr-batch passes the same ones to both: --feature-angle DEG, --contrast G, --seed S,
+--no-regularize, and --set with a RemeshOptions field name (feature_angle_rad=...).
 
 Each file is imported, each of its mesh objects remeshed with api.remesh_object (the target
 shared out by vertex count), and the results written to OUT_DIR under the same file name and
@@ -22,6 +31,8 @@ below is the one place that knows.
 import argparse
 import importlib
 import importlib.util
+import json
+import math
 import pathlib
 import sys
 import time
@@ -62,6 +73,17 @@ FORMATS = {
                     "io_mesh_stl")],
     },
 }
+# The formats only Blender reads (file mode only): import and export as one scene. glTF is
+# written as one binary .glb, a file that appears at once (a .gltf has a .bin beside it).
+SCENE_FORMATS = {
+    # glTF keeps a vertex apart for each face where normals differ: merged back on import
+    ".glb": {"import": [("import_scene.gltf", {"merge_vertices": True}, "io_scene_gltf2")],
+             "export": [("export_scene.gltf", {"export_format": 'GLB'}, "io_scene_gltf2")]},
+    ".fbx": {"import": [("import_scene.fbx", {}, "io_scene_fbx")],
+             "export": [("export_scene.fbx", {}, "io_scene_fbx")]},
+}
+SCENE_FORMATS[".gltf"] = {"import": SCENE_FORMATS[".glb"]["import"]}
+ALL_FORMATS = {**FORMATS, **SCENE_FORMATS}
 
 
 def _operator(path):
@@ -83,7 +105,7 @@ def _coerce(prop, value):
 def _call(kind, suffix, filepath):
     """Runs the first available importer/exporter for `suffix`."""
     tried = []
-    for path, kwargs, legacy_addon in FORMATS[suffix][kind]:
+    for path, kwargs, legacy_addon in ALL_FORMATS[suffix][kind]:
         op = _operator(path)
         if op is None and legacy_addon is not None:
             import addon_utils
@@ -173,21 +195,42 @@ def parse_value(text, default):
     return type(default)(text)
 
 
-def parse_args(argv, defaults):
+def parse_args(argv, defaults, fields):
+    """The arguments and the settings they give; `fields` maps RemeshOptions field names to
+    setting keywords (esr-remesh's --set names)."""
     parser = argparse.ArgumentParser(prog="blender -b --python batch_remesh.py --",
-                                     description="Remesh every OBJ/PLY/STL file of a folder.")
-    parser.add_argument("in_dir", type=pathlib.Path)
-    parser.add_argument("out_dir", type=pathlib.Path)
+                                     description="Remesh every OBJ/PLY/STL file of a folder, "
+                                                 "or one file of any format Blender reads.")
+    parser.add_argument("in_dir", type=pathlib.Path, metavar="IN_DIR|IN_FILE")
+    parser.add_argument("out_dir", type=pathlib.Path, metavar="OUT_DIR|OUT_FILE")
     target = parser.add_mutually_exclusive_group()
     target.add_argument("--target-vertices", type=int, metavar="N",
                         help="output vertices per file (shared out among its objects)")
     target.add_argument("--ratio", type=float, help="output vertices over input vertices")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                        help=f"any setting (angles in radians): {', '.join(defaults)}")
+                        help=f"any setting (angles in radians): {', '.join(defaults)}, or "
+                             f"a RemeshOptions field: {', '.join(fields)}")
+    # esr-remesh's own flags, so that esr-batch passes one set of options to both
+    parser.add_argument("--feature-angle", type=float, metavar="DEG",
+                        help="crease angle in degrees")
+    parser.add_argument("--contrast", type=float, metavar="G", help="density contrast gamma")
+    parser.add_argument("--seed", type=int, metavar="S", help="random seed")
+    parser.add_argument("--no-regularize", action="store_true",
+                        help="skip the connectivity regularization")
+    parser.add_argument("--stats-json", type=pathlib.Path, metavar="FILE",
+                        help="with IN_FILE: write the stats of each object as JSON")
     args = parser.parse_args(argv)
     settings = {"apply_modifiers": False}
+    flags = {"feature_angle_rad": None if args.feature_angle is None
+             else math.radians(args.feature_angle),
+             "density_contrast": args.contrast, "random_seed": args.seed,
+             "regularize": False if args.no_regularize else None}
+    for field, value in flags.items():
+        if value is not None:
+            settings[fields[field]] = value
     for item in args.set:
         name, sep, value = item.partition("=")
+        name = fields.get(name, name)
         if not sep or name not in defaults:
             parser.error(f"--set {item!r}: expected NAME=VALUE with NAME one of the settings")
         try:
@@ -201,6 +244,15 @@ def parse_args(argv, defaults):
     return args, settings
 
 
+def _targets(objects, target_vertices):
+    """The target of each object: the file's shared out by vertex count (or none given)."""
+    counts = [len(o.data.vertices) for o in objects]
+    if target_vertices is None:
+        return [{} for _ in objects]
+    return [{"target_vertices": max(1, round(target_vertices * c / sum(counts)))}
+            for c in counts]
+
+
 def remesh_file(api, path, out_dir, target_vertices, settings):
     """Imports, remeshes and exports one file; returns its stats line."""
     clear_scene()
@@ -208,12 +260,8 @@ def remesh_file(api, path, out_dir, target_vertices, settings):
     objects = import_file(path)
     if not objects:
         raise ValueError("no mesh in the file")
-    counts = [len(o.data.vertices) for o in objects]
     results, lines = [], []
-    for obj, count in zip(objects, counts):
-        target = {}
-        if target_vertices is not None:
-            target["target_vertices"] = max(1, round(target_vertices * count / sum(counts)))
+    for obj, target in zip(objects, _targets(objects, target_vertices)):
         new_obj = api.remesh_object(obj, **settings, **target)
         results.append(new_obj)
         lines.append(stats_line(api, new_obj))
@@ -221,6 +269,49 @@ def remesh_file(api, path, out_dir, target_vertices, settings):
     export_file(results, out)
     prefix = f"{path.name}: " + ("; ".join(lines) if len(lines) > 1 else lines[0])
     return f"{prefix} [{time.monotonic() - start:.2f} s total] -> {out}"
+
+
+def remesh_in_place(api, objects, target_vertices, settings):
+    """Remeshes each mesh of `objects` once (objects sharing a mesh share its result) and gives
+    the objects the result's mesh: names, transforms, modifiers and everything else of the
+    objects stay. Returns {object name: stats}."""
+    stats, results = {}, {}
+    for obj, target in zip(objects, _targets(objects, target_vertices)):
+        original = obj.data
+        if original.name not in results:
+            new_obj = api.remesh_object(obj, **settings, **target)
+            results[original.name] = new_obj.data
+            stats[obj.name] = api.stored_stats(new_obj)
+            bpy.data.objects.remove(new_obj)
+        obj.data = results[original.name]
+    return stats
+
+
+def remesh_one_file(api, path, out, target_vertices, settings, stats_json=None):
+    """File mode: remeshes every mesh of `path` in place and writes the file to `out` (a .blend
+    as it is, an imported file in `out`'s format); returns {object name: stats}."""
+    suffix = path.suffix.lower()
+    if suffix == ".blend":
+        bpy.ops.wm.open_mainfile(filepath=str(path))
+        objects = [o for o in bpy.data.objects if o.type == 'MESH']
+    elif suffix in ALL_FORMATS:
+        clear_scene()
+        objects = import_file(path)
+    else:
+        raise ValueError(f"{path.name}: not a format this script reads "
+                         f"(.blend, {', '.join(ALL_FORMATS)})")
+    if not objects:
+        raise ValueError(f"{path.name}: no mesh in the file")
+    stats = remesh_in_place(api, objects, target_vertices, settings)
+    if suffix == ".blend":
+        bpy.ops.wm.save_as_mainfile(filepath=str(out), copy=True)
+    elif out.suffix.lower() in FORMATS:
+        export_file(objects, out)
+    else:
+        _call("export", out.suffix.lower(), out)  # the whole scene
+    if stats_json is not None:
+        stats_json.write_text(json.dumps({"objects": stats}, default=float))
+    return stats
 
 
 def stats_line(api, new_obj):
@@ -237,7 +328,20 @@ def main(argv):
         print(f"batch_remesh: cannot load the add-on: {type(exc).__name__}: {exc}",
               file=sys.stderr)
         return 2
-    args, settings = parse_args(argv, properties.default_settings())
+    fields = {option["name"]: option["keyword"] for option in properties.OPTIONS}
+    args, settings = parse_args(argv, properties.default_settings(), fields)
+    if args.in_dir.is_file():
+        try:
+            stats = remesh_one_file(api, args.in_dir, args.out_dir, args.target_vertices,
+                                    settings, args.stats_json)
+        except Exception as exc:
+            print(f"batch_remesh: {args.in_dir.name}: {type(exc).__name__}: {exc}",
+                  file=sys.stderr, flush=True)
+            return 1
+        for name, object_stats in stats.items():
+            print(f"{args.in_dir.name}: {name}: {api.summary(object_stats)} -> {args.out_dir}",
+                  flush=True)
+        return 0
     files = sorted(p for p in args.in_dir.iterdir()
                    if p.is_file() and p.suffix.lower() in FORMATS) if args.in_dir.is_dir() else []
     if not files:

@@ -27,7 +27,9 @@ import dataclasses
 from dataclasses import dataclass
 
 HERE = pathlib.Path(__file__).resolve().parent
-# esr-remesh's lines on stderr end with the reason; the last few are kept in a failure's message
+# A failure's message: the last line on stderr from esr-remesh or batch_remesh.py (Blender
+# prints its own lines around it), else the last few lines
+MESSAGE_PREFIXES = ("esr-remesh:", "batch_remesh:")
 MESSAGE_LINES = 3
 
 
@@ -126,7 +128,8 @@ def _message(stderr_file):
     stderr_file.seek(0)
     lines = [line.strip() for line in stderr_file.read().decode("utf-8", "replace").splitlines()]
     lines = [line for line in lines if line and not line.startswith("usage:")]
-    return " / ".join(lines[-MESSAGE_LINES:])
+    ours = [line for line in lines if line.startswith(MESSAGE_PREFIXES)]
+    return ours[-1] if ours else " / ".join(lines[-MESSAGE_LINES:])
 
 
 def _wait(process, time_limit_s):
