@@ -3,13 +3,15 @@ bench/batch_throughput.py): eleven models of ../shared/models as they are, five 
 in the other formats (OBJ, PLY, binary STL, OFF), three bad files, and one input large enough
 to exceed TIME_LIMIT_S at TARGET (the feline subdivided once: 399k faces, 33 s of CPU on the
 machine it was chosen on, while the largest good file takes 1.4 s)."""
-import importlib.util
 import pathlib
 import struct
+import sys
 
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "bench"))
+import subdivide_off as subdivide  # noqa: E402  (its OFF reader and midpoint subdivision)
 TARGET = 200
 TIME_LIMIT_S = 20.0
 MODELS = ("anchor", "blobby_3cc", "cow", "elephant", "elephant-with-holes", "fandisk", "helmet",
@@ -26,14 +28,6 @@ BAD = {
                     "the mesh has no faces"),
 }
 SLOW = "slow/feline_subdivided.off"
-
-
-def _subdivision():
-    spec = importlib.util.spec_from_file_location("esr_subdivide_off",
-                                                  ROOT / "bench" / "subdivide_off.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def write_off(path, points, faces):
@@ -74,7 +68,6 @@ WRITERS = {".off": write_off, ".obj": write_obj, ".ply": write_ply, ".stl": writ
 def make(folder, models_dir, slow=True):
     """Writes the folder; returns {"good": [paths], "bad": {path: message}, "slow": path}."""
     folder = pathlib.Path(folder)
-    subdivide = _subdivision()
     for sub in ("scaled", "bad", "slow"):
         (folder / sub).mkdir(parents=True, exist_ok=True)
     good = []
