@@ -146,15 +146,7 @@ def _wait(process, time_limit_s):
     timer = threading.Timer(time_limit_s, kill)
     timer.start()
     try:
-        while True:
-            try:
-                _, status, usage = os.wait4(process.pid, 0)
-                break
-            except ChildProcessError:  # reaped elsewhere: nothing left to measure
-                status, usage = 0, None
-                break
-            except InterruptedError:
-                continue
+        _, status, usage = os.wait4(process.pid, 0)  # Python retries it after a signal (PEP 475)
     finally:
         timer.cancel()
     process.returncode = os.waitstatus_to_exitcode(status)  # Popen must not wait again
@@ -177,8 +169,7 @@ def run_job(job):
                                        stdout=subprocess.DEVNULL, stderr=stderr)
             code, usage, timed_out = _wait(process, job.time_limit_s)
             record["seconds"] = round(time.monotonic() - clock, 3)
-            if usage is not None:
-                record["peak_memory_bytes"] = usage.ru_maxrss * 1024  # kB on Linux
+            record["peak_memory_bytes"] = usage.ru_maxrss * 1024  # kB on Linux
             if timed_out:
                 record["message"] = f"exceeded the time limit of {job.time_limit_s:g} s"
                 return Outcome(record)
