@@ -43,7 +43,7 @@ class Progress:
         self.failed += record["status"] != "ok"
         if self.tty:
             line = file_line(record) if record["status"] != "ok" else None
-            if line:  # failures stay on screen above the bar
+            if line:  # failures stay on screen above the progress bar
                 self.stream.write("\r\x1b[K" + line + "\n")
             self.stream.write("\r\x1b[K" + self.status())
         else:
@@ -51,7 +51,7 @@ class Progress:
         self.stream.flush()
 
     def note(self, text):
-        """A line above the bar (a retry, a lost worker)."""
+        """A line above the progress bar (a retry, a lost worker)."""
         self.stream.write(("\r\x1b[K" if self.tty else "") + text + "\n")
         if self.tty:
             self.stream.write(self.status())
