@@ -8,6 +8,7 @@
 #include "esr/io/mesh_io.h"
 #include "esr/core/options.h"
 #include "esr/core/progress.h"
+#include "esr/pipeline/memory_guard.h"
 #include "esr/pipeline/remesh.h"
 #include "esr/metrics/stats_report.h"
 
@@ -355,6 +356,16 @@ PYBIND11_MODULE(esr_native, m)
         });
         return s + ")";
     });
+
+    m.def(
+        "memory_estimate",
+        [](std::size_t input_faces, std::int64_t target_vertices) {
+            return esr::memory_needed(input_faces, target_vertices);
+        },
+        py::arg("input_faces"), py::arg("target_vertices"),
+        "Bytes of memory a remesh of `input_faces` triangles to `target_vertices` vertices needs "
+        "at its peak: the estimate remesh() checks against the machine's memory before it "
+        "starts (esr-batch runs files side by side while their estimates fit).");
 
     m.def(
         "validate_mesh", &validate_mesh_arrays,

@@ -101,3 +101,17 @@ def test_set_reaches_options_and_tuning_values(cli, models, tmp_path):
     assert r.returncode == 2 and "'nope'" in r.stderr
     r, _ = remesh("bad.off", "wedge_angle_deg=200")
     assert r.returncode == 2 and "wedge_angle_deg" in r.stderr and "200" in r.stderr
+
+
+def test_check_validates_the_options_and_touches_no_file(cli, tmp_path):
+    """--check runs the option checks of a remesh (esr-batch relies on it before starting)."""
+    r = run(cli, "--check", "--target-vertices", 500, "--contrast", 1, "--set", "area_steps=3")
+    assert (r.returncode, r.stdout, r.stderr) == (0, "", "")
+    for args, expected in [(("--target-vertices", 0), "--target-vertices must be > 0"),
+                           (("--target-vertices", 10, "--set", "area_steps=0"), "area_steps must be in"),
+                           (("--contrast", 1), "give --target-vertices N"),
+                           (("--target-vertices", 10, "--bogus"), "unknown option '--bogus'"),
+                           (("--target-vertices", 10, tmp_path / "a.off"), "--check takes no files")]:
+        r = run(cli, "--check", *args)
+        assert r.returncode == 2 and expected in r.stderr, (args, r.stderr)
+    assert list(tmp_path.iterdir()) == []
