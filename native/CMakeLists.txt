@@ -3,6 +3,7 @@
 add_library(esr_core STATIC
   # core: the mesh type, options, errors, progress, records
   esr/core/options.cpp
+  esr/core/tuning.cpp
   esr/core/record.cpp
   # io: reading, validating and writing meshes
   esr/io/mesh_io.cpp
@@ -21,12 +22,19 @@ add_library(esr_core STATIC
   esr/tracking/patch_pool.cpp
   esr/tracking/work_mesh.cpp
   esr/tracking/surface_map.cpp
-  # pipeline: local operations, relocation, the four stages and the driver
+  # pipeline: local operations, relocation and its lanes, the four stages, the final repair and
+  # the driver
   esr/pipeline/local_ops.cpp
   esr/pipeline/relocation.cpp
-  esr/pipeline/area_remeshing.cpp
+  esr/pipeline/relocation_lanes.cpp
+  esr/pipeline/delaunay_flips.cpp
   esr/pipeline/vertex_count.cpp
+  esr/pipeline/area_remeshing.cpp
   esr/pipeline/regularization.cpp
+  esr/pipeline/angle_smoothing.cpp
+  esr/pipeline/final_repair.cpp
+  esr/pipeline/memory_guard.cpp
+  esr/pipeline/remesh_stats.cpp
   esr/pipeline/remesh.cpp
 )
 target_include_directories(esr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -56,6 +64,18 @@ if(ESR_BUILD_PYTHON)
     # every Blender").
     BUILD_RPATH "$ORIGIN"
     INSTALL_RPATH "$ORIGIN")
+
+  # esr-batch (docs/DESIGN.md, "Batches"): the package copied beside the module, and a
+  # launcher in bin/ that runs it with the interpreter the module is built for. configure_file
+  # makes CMake copy a file again whenever it changes.
+  foreach(file __init__.py __main__.py cli.py inputs.py mesh_size.py job.py manifest.py
+               local_pool.py dask_pool.py progress.py)
+    configure_file(python/esr_batch/${file} ${CMAKE_BINARY_DIR}/python/esr_batch/${file} COPYONLY)
+  endforeach()
+  configure_file(python/esr-batch.in ${CMAKE_BINARY_DIR}/launcher/esr-batch @ONLY)
+  file(COPY ${CMAKE_BINARY_DIR}/launcher/esr-batch DESTINATION ${CMAKE_BINARY_DIR}/bin
+       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                        WORLD_READ WORLD_EXECUTE)
 endif()
 
 # Measurement tools (they only report; speed goals are not tests).

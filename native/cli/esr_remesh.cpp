@@ -3,8 +3,10 @@
 //   esr-remesh INPUT OUTPUT --target-vertices N [...]   remesh INPUT, write OUTPUT
 //   esr-remesh --stats ORIGINAL [OTHER]   quality of one mesh, or of OTHER against ORIGINAL,
 //                                         as one JSON object on stdout
+//   esr-remesh --check [...]              check the remeshing options, remesh nothing
 //
 // Exit status: 0 success, 2 bad input or usage (message on stderr), 1 internal error.
+#include "esr/core/angles.h"
 #include "esr/core/errors.h"
 #include "esr/io/mesh_io.h"
 #include "esr/pipeline/remesh.h"
@@ -69,11 +71,12 @@ std::string usage()
            "                  [--density-weights FILE] [--stats-json FILE] [--seed S] [--no-regularize]\n"
            "                  [--features-out FILE.obj] [--set NAME=VALUE ...]\n"
            "       esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
+           "       esr-remesh --check --target-vertices N [...]\n"
            "\n"
            "  INPUT OUTPUT              remesh INPUT into OUTPUT (format from the extension)\n"
            "  --target-vertices N       number of output vertices (> 0)\n"
            "  --feature-angle DEG       crease angle between face normals, degrees (" +
-           number_text(d.feature_angle_rad / esr::kRadiansPerDegree) +
+           number_text(esr::degrees(d.feature_angle_rad)) +
            ")\n"
            "  --contrast G              curvature adaptivity gamma, 0 = uniform (" +
            number_text(d.density_contrast) +
@@ -89,7 +92,8 @@ std::string usage()
            "  --no-regularize           skip the connectivity regularization\n"
            "  --features-out FILE.obj   write the creases and corners found in INPUT (OBJ lines and\n"
            "                            points over its vertices; Blender imports it) to check them\n"
-           "  --set NAME=VALUE          any option below (angles in radians), e.g. --set angle_iterations=10\n"
+           "  --set NAME=VALUE          any option below (angles in radians), e.g. --set angle_iterations=10,\n"
+           "                            or a tuning value of esr/core/tuning.h (angles in degrees)\n"
            "\n"
            "  --stats ORIGINAL [OTHER]  print the quality of ORIGINAL, or of OTHER against ORIGINAL\n"
            "                            (with Hausdorff and RMS distances over ORIGINAL's bbox diagonal)\n"
@@ -101,6 +105,10 @@ std::string usage()
            std::to_string(esr::DistanceOptions{}.random_seed) +
            ")\n"
            "  --compact                 JSON on one line\n"
+           "\n"
+           "  --check                   check the remeshing options as a run would, read and write\n"
+           "                            nothing: exit 0 when they are valid, 2 naming the first\n"
+           "                            bad one (esr-batch checks its options so before it starts)\n"
            "  --help, --version\n"
            "\n"
            "Options (NAME=default, range):\n" +
@@ -153,8 +161,31 @@ std::vector<double> read_weights(const std::string& path)
     return w;
 }
 
-// --set NAME=VALUE for any RemeshOptions field (the names of RemeshOptions.field_names()).
-void set_option(esr::RemeshOptions& options, const std::string& assignment)
+// `text` read into `field` (a bool, a number or an integer), for --set NAME=VALUE.
+template <class T>
+void assign(T& field, const std::string& name, const std::string& text)
+{
+    if constexpr (std::is_same_v<T, bool>) {
+        if (text != "true" && text != "false" && text != "1" && text != "0")
+            throw UsageError("--set " + name + " needs true or false, got '" + text + "'");
+        field = text == "true" || text == "1";
+    } else if constexpr (std::is_floating_point_v<T>) {
+        field = parse_real("--set " + name, text);
+    } else {
+        try {
+            std::size_t used = 0;
+            const long long v = std::stoll(text, &used);
+            if (used != text.size()) throw std::invalid_argument(text);
+            field = static_cast<T>(v);
+        } catch (const std::exception&) {
+            throw UsageError("--set " + name + " needs an integer, got '" + text + "'");
+        }
+    }
+}
+
+// --set NAME=VALUE for any RemeshOptions field (the names of RemeshOptions.field_names()) or
+// any tuning value (esr/core/tuning.h: not user options, but a benchmark may measure others).
+void set_option(esr::RemeshOptions& options, esr::Tuning& tuning, const std::string& assignment)
 {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos) throw UsageError("--set needs NAME=VALUE, got '" + assignment + "'");
@@ -163,33 +194,22 @@ void set_option(esr::RemeshOptions& options, const std::string& assignment)
     esr::for_each_option([&](const auto& spec) {
         if (name != spec.name) return;
         found = true;
-        const auto member = spec.member;
-        using T = std::remove_reference_t<decltype(options.*member)>;
-        if constexpr (std::is_same_v<T, bool>) {
-            if (text != "true" && text != "false" && text != "1" && text != "0")
-                throw UsageError("--set " + name + " needs true or false, got '" + text + "'");
-            options.*member = text == "true" || text == "1";
-        } else if constexpr (std::is_floating_point_v<T>) {
-            options.*member = parse_real("--set " + name, text);
-        } else {
-            try {
-                std::size_t used = 0;
-                const long long v = std::stoll(text, &used);
-                if (used != text.size()) throw std::invalid_argument(text);
-                options.*member = static_cast<T>(v);
-            } catch (const std::exception&) {
-                throw UsageError("--set " + name + " needs an integer, got '" + text + "'");
-            }
-        }
+        assign(options.*spec.member, name, text);
     });
-    if (!found) throw UsageError("--set: no option named '" + name + "'");
+    esr::for_each_tuning([&](const char* field, auto member) {
+        if (name != field) return;
+        found = true;
+        assign(tuning.*member, name, text);
+    });
+    if (!found) throw UsageError("--set: no option or tuning value named '" + name + "'");
 }
 
 // The features remesh() will keep, for the eye: every vertex of the input as read, each feature
 // edge as an OBJ line, each corner as an OBJ point.
-void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options, const std::string& path)
+void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options, const esr::Tuning& tuning,
+                    const std::string& path)
 {
-    const esr::Features features = esr::detect_features(mesh, esr::feature_options(options, mesh));
+    const esr::Features features = esr::detect_features(mesh, esr::feature_options(options, mesh, tuning));
     std::ofstream out(path);
     if (!out) throw esr::RemeshError("cannot write '" + path + "'");
     out << "# esr-remesh features: " << features.feature_edge_count << " feature edges, " << features.corner_count
@@ -209,15 +229,24 @@ void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options,
     if (!out) throw esr::RemeshError("cannot write '" + path + "'");
 }
 
-int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options, bool target_given,
-               const std::string& weights_path, const std::string& stats_path, const std::string& features_path)
+// The checks of the options a run makes before it reads anything (--check makes only these).
+void check_remesh_options(const esr::RemeshOptions& options, const esr::Tuning& tuning, bool target_given)
 {
-    if (files.size() != 2) throw UsageError("remeshing takes INPUT and OUTPUT");
     if (!target_given) throw UsageError("give --target-vertices N");
     if (options.target_vertex_count <= 0)
         throw esr::InvalidInputError("--target-vertices must be > 0, got " + std::to_string(options.target_vertex_count));
+    esr::validate(options);
+    esr::validate(tuning);
+}
+
+int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options, const esr::Tuning& tuning,
+               bool target_given, const std::string& weights_path, const std::string& stats_path,
+               const std::string& features_path)
+{
+    if (files.size() != 2) throw UsageError("remeshing takes INPUT and OUTPUT");
+    check_remesh_options(options, tuning, target_given);
     const esr::InputMesh input = esr::read_mesh(files[0]);
-    if (!features_path.empty()) write_features(input.mesh, options, features_path);
+    if (!features_path.empty()) write_features(input.mesh, options, tuning, features_path);
     std::vector<double> weights;
     if (!weights_path.empty()) {
         const std::vector<double> given = read_weights(weights_path);
@@ -225,9 +254,9 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
             throw esr::InvalidInputError("'" + weights_path + "' has " + std::to_string(given.size()) +
                                          " weights for " + std::to_string(input.report.input_vertex_count) +
                                          " input vertices");
-        for (auto i : input.input_vertex_of) weights.push_back(given[static_cast<std::size_t>(i)]);
+        weights = esr::per_mesh_vertex(input, given);
     }
-    const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights);
+    const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights, nullptr, tuning);
     esr::write_mesh(result.mesh, files[1]);
     const esr::Record record = esr::remesh_stats_record(result.stats);
     if (!stats_path.empty()) {
@@ -245,9 +274,10 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
 int run(const std::vector<std::string>& args)
 {
     std::vector<std::string> files;
-    bool stats = false, compact = false, target_given = false;
+    bool stats = false, compact = false, target_given = false, check = false;
     esr::DistanceOptions distance;
     esr::RemeshOptions options;
+    esr::Tuning tuning;
     std::string weights_path, stats_path, features_path;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
@@ -263,6 +293,8 @@ int run(const std::vector<std::string>& args)
             return kExitOk;
         } else if (a == "--stats") {
             stats = true;
+        } else if (a == "--check") {
+            check = true;
         } else if (a == "--samples") {
             distance.min_area_samples = parse_count(a, value());
         } else if (a == "--seed") {
@@ -278,7 +310,7 @@ int run(const std::vector<std::string>& args)
             }
             target_given = true;
         } else if (a == "--feature-angle") {
-            options.feature_angle_rad = parse_real(a, value()) * M_PI / 180.0;
+            options.feature_angle_rad = esr::radians(parse_real(a, value()));
         } else if (a == "--contrast") {
             options.density_contrast = parse_real(a, value());
         } else if (a == "--density-weights") {
@@ -290,7 +322,7 @@ int run(const std::vector<std::string>& args)
         } else if (a == "--no-regularize") {
             options.regularize = false;
         } else if (a == "--set") {
-            set_option(options, value());
+            set_option(options, tuning, value());
         } else if (a == "--compact") {
             compact = true;
         } else if (!a.empty() && a[0] == '-') {
@@ -299,7 +331,12 @@ int run(const std::vector<std::string>& args)
             files.push_back(a);
         }
     }
-    if (!stats) return run_remesh(files, options, target_given, weights_path, stats_path, features_path);
+    if (check) {
+        if (!files.empty()) throw UsageError("--check takes no files");
+        check_remesh_options(options, tuning, target_given);
+        return kExitOk;
+    }
+    if (!stats) return run_remesh(files, options, tuning, target_given, weights_path, stats_path, features_path);
     if (files.empty() || files.size() > 2) throw UsageError("--stats takes one or two mesh files");
 
     const esr::InputMesh original = esr::read_mesh(files[0]);

@@ -2,8 +2,11 @@
 // definition of each of them (for_each_option): its range, label, description, unit and level.
 // validate(), the Python module's RemeshOptions.field_info(), the Blender add-on's properties
 // and panels, the CLI's usage text and the README's settings table are all made from it, so a
-// new option is a field here, its definition below, and its use in the core.
+// new option is a field here, its definition below, and its use in the core. Defaults are the
+// paper's where it gives them, else measured (docs/DESIGN.md#defaults-that-differ-from-the-paper).
 #pragma once
+
+#include "esr/core/units.h"
 
 #include <cstdint>
 #include <limits>
@@ -12,12 +15,11 @@
 namespace esr {
 
 struct RemeshOptions {
-    std::int64_t target_vertex_count = 0;  // N_target, §3.4; 0 keeps the input's count
+    std::int64_t target_vertex_count = 0;  // N_target, paper §3.4; 0 keeps the input's count
     double feature_angle_rad = 1.0471975511965976;  // theta_feat 60 deg: crease if face normals differ more
     bool keep_boundaries = true;  // sharp turns of open boundaries stay as fixed corners
-    // theta_smth 54 deg (Eq. 1) and theta_dist 72 deg (Eq. 2): measured against 45 / 60 deg
-    // (README "Fidelity thresholds"): fewer irregular vertices and larger angles on every paper
-    // model, the cow's Hausdorff error still below the paper's on six seeds
+    // theta_smth 54 deg (Eq. 1) and theta_dist 72 deg (Eq. 2), measured against 45 / 60 deg and
+    // others (docs/DESIGN.md#fidelity-thresholds)
     double smoothness_angle_rad = 0.9424777960769379;
     double distance_angle_rad = 1.2566370614359172;
     double curvature_alpha = 0.5;        // alpha in Psi = 1/(alpha|K| + beta H^2), beta = 1 - alpha
@@ -26,15 +28,13 @@ struct RemeshOptions {
     int density_smoothing_iterations = 5;  // k_smooth Laplacian passes on Psi
     int area_steps = 6;                  // n_step, paper 5-10
     int area_iterations_per_step = 2;    // n_area, paper 1-3
-    bool regularize = true;              // §5 connectivity regularization
+    bool regularize = true;              // paper §5 connectivity regularization
     int angle_iterations = 6;            // m_step, paper 5-10
-    int regularization_rounds = 3;       // stage 3 + stage 4 alternations (paper: one; README)
-    double patch_lifetime_factor = 1.0;  // tau, §4.4: x result face count (paper 0.1-0.3; 1 measured 2x faster)
+    int regularization_rounds = 3;       // stage 3 + stage 4 alternations (paper: one; docs/DESIGN.md#rounds)
+    double patch_lifetime_factor = 1.0;  // tau, paper §4.4: x result face count (paper 0.1-0.3; docs/DESIGN.md#patch-lifetime)
     std::uint64_t random_seed = 42;      // walks and visiting orders are reproducible
-    double corner_angle_rad = 0.7853981633974483;  // theta_corner 45 deg: a feature curve turning more has a corner
+    double corner_angle_rad = 0.7853981633974483;  // theta_corner 45 deg: a feature curve turning more has a corner (docs/DESIGN.md#corners)
 };
-
-constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
 
 /// What an option's number measures: how interfaces show it (and Blender's property subtype).
 enum class OptionUnit {
@@ -68,7 +68,7 @@ struct OptionSpec {
     /// An angle given here in degrees; stored, checked and passed on in radians.
     constexpr OptionSpec degrees(double lo, double hi) const
     {
-        return ranged(OptionUnit::Angle, lo * kRadiansPerDegree, hi * kRadiansPerDegree);
+        return ranged(OptionUnit::Angle, radians(lo), radians(hi));
     }
     constexpr OptionSpec slider(T lo, T hi) const
     {

@@ -24,10 +24,6 @@ void OpCounts::count(OpRefusal r)
 
 namespace {
 
-// An edge shorter than this times the mean of its removed end's other edges is "tiny" (see
-// check_collapse): no edge of a remesh is, only the seams of the input.
-constexpr double kTinyEdgeRatio = 0.05;
-
 Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c)
 {
     Vec3 n = (b - a) % (c - a);
@@ -53,16 +49,16 @@ bool LocalOps::face_admissible(TriMesh::VertexHandle a, const Vec3& xa, TriMesh:
 }
 
 bool LocalOps::bridge_ok(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::VertexHandle q, const Vec3& xq,
-                         TriMesh::VertexHandle third) const
+                         TriMesh::VertexHandle apex) const
 {
     if (work_.type(p) == VertexType::Smooth || work_.type(q) == VertexType::Smooth) return true;
-    return edge_near_surface(p, xp, q, xq, third);
+    return edge_near_surface(p, xp, q, xq, apex);
 }
 
 bool LocalOps::edge_near_surface(TriMesh::VertexHandle p, const Vec3& xp, TriMesh::VertexHandle q, const Vec3& xq,
-                                 TriMesh::VertexHandle third) const
+                                 TriMesh::VertexHandle apex) const
 {
-    const auto mid = map_.lift(work_, {p, q, third}, {0.5, 0.5, 0.0}, 0);
+    const auto mid = map_.lift(work_, {p, q, apex}, {0.5, 0.5, 0.0}, 0);
     if (!mid) return false;
     const double gap = (map_.position(*mid) - 0.5 * (xp + xq)).norm();
     return gap <= 0.5 * (xq - xp).norm() * std::tan(0.25 * fidelity_.theta_distance_rad);
@@ -94,8 +90,9 @@ bool flip_raises_min_angle(const TriMesh& m, TriMesh::EdgeHandle e, double min_g
     return after > before && fast_atan2(after, 1.0) > fast_atan2(before, 1.0) + min_gain_rad;
 }
 
-OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_gain_rad, bool repair)
+OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, FlipRule rule, FaceRule faces)
 {
+    const bool repair = faces == FaceRule::Repair;
     TriMesh& m = work_.mesh;
     auto refuse = [&](OpRefusal r) {
         stats_.flips.count(r);
@@ -125,7 +122,7 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_ga
     if (!(orient2d(pd, pb, pc) > tol && orient2d(pc, pa, pd) > tol)) return refuse(OpRefusal::Geometry);
 
     // the Delaunay rule: the smallest angle must grow
-    if (require_gain && !flip_raises_min_angle(m, e, min_gain_rad)) return refuse(OpRefusal::NoGain);
+    if (rule == FlipRule::RaisesMinAngle && !flip_raises_min_angle(m, e, min_gain_rad_)) return refuse(OpRefusal::NoGain);
 
     // no fold-over against the faces they replace (area-weighted, so that a degenerate cap,
     // whose own normal means nothing, does not block its repair), then fidelity
@@ -133,8 +130,7 @@ OpRefusal LocalOps::flip(TriMesh::EdgeHandle e, bool require_gain, double min_ga
     if (!((unit_normal(xc, xa, xd) | old_n) > 0.0) || !((unit_normal(xd, xb, xc) | old_n) > 0.0))
         return refuse(OpRefusal::Geometry);
     // Flips must give admissible faces: letting every flip be merely "no worse" (as collapses
-    // may) measured a higher Hausdorff error on the cow (6.4e-3 against 5.4e-3); only the
-    // repair of caps may.
+    // may) raised the Hausdorff error (docs/DESIGN.md#no-worse-rules); only the repair of caps may.
     const double old_error = repair ? std::max(face_error(m.face_handle(h)), face_error(m.face_handle(o))) : 1.0;
     bool faithful = face_admissible(c, xc, a, xa, d, xd, old_error) && face_admissible(d, xd, b, xb, c, xc, old_error);
     if (!faithful && repair) {
@@ -175,7 +171,7 @@ bool LocalOps::face_is_admissible(TriMesh::FaceHandle f) const
     return face_admissible(v[0], m.point(v[0]), v[1], m.point(v[1]), v[2], m.point(v[2]));
 }
 
-OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created, double max_error)
+OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created, std::optional<double> max_error)
 {
     TriMesh& m = work_.mesh;
     auto refuse = [&](OpRefusal r) {
@@ -221,7 +217,7 @@ OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created,
         f.n[0] = map_.normal_facing(type, sp, curve, arc, -1, nf);
         f.n[1] = map_.normal_facing(work_, v1, nf);
         f.n[2] = map_.normal_facing(work_, v2, nf);
-        if (max_error >= 0.0) return fidelity_error(f, fidelity_) < max_error;
+        if (max_error) return fidelity_error(f, fidelity_) < *max_error;
         return is_admissible(f, fidelity_, map_.min_twice_area());
     };
     const Vec3 n_left = unit_normal(xa, xb, xc);
@@ -257,7 +253,9 @@ OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created,
 // ---------------------------------------------------------------------------------------------
 // collapse
 
-OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle, bool repair) const
+// Topology (the link condition, OpenMesh's boundary rules, the valences that result) and the
+// feature rules of collapse(h) (docs/DESIGN.md#local-operations).
+OpRefusal LocalOps::check_collapse_connectivity(TriMesh::HalfedgeHandle h) const
 {
     const TriMesh& m = work_.mesh;
     const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
@@ -277,7 +275,7 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
     for (auto x : {c, d})
         if (x.is_valid() && valence(m, x) - 1 < min_valence(x)) return OpRefusal::Topology;
 
-    // feature rules (ALGORITHM.md §13.4 rule 3)
+    // feature rules: a corner never goes, a curve vertex only along its own curve
     const VertexType ta = work_.type(a), tb = work_.type(b);
     if (ta == VertexType::Corner) return OpRefusal::Feature;
     if (ta == VertexType::Curve) {
@@ -293,14 +291,22 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
         const auto eb = m.edge_handle(find_halfedge(m, b, x));
         if (work_.is_feature(ea) && work_.is_feature(eb)) return OpRefusal::Feature;
     }
+    return OpRefusal::None;
+}
 
-    // geometry and fidelity of every face that had a and keeps existing, now with b
+// Geometry and fidelity of collapse(h): every face that had a = from(h) and keeps existing, now
+// with b = to(h).
+OpRefusal LocalOps::check_collapse_faces(TriMesh::HalfedgeHandle h, double* min_angle, FaceRule faces) const
+{
+    const bool repair = faces == FaceRule::Repair;
+    const TriMesh& m = work_.mesh;
+    const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+    const auto o = m.opposite_halfedge_handle(h);
     const Vec3 xb = m.point(b);
     // An edge far shorter than a's others joins two vertices that are one point of the surface
     // (seams of scans and CAD exports): the collapse moves M by at most its length, and the
     // normals of the needles around it say nothing, so only topology and fold-over decide.
-    // Camel (its seam at x = 0 has four vertices within 3e-4 of one another): min angle 1.1 ->
-    // 2.1 deg over 3 seeds; the paper's six models do not change.
+    // (docs/DESIGN.md#tiny-edges)
     int tiny_state = -1;  // computed when a test would refuse
     auto tiny = [&] {
         if (tiny_state < 0) {
@@ -311,7 +317,7 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
                     others += (m.point(w) - m.point(a)).norm();
                     ++n;
                 }
-            tiny_state = n > 0 && (xb - m.point(a)).norm() < kTinyEdgeRatio * others / n;
+            tiny_state = n > 0 && (xb - m.point(a)).norm() < tiny_edge_ratio_ * others / n;
         }
         return tiny_state == 1;
     };
@@ -357,9 +363,15 @@ OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle,
     return OpRefusal::None;
 }
 
-OpRefusal LocalOps::collapse(TriMesh::HalfedgeHandle h, bool repair)
+OpRefusal LocalOps::check_collapse(TriMesh::HalfedgeHandle h, double* min_angle, FaceRule faces) const
 {
-    const OpRefusal r = check_collapse(h, nullptr, repair);
+    const OpRefusal r = check_collapse_connectivity(h);
+    return r != OpRefusal::None ? r : check_collapse_faces(h, min_angle, faces);
+}
+
+OpRefusal LocalOps::collapse(TriMesh::HalfedgeHandle h, FaceRule faces)
+{
+    const OpRefusal r = check_collapse(h, nullptr, faces);
     if (r != OpRefusal::None) {
         stats_.collapses.count(r);
         return r;
@@ -398,13 +410,13 @@ void LocalOps::apply_collapse(TriMesh::HalfedgeHandle h)
     stats_.collapses.count(OpRefusal::None);
 }
 
-OpRefusal LocalOps::collapse_edge(TriMesh::EdgeHandle e, bool repair)
+OpRefusal LocalOps::collapse_edge(TriMesh::EdgeHandle e, FaceRule faces)
 {
     TriMesh& m = work_.mesh;
     const auto h0 = m.halfedge_handle(e, 0), h1 = m.halfedge_handle(e, 1);
     double angle0 = -1.0, angle1 = -1.0;
-    const OpRefusal r0 = check_collapse(h0, &angle0, repair);
-    const OpRefusal r1 = check_collapse(h1, &angle1, repair);
+    const OpRefusal r0 = check_collapse(h0, &angle0, faces);
+    const OpRefusal r1 = check_collapse(h1, &angle1, faces);
     if (r0 != OpRefusal::None && r1 != OpRefusal::None) {
         stats_.collapses.count(r0);
         return r0;

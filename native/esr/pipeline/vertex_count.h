@@ -1,4 +1,4 @@
-// esr/pipeline/vertex_count.h: stage 1 of paper §3.4 (ALGORITHM.md §13, §4.4): refine the regions that
+// esr/pipeline/vertex_count.h: stage 1 of paper §3.4 (docs/DESIGN.md#vertex-count): refine the regions that
 // violate the fidelity criteria, then reach the requested vertex count by rounds of splits or
 // collapses on independent edge sets, with one area-remeshing step before every round.
 #pragma once
@@ -33,10 +33,24 @@ private:
 struct VertexCountStats {
     int rounds = 0;
     std::size_t splits = 0, collapses = 0;
-    std::size_t refinement_splits = 0;       // §4.4
+    std::size_t refinement_splits = 0;       // refine_violating_regions
     std::size_t long_splits = 0;             // split_long_edges
     std::size_t inadmissible_faces_before = 0, inadmissible_faces_after = 0;
     bool reached = false;
+
+    template <class Visit>
+    static void for_each_field(Visit&& visit)
+    {
+        using S = VertexCountStats;
+        visit("rounds", &S::rounds);
+        visit("splits", &S::splits);
+        visit("collapses", &S::collapses);
+        visit("refinement_splits", &S::refinement_splits);
+        visit("long_splits", &S::long_splits);
+        visit("inadmissible_faces_before", &S::inadmissible_faces_before);
+        visit("inadmissible_faces_after", &S::inadmissible_faces_after);
+        visit("reached", &S::reached);
+    }
 };
 
 /// Up to 3 rounds: split the longest non-feature edge of every inadmissible face when that

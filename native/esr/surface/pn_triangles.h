@@ -1,10 +1,11 @@
 // esr/surface/pn_triangles.h: the smooth reconstruction of M_O, one cubic PN triangle per original face
-// (paper §2.1, Vlachos et al. 2001; ALGORITHM.md §3).
+// (paper §2.1, Vlachos et al. 2001), with straight creases and clamped bulges (docs/DESIGN.md#pn-surface).
 #pragma once
 
 #include "esr/surface/features.h"
 #include "esr/core/mesh.h"
 #include "esr/core/progress.h"
+#include "esr/core/tuning.h"
 
 #include <array>
 #include <vector>
@@ -26,14 +27,18 @@ struct PnOptions {
     /// (the tangent offset w_ij is clamped). Where M_O is coarse (the helmet's faces span half
     /// the model) unclamped PN patches sit 4e-2 diagonals off the mesh that Metro measures
     /// against; on fine meshes the clamp never acts. Infinity gives Vlachos' PN triangles.
-    double max_bulge_over_diagonal = 0.01;
+    double max_bulge_over_diagonal = Tuning{}.pn_max_bulge_over_diagonal;
+    /// The largest tilt of a corner normal against an edge that the edge curve follows.
+    double max_tilt_rad = radians(Tuning{}.pn_max_tilt_deg);
+    /// Edges whose faces' normals differ by more than this stay straight.
+    double straight_edge_angle_rad = radians(Tuning{}.pn_straight_edge_deg);
 };
 
 class PnSurface {
 public:
     /// Builds the patches from the corner (sector) normals of `features`. Feature and boundary
     /// edges get straight control points, so both faces of a crease meet on the original edge
-    /// (no PN crack, ALGORITHM.md §19) and a point on a feature edge is the same for either face.
+    /// (no PN crack) and a point on a feature edge is the same for either face.
     /// `progress`, when given, is polled for cancellation as it goes.
     PnSurface(const TriMesh& original, const Features& features, const PnOptions& options = {},
               Progress* progress = nullptr);

@@ -1,10 +1,11 @@
 // esr/tracking/parameterization.h: the overlapping local parameterization of paper §4.1-4.2
-// (ALGORITHM.md §8.1-8.4, §9): a patch of original faces that is a topological disk, flattened
+// (docs/DESIGN.md#tracking): a patch of original faces that is a topological disk, flattened
 // with its boundary on the unit circle and Floater's mean-value coordinates inside, and point
-// location by walking in it.
+// location by walking in it (paper §3.2).
 #pragma once
 
 #include "esr/core/mesh.h"
+#include "esr/core/tuning.h"
 #include "esr/surface/pn_triangles.h"
 
 #include <Eigen/Core>
@@ -45,7 +46,7 @@ enum class PatchFailure : std::uint8_t {
 const char* to_string(PatchFailure failure);
 
 struct PatchOptions {
-    std::size_t max_faces = 2000;  // P_max of ALGORITHM.md §17
+    std::size_t max_faces = Tuning{}.patch_max_faces;  // P_max
 };
 
 /// Builds patches; keeps scratch arrays sized to M_O so each build costs only its own size.
@@ -65,9 +66,16 @@ private:
     void remove(TriMesh::FaceHandle g);
     void trim_ears(const std::array<TriMesh::FaceHandle, 3>& keep);
     bool flatten(Patch& out, PatchFailure& failure);
+    // the steps of flatten (paper §4.2)
+    enum class Weights { MeanValue, Tutte };
+    int number_locally(Patch& out, TriMesh::HalfedgeHandle& boundary_start);  // boundary halfedges
+    bool trace_boundary(const Patch& out, TriMesh::HalfedgeHandle boundary_start, int boundary_halfedges);
+    void place_boundary(Patch& out);
+    bool weight_rows(const Patch& out, Weights weights, Eigen::MatrixXd& rhs);
+    bool place_interior(Patch& out, Weights weights);
     void reset();
 
-    const TriMesh& m_;
+    const TriMesh& original_;
     PatchOptions options_;
     std::vector<int> local_face_;     // original face -> index in members_, or -1
     std::vector<int> vertex_uses_;    // original vertex -> number of patch faces using it
@@ -82,6 +90,7 @@ private:
     std::vector<TriMesh::HalfedgeHandle> loop_;
     std::vector<char> on_boundary_;
     std::vector<int> interior_index_;
+    int n_interior_ = 0;
     std::vector<TriMesh::HalfedgeHandle> spokes_;  // one vertex's outgoing halfedges
     std::vector<double> half_tan_;                 // tan(alpha / 2) in the face of each
     std::vector<Eigen::Triplet<double>> entries_;

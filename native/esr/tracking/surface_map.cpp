@@ -8,17 +8,6 @@
 
 namespace esr {
 
-TrackingStats& TrackingStats::operator+=(const TrackingStats& o)
-{
-    lifts += o.lifts;
-    same_face_lifts += o.same_face_lifts;
-    patch_lifts += o.patch_lifts;
-    walk_faces_visited += o.walk_faces_visited;
-    walks_outside += o.walks_outside;
-    patch_failures += o.patch_failures;
-    return *this;
-}
-
 SurfaceMap::SurfaceMap(const TriMesh& original, const Features& features, const PnSurface& pn,
                        std::size_t patch_lifetime, std::uint64_t random_seed, PatchOptions patch_options)
     : original_(original), features_(features), pn_(pn), pool_(original, patch_lifetime, patch_options),
@@ -33,7 +22,7 @@ std::optional<SurfacePoint> SurfaceMap::lift(const WorkMesh& work, const std::ar
 {
     ++stats_.lifts;
     const SurfacePoint* s[3] = {&work.surface(u[0]), &work.surface(u[1]), &work.surface(u[2])};
-    // same original face: the map is affine there (§7 step 3)
+    // same original face: the map is affine there, no patch is needed
     if (s[0]->face == s[1]->face && s[1]->face == s[2]->face) {
         ++stats_.same_face_lifts;
         SurfacePoint out;
