@@ -19,8 +19,9 @@ PACKAGES=(
   libx11-6 libxi6 libxrender1 libxfixes3 libxkbcommon0 libsm6 libice6
   # Blender's window in the window test (tests/blender/test_window.py): a virtual X server,
   # input (xdotool), the screen's pixels (xwd, in x11-apps); xauth for xvfb-run
-  # (blend_samples/make_samples.py)
-  xvfb xauth xdotool x11-apps
+  # (blend_samples/make_samples.py); Mesa's GLX and its software renderer (llvmpipe), which
+  # draw the window without a GPU (libGL reaches them only through an alternative dependency)
+  xvfb xauth xdotool x11-apps libglx-mesa0 libgl1-mesa-dri
 )
 case "$HOST_CODENAME" in  # the 64-bit time_t transition renamed some libraries in trixie
   bookworm) PACKAGES+=(libxt6) ;;

@@ -2,7 +2,8 @@
 # Makes the other Debian release's root directory (see matrix_common.sh: a trixie root on a
 # Debian 12 host, a bookworm root on a Debian 13 host) with debootstrap, then installs into it,
 # through `scripts/setup_deps.sh --root` run inside it, its Blender, compiler, OpenMesh,
-# pybind11 and Python. Idempotent: a finished root is reused, and setup_deps.sh does nothing
+# pybind11 and Python, and what the window test runs there (Xvfb, xdotool, xwd, Mesa's
+# software OpenGL: the root's Blender opens its window on an Xvfb of its own). Idempotent: a finished root is reused, and setup_deps.sh does nothing
 # when every package is there. The .debs are kept in $ESR_CACHE/apt/<codename>, so a root made
 # again downloads nothing.
 #
