@@ -14,7 +14,8 @@ object, with step 2 on a worker thread in the UI, so all give identical results:
    it (main thread; raises ValueError for input the user can fix);
 2. `run(job, progress)` calls esr_native.remesh; it touches no bpy data;
 3. `finish(job, result, ...)` writes the result as a new object beside the original, and
-   `hide_original` hides the original (the setting Hide Original, on by default).
+   `hide_original` hides the original (the setting Hide Original, on by default;
+   docs/DESIGN.md#hidden-original).
 
 Nothing in the scene changes before step 3, that is before the native call succeeded. For
 several objects, `prepare_all`, `run_all` and `finish_all` do the same: an object with bad

@@ -9,7 +9,8 @@ object and Apply Modifiers until the depsgraph reports a change of geometry or t
 file is loaded; the count itself is arithmetic on them, done at each redraw, so it follows
 every change of the settings at once. No native call is made. The remesher reaches the count it is
 asked for up to its last set of independent edge operations (+0.2 to +0.5 % on the three
-samples, tests/blender/test_samples.py), so the panel says "about".
+samples, tests/blender/test_samples.py), so the panel says "about"
+(docs/DESIGN.md#count-before-a-run).
 """
 from dataclasses import dataclass
 

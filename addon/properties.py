@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The settings as Blender properties: ESR_PG_settings (Scene.esr_settings, what the sidebar
 shows), ESR_PG_object_settings (Object.esr_settings: the settings that name data of one object,
-such as its density group, which follow that object) and the operator's own properties (every
-setting), all made here from settings.all_settings().
+such as its density group, which follow that object: docs/DESIGN.md#density-group-per-object)
+and the operator's own properties (every setting), all made here from settings.all_settings().
 
 Each setting is defined once (settings.py; the core's in native/esr/core/options.h): name,
 label, description, default and range all come from there. The scene's properties are limited

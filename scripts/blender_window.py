@@ -19,6 +19,7 @@ in it by the theme's tab colors, and the button under the mouse: PROBE_KEY runs 
 this module from the UI's keymap, which asks Blender's own Copy Python Command (an operator
 button) or Copy Data Path (a property) for the button the mouse is over. Only a region with
 buttons runs it: where the sidebar is transparent over the 3D view, nothing happens.
+Why each of these is done this way: docs/DESIGN.md#the-window-test.
 """
 import os
 import pathlib

@@ -12,7 +12,7 @@ it and leaves the scene as it was.
 
 Only the Blender programs have a window (Debian 12's 3.4, Debian 13's 4.3); PyPI's bpy module
 has none, and skips this module. ESR_WINDOW_PICTURES=DIR makes the session write the README's
-screenshots into DIR.
+screenshots into DIR. How the session knows its input was handled: docs/DESIGN.md#the-window-test.
 """
 import json
 import os
