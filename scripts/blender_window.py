@@ -232,6 +232,12 @@ class Window:
         left, top = self.to_x(0, self.window.height - 1)
         return screen[top:top + self.window.height, left:left + self.window.width]
 
+    def status_bar(self, rgb):
+        """The status bar's part of `rgb` (from pixels()): the rows below every area of the
+        screen (the status bar is a global area, not one of them)."""
+        bottom = min(area.y for area in self.window.screen.areas)
+        return rgb[self.window.height - bottom:]
+
     def crop(self, rgb, x, y, width, height):
         """The part of `rgb` (from pixels()) at Blender's (x, y) bottom left, of that size."""
         top = self.window.height - (y + height)

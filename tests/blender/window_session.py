@@ -26,6 +26,7 @@ import traceback
 
 import bpy
 import gpu
+import numpy as np
 from bpy_extras import view3d_utils
 from mathutils import Vector
 
@@ -51,7 +52,6 @@ UNDO_TIMEOUT_S = 30
 # during the run.
 LONG_RUN_TARGET = 50_000
 STARTED_TIMEOUT_S = 60
-STATUS_SHOWN_S = 0.5    # the modal run updates the status bar every 0.1 s
 CANCEL_TIMEOUT_S = 30
 
 
@@ -224,6 +224,25 @@ def sample_steps(package, sample, note, pictures, hints):
     note["reports_after_undo"] = read_reports(blender_window.Window())
 
 
+def status_bar_changed(window):
+    """A condition: the status bar differs from how it looked at the condition's first look.
+
+    Asked from a wait that begins once the run's stage is known: each pass of Blender's event
+    loop handles the modal operator's tick (which sets the status text from the stage, each
+    0.1 s) before this script's timer and draws after it, and a wait's first look comes at a
+    later pass than the one that saw the stage. So the first look shows texts set before it,
+    and a change is a text set after the stage was known, with the stage."""
+    first = []
+
+    def changed():
+        now = window.status_bar(window.pixels())
+        if not first:
+            first.append(now)
+            return False
+        return not np.array_equal(now, first[0])
+    return changed
+
+
 def cancel_steps(package, note, pictures, hints):
     """A long run on the cow, cancelled by Esc once it shows progress."""
     path = ROOT / "blend_samples" / "cow.blend"
@@ -250,8 +269,7 @@ def cancel_steps(package, note, pictures, hints):
     yield Until(lambda: running(package) is not None and running(package).stage != "starting",
                 STARTED_TIMEOUT_S, "the long run starting")
     if pictures:  # the whole window: the status bar shows the stage
-        shown = time.monotonic() + STATUS_SHOWN_S
-        yield Until(lambda: time.monotonic() >= shown, 2 * STATUS_SHOWN_S,
+        yield Until(status_bar_changed(window), STARTED_TIMEOUT_S,
                     "the status bar showing the stage")
         screen_capture.write_png(pictures / "panel_during.png", window.pixels(),
                                  bits=PICTURE_BITS)
