@@ -183,7 +183,7 @@ PAINTED_GAIN_MIN = 1.5  # painted ratio / unpainted ratio; measured 1.83-2.18
 @requires_remesh
 def test_painted_density_group_puts_more_vertices_on_the_cows_head(addon, api, conversion):
     obj = _open_active("cow")
-    assert bpy.context.scene.esr_settings.density_group == "density"
+    assert obj.esr_settings.density_group == "density"
     v0, f0 = conversion.read_positions(obj.data), conversion.read_triangles(obj.data)
     weights = conversion.read_vertex_weights(obj, obj.data, "density")
     corner = v0[f0]
@@ -259,7 +259,7 @@ def _flip_first_face(obj):
 
 
 @pytest.mark.parametrize("sample, spoil, message", [
-    ("cow", lambda obj: setattr(bpy.context.scene.esr_settings, "density_group", "missing"),
+    ("cow", lambda obj: setattr(obj.esr_settings, "density_group", "missing"),
      "has no vertex group 'missing'"),
     ("open_mushroom", _flip_first_face, "orientation"),
 ], ids=["cow-missing-density-group", "mushroom-one-face-flipped"])
@@ -271,3 +271,18 @@ def test_bad_input_on_a_sample_reports_error_and_changes_nothing(sample, spoil, 
         bpy.ops.object.explicit_remesh()
     assert _scene_snapshot() == objects_before
     assert _fingerprint(obj.data) == before
+
+
+# -- 5. as a newcomer finds them --------------------------------------------------------------
+
+@pytest.mark.parametrize("sample", list(SAMPLE_OBJECTS))
+def test_sample_opens_with_its_object_selected_active_and_the_sidebar_open(sample, addon):
+    """What a background Blender can see of it; test_window.py looks at the window itself
+    (the view framing it, the Remesh tab open)."""
+    _open_sample(sample)
+    name = SAMPLE_OBJECTS[sample]
+    layer = bpy.context.view_layer
+    assert layer.objects.active.name == name
+    assert [o.name for o in layer.objects.selected] == [name]
+    views = [a.spaces.active for a in bpy.data.screens["Layout"].areas if a.type == 'VIEW_3D']
+    assert views and all(view.show_region_ui for view in views)
