@@ -13,20 +13,24 @@ object, with step 2 on a worker thread in the UI, so all give identical results:
 1. `prepare(obj, settings, ...)` copies everything out of Blender into a RemeshJob and checks
    it (main thread; raises ValueError for input the user can fix);
 2. `run(job, progress)` calls esr_native.remesh; it touches no bpy data;
-3. `finish(job, result, ...)` writes the result as a new object beside the original.
+3. `finish(job, result, ...)` writes the result as a new object beside the original, with the
+   input's attributes carried by the core's map (attribute_transfer.py) when Keep Attributes
+   is on.
 
 Nothing in the scene changes before step 3, that is before the native call succeeded. For
 several objects, `prepare_all`, `run_all` and `finish_all` do the same: an object with bad
 input is set aside with its error and the others go on; the new objects are made only once
 every native call has ended, all of them or (when one cannot be made) none.
 """
+import inspect
 import json
 from dataclasses import dataclass, field
 
 import bpy
 import numpy as np
 
-from . import conversion, native_loader, properties, settings as spec
+from . import (attribute_borders, attribute_transfer, conversion, native_loader, object_links,
+               properties, settings as spec)
 
 native = native_loader.load()
 
@@ -39,6 +43,8 @@ class RemeshJob:
     options: object                              # esr_native.RemeshOptions
     settings: dict
     warnings: list = field(default_factory=list)  # from validate_mesh (isolated vertices...)
+    constraint_edges: object = None              # (k, 2) int64 input vertex pairs, or None
+    border_warning: str = ""                     # why the borders are not kept, if they are not
 
 
 def resolve_settings(base=None, **given):
@@ -71,17 +77,39 @@ def prepare(obj, settings, *, depsgraph=None):
     mesh_input = conversion.read_input(
         obj, depsgraph, apply_modifiers=settings["apply_modifiers"],
         use_sharp_edges=settings["use_sharp_edges"],
-        density_group=settings["density_group"], density_strength=settings["density_strength"])
+        density_group=settings["density_group"], density_strength=settings["density_strength"],
+        read_attributes=_attribute_reader(settings))
     if len(mesh_input.faces) == 0:
         raise ValueError(f"'{obj.name}' has no faces")
+    source = mesh_input.attributes
+    constraints = None
+    if source is not None and settings["keep_borders"]:
+        constraints = attribute_borders.constraint_edges(source)
+        if len(constraints) == 0:
+            constraints = None
     area = 0.0
     if settings["target_mode"] == 'EDGE_LENGTH':
         area = conversion.surface_area(mesh_input.vertices, mesh_input.faces,
                                        np.array(obj.matrix_world))
     options = properties.options_from_settings(settings, mesh_input.used_vertex_count, area)
     report = native.validate_mesh(mesh_input.vertices, mesh_input.faces)  # ValueError if bad
+    border_warning = ""
+    if constraints is not None and not _accepts_keyword(getattr(native, "remesh", None),
+                                                      "constraint_edges"):
+        border_warning = ("UV islands and material borders not kept: this build of esr_native "
+                          "takes no constraint_edges")
+        constraints = None
     return RemeshJob(object_name=obj.name, mesh_input=mesh_input, options=options,
-                     settings=dict(settings), warnings=list(report.get("warnings", [])))
+                     settings=dict(settings), warnings=list(report.get("warnings", [])),
+                     constraint_edges=constraints, border_warning=border_warning)
+
+
+def _attribute_reader(settings):
+    """What read_input calls to copy the attributes out, or None when they are not kept (both
+    options need them: the borders are found from the UV maps, colors and materials)."""
+    if not (settings["keep_attributes"] or settings["keep_borders"]):
+        return None
+    return attribute_transfer.read_source
 
 
 def run(job, progress=None):
@@ -91,9 +119,12 @@ def run(job, progress=None):
         raise native.RemeshError(
             f"this build of esr_native ({getattr(native, '__version__', '?')}) has no remesh()")
     m = job.mesh_input
+    extra = {}
+    if job.constraint_edges is not None:
+        extra["constraint_edges"] = job.constraint_edges
     return native.remesh(m.vertices, m.faces, feature_edges=m.feature_edges,
                          density_weights=m.density_weights, options=job.options,
-                         progress=progress)
+                         progress=progress, **extra)
 
 
 def finish(job, result, *, original=None, view_layer=None):
@@ -106,10 +137,48 @@ def finish(job, result, *, original=None, view_layer=None):
         view_layer = bpy.context.view_layer
     new_obj = conversion.new_object_like(original, result["vertices"], result["faces"],
                                          view_layer=view_layer)
+    try:
+        lost = _keep(job, result, original, new_obj)
+    except BaseException:
+        mesh = new_obj.data
+        bpy.data.objects.remove(new_obj)
+        bpy.data.meshes.remove(mesh)
+        raise
     stats = result.get("stats")
+    if job.border_warning:
+        lost.insert(0, job.border_warning)
     if stats is not None:
+        if lost:
+            stats = dict(stats, kept_warnings=lost)
         new_obj["esr_stats"] = json.dumps(stats, separators=(",", ":"), default=float)
     return new_obj
+
+
+def _keep(job, result, original, new_obj):
+    """With Keep Attributes: the input's attributes carried by the core's map, the parent and
+    (when they were not applied) the modifiers copied. Returns what could not be kept."""
+    source = job.mesh_input.attributes
+    if not job.settings["keep_attributes"] or source is None:
+        return []
+    if not attribute_transfer.has_map(result):
+        return ["attributes not carried: this build of esr_native reports no map"]
+    attribute_transfer.carry(new_obj, source, result)
+    object_links.copy_parent(original, new_obj)
+    lost = [f"not carried: {', '.join(source.not_carried)}"] if source.not_carried else []
+    if not job.settings["apply_modifiers"]:
+        skipped = object_links.copy_modifiers(original, new_obj)
+        if skipped:
+            lost.append("modifier settings not copied: " + ", ".join(skipped))
+    return lost
+
+
+def _accepts_keyword(function, keyword):
+    """Whether `function` takes `keyword` (a pybind11 function names it in its docstring)."""
+    try:
+        parameters = inspect.signature(function).parameters.values()
+    except (TypeError, ValueError):
+        return f"{keyword}:" in (getattr(function, "__doc__", None) or "")
+    return any(p.name == keyword or p.kind == p.VAR_KEYWORD for p in parameters)
 
 
 # -- several objects ------------------------------------------------------------------------
@@ -179,8 +248,10 @@ def stored_stats(new_obj):
 
 
 def input_warnings(stats):
-    """Warnings about the input (e.g. isolated vertices dropped) found in a result's stats."""
-    return list(stats.get("quality_before", {}).get("input", {}).get("warnings", []))
+    """Warnings about the input (e.g. isolated vertices dropped) and about what the result
+    could not keep of it, found in a result's stats."""
+    return (list(stats.get("quality_before", {}).get("input", {}).get("warnings", []))
+            + list(stats.get("kept_warnings", [])))
 
 
 def summary(stats):

@@ -34,12 +34,12 @@ VALENCE_COLOR_REGULAR = (0.18, 0.18, 0.18, 1.0)  # linear; mid grey on screen
 
 # -- Blender version differences ------------------------------------------------------------
 
-def _rna_has(bl_type, name):
+def rna_has(bl_type, name):
     return name in bl_type.bl_rna.properties
 
 
-def _rna_writable(bl_type, name):
-    return _rna_has(bl_type, name) and not bl_type.bl_rna.properties[name].is_readonly
+def rna_writable(bl_type, name):
+    return rna_has(bl_type, name) and not bl_type.bl_rna.properties[name].is_readonly
 
 
 def _bool_attribute(mesh, name, domain):
@@ -52,7 +52,7 @@ def _bool_attribute(mesh, name, domain):
 def read_sharp_edge_mask(mesh):
     """(e,) bool: which of `mesh.edges` are marked sharp."""
     mask = np.zeros(len(mesh.edges), dtype=bool)
-    if _rna_has(bpy.types.MeshEdge, "use_edge_sharp"):  # 3.x, 4.0
+    if rna_has(bpy.types.MeshEdge, "use_edge_sharp"):  # 3.x, 4.0
         mesh.edges.foreach_get("use_edge_sharp", mask)
     else:  # 4.1+: a generic attribute, absent when no edge is sharp
         attr = _bool_attribute(mesh, SHARP_EDGE_ATTRIBUTE, 'EDGE')
@@ -66,7 +66,7 @@ def write_sharp_edges(mesh, mask):
     mask = np.ascontiguousarray(mask, dtype=bool)
     if mask.shape != (len(mesh.edges),):
         raise ValueError(f"mask must have shape ({len(mesh.edges)},), got {mask.shape}")
-    if _rna_writable(bpy.types.MeshEdge, "use_edge_sharp"):
+    if rna_writable(bpy.types.MeshEdge, "use_edge_sharp"):
         mesh.edges.foreach_set("use_edge_sharp", mask)
     else:
         attr = _bool_attribute(mesh, SHARP_EDGE_ATTRIBUTE, 'EDGE')
@@ -79,7 +79,7 @@ def write_sharp_edges(mesh, mask):
 def read_smooth_mask(mesh):
     """(f,) bool: which polygons are shaded smooth."""
     mask = np.zeros(len(mesh.polygons), dtype=bool)
-    if _rna_has(bpy.types.MeshPolygon, "use_smooth"):
+    if rna_has(bpy.types.MeshPolygon, "use_smooth"):
         mesh.polygons.foreach_get("use_smooth", mask)
     else:
         attr = _bool_attribute(mesh, SHARP_FACE_ATTRIBUTE, 'FACE')
@@ -91,29 +91,41 @@ def read_smooth_mask(mesh):
     return mask
 
 
-def _write_smooth(mesh, smooth):
-    if _rna_writable(bpy.types.MeshPolygon, "use_smooth"):
-        mesh.polygons.foreach_set("use_smooth", np.full(len(mesh.polygons), smooth, dtype=bool))
+def write_smooth_mask(mesh, mask):
+    """Shades smooth the polygons where `mask` (f,) is true, flat the others."""
+    mask = np.ascontiguousarray(mask, dtype=bool)
+    if mask.shape != (len(mesh.polygons),):
+        raise ValueError(f"mask must have shape ({len(mesh.polygons)},), got {mask.shape}")
+    if rna_writable(bpy.types.MeshPolygon, "use_smooth"):
+        mesh.polygons.foreach_set("use_smooth", mask)
         return
     attr = _bool_attribute(mesh, SHARP_FACE_ATTRIBUTE, 'FACE')
-    if smooth:
+    if mask.all():
         if attr is not None:
             mesh.attributes.remove(attr)
-    else:
-        if attr is None:
-            attr = mesh.attributes.new(SHARP_FACE_ATTRIBUTE, 'BOOLEAN', 'FACE')
-        attr.data.foreach_set("value", np.ones(len(mesh.polygons), dtype=bool))
+        return
+    if attr is None:
+        attr = mesh.attributes.new(SHARP_FACE_ATTRIBUTE, 'BOOLEAN', 'FACE')
+    attr.data.foreach_set("value", ~mask)
 
 
 def _set_active_color(mesh, attr):
     """Makes `attr` the color attribute shown in the viewport and used for rendering."""
+    set_color_roles(mesh, attr.name, attr.name)
+
+
+def set_color_roles(mesh, active_name, render_name):
+    """Makes the color attributes named `active_name` and `render_name` the one shown in the
+    viewport and the one used for rendering (a name `mesh` has not is left as it is)."""
     colors = mesh.color_attributes
-    if hasattr(colors, "active_color"):          # 3.2+ pointer
-        colors.active_color = attr
-    elif hasattr(colors, "active_color_name"):
-        colors.active_color_name = attr.name
-    if hasattr(colors, "render_color_index") and hasattr(colors, "active_color_index"):
-        colors.render_color_index = colors.active_color_index
+    names = [attr.name for attr in colors]
+    if active_name in names:
+        if hasattr(colors, "active_color"):        # 3.2+ pointer
+            colors.active_color = colors[names.index(active_name)]
+        else:
+            colors.active_color_name = active_name
+    if render_name in names and hasattr(colors, "render_color_index"):
+        colors.render_color_index = names.index(render_name)
 
 
 def _calc_loop_triangles(mesh):
@@ -227,6 +239,7 @@ class MeshInput:
     density_weights: Optional[np.ndarray]  # (n,) float64 in [0, 1], or None
     sharp_edge_count: int = 0
     boundary_edge_count: int = 0
+    attributes: object = None            # what read_attributes returned, or None
 
     @property
     def used_vertex_count(self):
@@ -236,9 +249,12 @@ class MeshInput:
 
 
 def read_input(obj, depsgraph=None, *, apply_modifiers=True, use_sharp_edges=True,
-               boundary_as_features=True, density_group="", density_strength=1.0):
+               boundary_as_features=True, density_group="", density_strength=1.0,
+               read_attributes=None):
     """Reads `obj` (a mesh object) into a MeshInput. With `apply_modifiers`, the evaluated mesh
-    of `depsgraph` is read (modifiers applied), else the object's own mesh data."""
+    of `depsgraph` is read (modifiers applied), else the object's own mesh data.
+    `read_attributes(obj, mesh, positions)`, when given, reads more from that mesh while it
+    exists (attribute_transfer.read_source); its return value is MeshInput.attributes."""
     if obj.type != 'MESH':
         raise ValueError(f"'{obj.name}' is a {obj.type.lower()} object, not a mesh")
     evaluated = None
@@ -269,12 +285,15 @@ def read_input(obj, depsgraph=None, *, apply_modifiers=True, use_sharp_edges=Tru
         if density_group:
             weights = read_vertex_weights(obj, mesh, density_group)
             weights = np.clip(weights * float(density_strength), 0.0, 1.0)
+        attributes = None
+        if read_attributes is not None:
+            attributes = read_attributes(obj, mesh, vertices)
     finally:
         if evaluated is not None:
             evaluated.to_mesh_clear()
     return MeshInput(vertices=vertices, faces=faces, feature_edges=features,
                      density_weights=weights, sharp_edge_count=len(sharp),
-                     boundary_edge_count=len(boundary))
+                     boundary_edge_count=len(boundary), attributes=attributes)
 
 
 # -- writing --------------------------------------------------------------------------------
@@ -293,7 +312,7 @@ def write_mesh(mesh, vertices, faces):
     mesh.loops.foreach_set("vertex_index", f.ravel())
     mesh.polygons.add(len(f))
     mesh.polygons.foreach_set("loop_start", np.arange(0, 3 * len(f), 3, dtype=np.int32))
-    if _rna_writable(bpy.types.MeshPolygon, "loop_total"):  # 3.x; derived in 4.x
+    if rna_writable(bpy.types.MeshPolygon, "loop_total"):  # 3.x; derived in 4.x
         mesh.polygons.foreach_set("loop_total", np.full(len(f), 3, dtype=np.int32))
     mesh.update(calc_edges=True)
 
@@ -348,7 +367,8 @@ def new_object_like(original, vertices, faces, *, view_layer, name=None):
         for slot in original.material_slots:
             mesh.materials.append(slot.material)
         if source is not None and len(source.polygons):
-            _write_smooth(mesh, bool(read_smooth_mask(source).mean() >= 0.5))
+            smooth = bool(read_smooth_mask(source).mean() >= 0.5)
+            write_smooth_mask(mesh, np.full(len(mesh.polygons), smooth, dtype=bool))
         add_valence_colors(mesh, faces)
         obj = bpy.data.objects.new(name, mesh)
     except BaseException:

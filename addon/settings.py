@@ -37,8 +37,8 @@ TARGET_VALUE = {'RATIO': "target_ratio", 'COUNT': "target_vertices",
 # its resolution (docs/DESIGN.md, "The default target").
 DEFAULT_MIN_VERTICES = 2000
 
-# How the target is given (target_vertices, the count itself, is the core's option), and which
-# Blender data feed the remesher.
+# How the target is given (target_vertices, the count itself, is the core's option), which
+# Blender data feed the remesher, and what the result keeps of the input.
 TARGET_SETTINGS = (
     dict(keyword="target_mode", label="Target", type="enum", unit="plain", level="basic",
          items=TARGET_MODES, default='RATIO',
@@ -74,13 +74,29 @@ INPUT_SETTINGS = (
          description="Remesh the mesh with its modifiers applied (as displayed), not the "
                      "original data"),
 )
-ADDON_SETTINGS = TARGET_SETTINGS + INPUT_SETTINGS
+
+# What the result keeps of the input (attribute_transfer.py, attribute_borders.py).
+KEEP_SETTINGS = (
+    dict(keyword="keep_attributes", label="Keep Attributes", type="bool", unit="plain",
+         level="basic", default=True,
+         description="Carry UV maps, vertex groups, shape keys, colors, materials, shading, "
+                     "edge marks and other attributes over to the result, exactly, by where "
+                     "each new vertex lies on the original surface; copy the parent and, when "
+                     "not applied, the modifiers"),
+    dict(keyword="keep_borders", label="Keep UV Islands and Material Borders", type="bool",
+         unit="plain", level="basic", default=True,
+         description="Keep the borders of UV islands (every UV map), corner-color jumps, seams "
+                     "and material borders as curves no new face crosses, so each face lies in "
+                     "one island and one material (nothing to keep on a mesh without them)"),
+)
+ADDON_SETTINGS = TARGET_SETTINGS + INPUT_SETTINGS + KEEP_SETTINGS
 
 
 def all_settings(field_info):
     """Every setting: how the target is given, the core's options (`field_info`:
-    RemeshOptions.field_info()), then the Blender data that feed the remesher."""
-    return [dict(s) for s in (*TARGET_SETTINGS, *field_info, *INPUT_SETTINGS)]
+    RemeshOptions.field_info()), the Blender data that feed the remesher, then what the result
+    keeps of the input."""
+    return [dict(s) for s in (*TARGET_SETTINGS, *field_info, *INPUT_SETTINGS, *KEEP_SETTINGS)]
 
 
 def target_mode_of(given, mode=None):

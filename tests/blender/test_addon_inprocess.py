@@ -65,13 +65,32 @@ def addon(native, tmp_path_factory):
     _forget(PACKAGE)
 
 
+def identity_map(vertex_count, faces):
+    """The core's map of a mesh onto itself: each vertex at a corner of a triangle that uses
+    it (a vertex no triangle uses at the first corner of triangle 0), each face on itself."""
+    f = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    vertex_face = np.zeros(vertex_count, dtype=np.int32)
+    vertex_barycentric = np.zeros((vertex_count, 3))
+    vertex_barycentric[:, 0] = 1.0
+    triangle = np.repeat(np.arange(len(f)), 3)
+    corner = np.tile(np.arange(3), len(f))
+    vertex_face[f.ravel()] = triangle
+    vertex_barycentric[f.ravel()] = np.eye(3)[corner]
+    return {"vertex_face": vertex_face, "vertex_barycentric": vertex_barycentric,
+            "corner_face": np.repeat(np.arange(len(f), dtype=np.int32), 3).reshape(-1, 3),
+            "corner_barycentric": np.tile(np.eye(3), (len(f), 1, 1)),
+            "face_source": np.arange(len(f), dtype=np.int32)}
+
+
 def fake_result(vertices, faces, native):
-    """What remesh() returns, for the input itself (keys and dtypes as specified)."""
+    """What remesh() returns, for the input itself (keys and dtypes as specified), with the
+    identity map."""
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     q = native.mesh_stats(v, f)
     return {"vertices": v.copy(), "faces": f.copy(),
-            "stats": {"quality_before": q, "quality_after": q, "seconds": 0.0}}
+            "stats": {"quality_before": q, "quality_after": q, "seconds": 0.0},
+            **identity_map(len(v), f)}
 
 
 @pytest.fixture
