@@ -55,10 +55,12 @@ ATTRIBUTE_TYPES = {
 NUMPY_TYPES = {'INT': np.int32, 'INT8': np.int32, 'BOOLEAN': bool, 'INT32_2D': np.int32}
 
 # Attributes carried by their own code below (or not at all): the positions, the shading and
-# sharpness flags (conversion.py reads them on every Blender), the material index, and the
-# result's own valence colors.
+# sharpness flags (conversion.py reads them on every Blender), the material index, the seams
+# (MeshEdge.use_seam, an attribute "uv_seam" on 4.5+), and the result's own valence colors.
 OWN_HANDLING = {"position", "material_index", conversion.SHARP_FACE_ATTRIBUTE,
-                conversion.SHARP_EDGE_ATTRIBUTE, conversion.VALENCE_ATTRIBUTE}
+                conversion.SHARP_EDGE_ATTRIBUTE, "uv_seam", conversion.VALENCE_ATTRIBUTE}
+# Internal attributes (a leading dot) that are the user's data: the sculpt mask and face sets.
+SCULPT_ATTRIBUTES = {".sculpt_mask", ".sculpt_face_set"}
 
 # Edge flags kept as MeshEdge properties on Blender 3.x (generic EDGE attributes on 4.x, such
 # as "crease_edge" and "bevel_weight_edge", are carried with the other attributes).
@@ -165,8 +167,9 @@ def _color_roles(mesh):
 def _read_layers(mesh, uv_names, source):
     for attr in mesh.attributes:
         name = attr.name
-        if name.startswith(".") or name in OWN_HANDLING or name in uv_names:
-            continue  # internal (selection, UV pins), carried on its own, or a UV map
+        internal = name.startswith(".") and name not in SCULPT_ATTRIBUTES
+        if internal or name in OWN_HANDLING or name in uv_names:
+            continue  # selection, UV pins, topology; carried on its own; or a UV map
         kind = ATTRIBUTE_TYPES.get(attr.data_type)
         if kind is None:
             source.not_carried.append(f"{name} ({attr.data_type.lower()} values)")

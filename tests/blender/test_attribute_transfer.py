@@ -86,6 +86,10 @@ def decorated_sphere(conversion):
     temperature.data.foreach_set("value", (co[:, 0] * 3 + co[:, 1] ** 2).astype(np.float32))
     label = mesh.attributes.new("label", 'INT', 'POINT')
     label.data.foreach_set("value", np.arange(len(co), dtype=np.int32) % 7)
+    mask = mesh.attributes.new(".sculpt_mask", 'FLOAT', 'POINT')
+    mask.data.foreach_set("value", np.clip(co[:, 1], 0.0, 1.0).astype(np.float32))
+    face_sets = mesh.attributes.new(".sculpt_face_set", 'INT', 'FACE')
+    face_sets.data.foreach_set("value", 1 + np.arange(len(mesh.polygons), dtype=np.int32) % 3)
     paint = mesh.attributes.new("paint", 'FLOAT_COLOR', 'CORNER')
     rgba = np.column_stack([0.5 + 0.5 * co[loop_vertex], np.ones(len(loop_vertex))])
     paint.data.foreach_set("color", rgba.astype(np.float32).ravel())
@@ -104,6 +108,11 @@ def decorated_sphere(conversion):
     seam = (np.abs(mid[:, 1]) < 1e-6) & (mid[:, 0] < 0)  # a meridian on the -x side
     mesh.edges.foreach_set("use_seam", seam)
     conversion.write_sharp_edges(mesh, np.abs(mid[:, 2]) < 1e-6)  # the equator
+    crease = np.where(mid[:, 2] > 0.9, 0.75, 0.0).astype(np.float32)  # around the top pole
+    if "crease" in bpy.types.MeshEdge.bl_rna.properties:  # 3.x
+        mesh.edges.foreach_set("crease", crease)
+    else:                                                # 4.0+: an EDGE attribute
+        mesh.attributes.new("crease_edge", 'FLOAT', 'EDGE').data.foreach_set("value", crease)
     smooth = centres[:, 2] > 0
     conversion.write_smooth_mask(mesh, smooth)
     mesh.update()
@@ -210,9 +219,13 @@ def test_subdivision_map_carries_every_attribute_exactly(addon, api, conversion,
     assert [layer.active_render for layer in new_mesh.uv_layers] == [False, True]
     tris, loops, polygons = loop_triangles(mesh)
     corners, weights = tris[result["vertex_face"]], result["vertex_barycentric"]
-    temperature = np.array([d.value for d in mesh.attributes["temperature"].data])
-    carried = np.array([d.value for d in new_mesh.attributes["temperature"].data])
-    assert np.abs(carried - interpolate(temperature, corners, weights).ravel()).max() < EXACT
+    for name in ("temperature", ".sculpt_mask"):
+        values = np.array([d.value for d in mesh.attributes[name].data])
+        carried = np.array([d.value for d in new_mesh.attributes[name].data])
+        assert np.abs(carried - interpolate(values, corners, weights).ravel()).max() < EXACT
+    face_sets = np.array([d.value for d in mesh.attributes[".sculpt_face_set"].data])
+    carried = np.array([d.value for d in new_mesh.attributes[".sculpt_face_set"].data])
+    assert np.array_equal(carried, face_sets[polygons[result["face_source"]]])
     # an int cannot be interpolated: each vertex takes one of its triangle's corners' values
     label = np.array([d.value for d in mesh.attributes["label"].data])
     carried = np.array([d.value for d in new_mesh.attributes["label"].data])
@@ -244,7 +257,13 @@ def output_edges_along(result, input_edges, vertex_count, tris):
     return halves
 
 
-def test_seams_and_sharp_edges_carried_on_the_halves_of_their_edges(addon, api, conversion,
+def edge_creases(mesh):
+    if "crease" in bpy.types.MeshEdge.bl_rna.properties:
+        return np.array([e.crease for e in mesh.edges])
+    return np.array([d.value for d in mesh.attributes["crease_edge"].data])
+
+
+def test_seams_sharp_edges_and_creases_carried_on_the_halves_of_their_edges(addon, api, conversion,
                                                                     subdividing_remesh):
     obj = decorated_sphere(conversion)
     new_obj = api.remesh_object(obj, apply_modifiers=False)
@@ -261,6 +280,11 @@ def test_seams_and_sharp_edges_carried_on_the_halves_of_their_edges(addon, api, 
     carried_sharp = {p for p, s in zip(new_pairs, conversion.read_sharp_edge_mask(new_mesh)) if s}
     assert carried_seams == output_edges_along(result, seams, n, tris)
     assert carried_sharp == output_edges_along(result, sharp, n, tris)
+    creased = {p for p, c in zip(pairs, edge_creases(mesh)) if c > 0}
+    carried = dict(zip(new_pairs, edge_creases(new_mesh)))
+    halves = output_edges_along(result, creased, n, tris)
+    assert creased and all(carried[p] == pytest.approx(0.75) for p in halves)
+    assert all(c == 0.0 for p, c in carried.items() if p not in halves)
 
 
 def test_constraint_edges_are_uv_islands_color_jumps_seams_and_material_borders(
