@@ -417,6 +417,11 @@ def carry(obj, source, result):
     if len(mesh.polygons) != m or len(mesh.vertices) != n:
         raise ValueError(f"mesh '{mesh.name}' does not hold the result ({n} vertices, {m} "
                          f"faces)")
+    shapes = {"vertex_face": (n,), "vertex_barycentric": (n, 3), "corner_face": (m, 3),
+              "corner_barycentric": (m, 3, 3), "face_source": (m,)}
+    for key, shape in shapes.items():
+        if np.shape(result[key]) != shape:
+            raise ValueError(f"map '{key}' has shape {np.shape(result[key])}, expected {shape}")
     triangles = len(source.triangle_vertices)
     for key in ("vertex_face", "corner_face", "face_source"):
         index = np.asarray(result[key])

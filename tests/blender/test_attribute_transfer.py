@@ -529,3 +529,35 @@ def test_rig_deforms_the_result_like_the_original(addon, api, native):
     assert np.ptp(posed_original[0][:, 1]) > 1.0  # the pose does bend the limb
     posed = native.mesh_stats(*posed_original, *posed_result)
     assert posed["distance"]["hausdorff_over_bbox_diag"] <= 1.5 * max(rest_error, 1e-6)
+
+
+def test_a_core_without_the_map_is_said_not_hidden(addon, api, conversion, native, monkeypatch):
+    """An esr_native that reports no map and takes no constraint_edges: the result is made,
+    without attributes, and its stats say what was not kept."""
+    def remesh(vertices, faces, *, feature_edges=None, density_weights=None, options=None,
+               progress=None):
+        result = base.fake_result(vertices, faces, native)
+        return {key: result[key] for key in ("vertices", "faces", "stats")}
+
+    monkeypatch.setattr(native, "remesh", remesh)
+    obj = decorated_sphere(conversion)
+    new_obj = api.remesh_object(obj)
+    assert len(new_obj.data.uv_layers) == 0 and len(new_obj.vertex_groups) == 0
+    warnings = api.input_warnings(api.stored_stats(new_obj))
+    assert any("takes no constraint_edges" in w for w in warnings)
+    assert any("reports no map" in w for w in warnings)
+
+
+def test_a_map_of_the_wrong_size_is_refused_and_leaves_no_object(addon, api, conversion, native,
+                                                                  monkeypatch):
+    def remesh(vertices, faces, **kwargs):
+        result = subdivided_result(vertices, faces, native)
+        result["vertex_face"] = result["vertex_face"][:-1]
+        return result
+
+    monkeypatch.setattr(native, "remesh", remesh)
+    obj = decorated_sphere(conversion)
+    before = base._scene_snapshot()
+    with pytest.raises(ValueError, match="map 'vertex_face' has shape"):
+        api.remesh_object(obj)
+    assert base._scene_snapshot() == before
