@@ -10,7 +10,12 @@ writes, compressed, into blend_samples/ (or OUT_DIR):
   settings already name that group;
 - fandisk.blend: the fandisk with every edge whose face normals differ by more than 45 degrees
   marked sharp;
-- open_mushroom.blend: mushroom.off, an open surface with one boundary loop.
+- open_mushroom.blend: mushroom.off, an open surface with one boundary loop;
+- textured_cow.blend: the cow with a cylindrical UV map "Cylinder" around its long axis (one
+  seam where the angle wraps, caps at the ends) and a material showing a checker image made
+  here, packed into the file;
+- rigged_limb.blend: a closed tube along x, skinned to a two-bone armature "rig" (weights
+  blend over the joint at x = 0), its Armature modifier and parent set.
 
 The cow and the fandisk are Y-up in their files: those objects are rotated +90 degrees about X
 so they stand upright in Blender (the mushroom is Z-up already). Mesh data keeps the files'
@@ -32,6 +37,10 @@ MODELS = pathlib.Path(os.environ.get("ESR_MODELS_DIR", ROOT.parent / "shared" / 
 SHARP_ANGLE_DEG = 45.0            # fandisk: crease when face normals differ by more
 HEAD_RAMP_X = (0.22, 0.30)        # cow: weight 0 -> 1 along +x (the long axis; head at +x)
 DENSITY_GROUP = "density"
+CHECKER_PIXELS, CHECKER_SQUARES = 256, 16  # the textured cow's image: 16 x 16 squares
+LIMB_RINGS, LIMB_SEGMENTS = 41, 24        # the rigged limb's tube
+LIMB_LENGTH, LIMB_RADIUS = 4.0, 0.5
+LIMB_JOINT_WIDTH = 1.0                    # the skin weights blend over this length at x = 0
 
 
 def _load_conversion():
@@ -155,6 +164,120 @@ def make_open_mushroom(out_dir):
     save(out_dir, "open_mushroom")
 
 
+def cylindrical_uvs(obj, axis, name="Cylinder"):
+    """A UV map `name` projected around `axis` through the bounding box's centre: u the angle,
+    v the position along the axis. A polygon across the angle's wrap gets u + 1 on its low
+    side, so the map has few islands, split by one seam."""
+    mesh = obj.data
+    co = conversion.read_positions(mesh)
+    centre = 0.5 * (co.min(axis=0) + co.max(axis=0))
+    first, second = [k for k in range(3) if k != axis]
+    u = np.arctan2(co[:, second] - centre[second], co[:, first] - centre[first])
+    u = u / (2.0 * math.pi) + 0.5
+    v = (co[:, axis] - co[:, axis].min()) / np.ptp(co[:, axis])
+    loop_vertex = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", loop_vertex)
+    starts = np.empty(len(mesh.polygons), dtype=np.int32)
+    mesh.polygons.foreach_get("loop_start", starts)
+    polygon_of_loop = np.repeat(np.arange(len(starts)), np.diff(np.append(starts, len(loop_vertex))))
+    loop_u = u[loop_vertex]
+    spread = np.zeros(len(starts))
+    np.maximum.at(spread, polygon_of_loop, loop_u)
+    low = np.ones(len(starts))
+    np.minimum.at(low, polygon_of_loop, loop_u)
+    wraps = (spread - low)[polygon_of_loop] > 0.5
+    loop_u = np.where(wraps & (loop_u < 0.5), loop_u + 1.0, loop_u)
+    layer = mesh.uv_layers.new(name=name)
+    layer.data.foreach_set("uv", np.column_stack([loop_u, v[loop_vertex]]).astype(
+        np.float32).ravel())
+    mesh.uv_layers.active = layer
+    return layer
+
+
+def checker_material(name):
+    """A material showing a checker image (made here and packed) through the active UV map."""
+    i, j = np.meshgrid(np.arange(CHECKER_PIXELS), np.arange(CHECKER_PIXELS))
+    square = CHECKER_PIXELS // CHECKER_SQUARES
+    light = ((i // square + j // square) % 2).astype(np.float32)
+    rgba = np.stack([0.1 + 0.8 * light, 0.2 + 0.6 * light, 0.8 - 0.6 * light,
+                     np.ones_like(light)], axis=-1)
+    image = bpy.data.images.new(f"{name}_checker", CHECKER_PIXELS, CHECKER_PIXELS)
+    image.pixels.foreach_set(rgba.ravel())
+    image.pack()
+    material = bpy.data.materials.new(name)
+    material.use_nodes = True
+    nodes = material.node_tree.nodes
+    texture = nodes.new("ShaderNodeTexImage")
+    texture.image = image
+    texture.interpolation = 'Closest'
+    shader = next(n for n in nodes if n.type == 'BSDF_PRINCIPLED')
+    material.node_tree.links.new(texture.outputs["Color"], shader.inputs["Base Color"])
+    return material
+
+
+def make_textured_cow(out_dir):
+    scene = reset()
+    v, f = read_off(MODELS / "cow.off")
+    obj = new_object("cow", v, f, scene, y_up=True)
+    long_axis = int(np.argmax(np.ptp(v, axis=0)))
+    cylindrical_uvs(obj, long_axis)
+    obj.data.materials.append(checker_material("checker"))
+    print(f"make_samples: textured cow: UV map 'Cylinder' around axis {long_axis}, "
+          f"a {CHECKER_PIXELS}-pixel checker")
+    save(out_dir, "textured_cow")
+
+
+def limb_tube():
+    """Vertices and quads (end caps as triangle fans) of a closed tube along x."""
+    x = np.linspace(-LIMB_LENGTH / 2, LIMB_LENGTH / 2, LIMB_RINGS)
+    angle = np.linspace(0.0, 2.0 * math.pi, LIMB_SEGMENTS, endpoint=False)
+    ring = np.column_stack([LIMB_RADIUS * np.cos(angle), LIMB_RADIUS * np.sin(angle)])
+    vertices = [(xi, y, z) for xi in x for y, z in ring] + [(x[0], 0, 0), (x[-1], 0, 0)]
+    faces = []
+    n = LIMB_SEGMENTS
+    for r in range(LIMB_RINGS - 1):
+        for s in range(n):
+            i, j = r * n + s, r * n + (s + 1) % n
+            faces.append((i, j, j + n, i + n))
+    start, end, last = len(vertices) - 2, len(vertices) - 1, (LIMB_RINGS - 1) * n
+    for s in range(n):
+        faces.append((start, (s + 1) % n, s))
+        faces.append((end, last + s, last + (s + 1) % n))
+    return np.array(vertices, dtype=np.float64), faces
+
+
+def rig_limb(scene):
+    """The tube skinned to a two-bone armature: the object "limb" and the armature "rig"."""
+    v, f = limb_tube()
+    obj = new_object("limb", v, f, scene, y_up=False)
+    rig = bpy.data.objects.new("rig", bpy.data.armatures.new("rig"))
+    scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode='EDIT')
+    bones = rig.data.edit_bones
+    upper, lower = bones.new("upper"), bones.new("lower")
+    upper.head, upper.tail = (-LIMB_LENGTH / 2, 0.0, 0.0), (0.0, 0.0, 0.0)
+    lower.head, lower.tail = (0.0, 0.0, 0.0), (LIMB_LENGTH / 2, 0.0, 0.0)
+    lower.parent, lower.use_connect = upper, True
+    bpy.ops.object.mode_set(mode='OBJECT')
+    lower_weight = np.clip(v[:, 0] / LIMB_JOINT_WIDTH + 0.5, 0.0, 1.0)
+    for name, weights in (("upper", 1.0 - lower_weight), ("lower", lower_weight)):
+        group = obj.vertex_groups.new(name=name)
+        for value in np.unique(weights[weights > 0]):
+            group.add(np.flatnonzero(weights == value).tolist(), float(value), 'REPLACE')
+    obj.modifiers.new("Armature", 'ARMATURE').object = rig
+    obj.parent = rig
+    return obj, rig
+
+
+def make_rigged_limb(out_dir):
+    scene = reset()
+    obj, rig = rig_limb(scene)
+    print(f"make_samples: rigged limb: {len(obj.data.vertices)} vertices, bones "
+          f"{', '.join(b.name for b in rig.data.bones)}")
+    save(out_dir, "rigged_limb")
+
+
 def main():
     args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     out_dir = pathlib.Path(args[0]).resolve() if args else HERE
@@ -164,6 +287,8 @@ def main():
     make_cow(out_dir)
     make_fandisk(out_dir)
     make_open_mushroom(out_dir)
+    make_textured_cow(out_dir)
+    make_rigged_limb(out_dir)
 
 
 if __name__ == "__main__":

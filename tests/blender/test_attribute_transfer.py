@@ -6,6 +6,7 @@ Expected values are computed here from the original object's own data, through b
 output vertex and corner, the barycentric interpolation of the original triangle's values at
 the reported point.
 """
+import importlib.util
 import math
 
 import bpy
@@ -17,6 +18,19 @@ from test_addon_inprocess import _open_sample
 from test_samples import addon  # noqa: F401  (the staged add-on, reused when registered)
 
 EXACT = 1e-6  # carried values against the interpolation at the reported point (float32 data)
+RIG_ERROR_RATIO = 1.5  # posed distance to the posed original over the rest-pose distance
+
+
+def _load_make_samples():
+    """blend_samples/make_samples.py, for the UV projection the samples use."""
+    spec = importlib.util.spec_from_file_location("esr_make_samples",
+                                                  base.SAMPLES / "make_samples.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+make_samples = _load_make_samples()
 
 requires_map = pytest.mark.skipif(
     "constraint_edges:" not in (getattr(base.esr_native, "remesh", None).__doc__ or ""),
@@ -341,37 +355,14 @@ def test_parent_and_modifiers_copied_when_not_applied(addon, api, conversion, su
 
 # -- with the real core's map ---------------------------------------------------------------
 
-def cylindrical_uvs(obj, axis):
-    """A UV map "Cylinder" projected around `axis` through the bounding box's centre: a few
-    islands (one seam where the angle wraps)."""
-    mesh = obj.data
-    co = np.array([v.co[:] for v in mesh.vertices])
-    centre = 0.5 * (co.min(axis=0) + co.max(axis=0))
-    others = [k for k in range(3) if k != axis]
-    d = co - centre
-    u = (np.arctan2(d[:, others[1]], d[:, others[0]]) / (2 * math.pi)) + 0.5
-    v = (co[:, axis] - co[:, axis].min()) / np.ptp(co[:, axis])
-    layer = mesh.uv_layers.new(name="Cylinder")
-    uv = np.zeros((len(mesh.loops), 2))
-    for polygon in mesh.polygons:
-        loops = list(polygon.loop_indices)
-        vertices = [mesh.loops[i].vertex_index for i in loops]
-        us = u[vertices]
-        if us.max() - us.min() > 0.5:  # across the wrap: one island, not a band the wrong way
-            us = np.where(us < 0.5, us + 1.0, us)
-        uv[loops, 0], uv[loops, 1] = us, v[vertices]
-    layer.data.foreach_set("uv", uv.astype(np.float32).ravel())
-    mesh.uv_layers.active = layer
-    return layer
-
-
 def decorate_model(obj):
-    """A cylindrical UV map, a smooth field in a vertex group (0 over part), a shape key and
-    two materials, on a sample model."""
+    """A cylindrical UV map (unless it has one), a smooth field in a vertex group (0 over
+    part), a shape key and a second material, on a sample model."""
     mesh = obj.data
     co = np.array([v.co[:] for v in mesh.vertices])
     axis = int(np.argmax(np.ptp(co, axis=0)))
-    cylindrical_uvs(obj, axis)
+    if not len(mesh.uv_layers):
+        make_samples.cylindrical_uvs(obj, axis)
     size = float(np.linalg.norm(np.ptp(co, axis=0)))
     field = np.clip(np.sin(6.0 * (co[:, axis] - co[:, axis].min()) / size), 0.0, 1.0) \
         * np.clip(1.0 + co[:, (axis + 1) % 3] / size, 0.0, 1.0)
@@ -383,8 +374,8 @@ def decorate_model(obj):
     key = obj.shape_key_add(name="Stretch", from_mix=False)
     key.data.foreach_set("co", (co + 0.1 * size * np.sin(co * 4.0 / size)).astype(
         np.float32).ravel())
-    for name in ("front", "back"):
-        mesh.materials.append(bpy.data.materials.new(name))
+    while len(mesh.materials) < 2:
+        mesh.materials.append(bpy.data.materials.new(f"side {len(mesh.materials)}"))
     centres = np.array([p.center[:] for p in mesh.polygons])
     middle = float(np.median(centres[:, axis]))
     mesh.polygons.foreach_set("material_index", (centres[:, axis] > middle).astype(np.int32))
@@ -437,11 +428,11 @@ def recorded_remesh(native, monkeypatch):
 
 
 @requires_map
-@pytest.mark.parametrize("sample", ["cow", "fandisk"])
+@pytest.mark.parametrize("sample, name", [("textured_cow", "cow"), ("fandisk", "fandisk")])
 def test_real_map_carries_exactly_and_keeps_islands_and_materials(addon, api, native,
-                                                                   monkeypatch, sample):
+                                                                   monkeypatch, sample, name):
     _open_sample(sample)
-    obj = bpy.data.objects[sample]
+    obj = bpy.data.objects[name]
     decorate_model(obj)
     results = recorded_remesh(native, monkeypatch)
     new_obj = api.remesh_object(obj, apply_modifiers=False)
@@ -451,56 +442,6 @@ def test_real_map_carries_exactly_and_keeps_islands_and_materials(addon, api, na
     face_islands = island[np.asarray(result["corner_face"])]
     assert np.all(face_islands == face_islands[:, :1]), "a face has corners in two islands"
     assert np.all(island[np.asarray(result["face_source"])] == face_islands[:, 0])
-
-
-def tube(rings=41, segments=24, length=4.0, radius=0.5):
-    """A closed tube along x (end caps as fans): a limb to bend."""
-    x = np.linspace(-length / 2, length / 2, rings)
-    a = np.linspace(0, 2 * math.pi, segments, endpoint=False)
-    v = [(xi, radius * math.cos(t), radius * math.sin(t)) for xi in x for t in a]
-    v += [(x[0], 0.0, 0.0), (x[-1], 0.0, 0.0)]
-    f = []
-    for r in range(rings - 1):
-        for s in range(segments):
-            i, j = r * segments + s, r * segments + (s + 1) % segments
-            f.append((i, j, j + segments, i + segments))
-    start, end = len(v) - 2, len(v) - 1
-    for s in range(segments):
-        f.append((start, (s + 1) % segments, s))
-        last = (rings - 1) * segments
-        f.append((end, last + s, last + (s + 1) % segments))
-    return v, f
-
-
-def rigged_tube():
-    """The tube with a two-bone armature along it and smooth skin weights at the joint."""
-    v, f = tube()
-    obj = base.add_mesh_object("limb", v, f)
-    arm_data = bpy.data.armatures.new("rig")
-    rig = bpy.data.objects.new("rig", arm_data)
-    bpy.context.scene.collection.objects.link(rig)
-    bpy.context.view_layer.objects.active = rig
-    bpy.ops.object.mode_set(mode='EDIT')
-    upper = arm_data.edit_bones.new("upper")
-    upper.head, upper.tail = (-2.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-    lower = arm_data.edit_bones.new("lower")
-    lower.head, lower.tail = (0.0, 0.0, 0.0), (2.0, 0.0, 0.0)
-    lower.parent, lower.use_connect = upper, True
-    bpy.ops.object.mode_set(mode='OBJECT')
-    x = np.array([p[0] for p in v])
-    w_lower = np.clip((x + 0.5) / 1.0, 0.0, 1.0)
-    for name, weights in (("upper", 1.0 - w_lower), ("lower", w_lower)):
-        group = obj.vertex_groups.new(name=name)
-        for i, w in enumerate(weights):
-            if w > 0:
-                group.add([i], float(w), 'REPLACE')
-    obj.modifiers.new("Armature", 'ARMATURE').object = rig
-    obj.parent = rig
-    for other in list(bpy.context.view_layer.objects.selected):
-        other.select_set(False)
-    obj.select_set(True)
-    bpy.context.view_layer.objects.active = obj
-    return obj, rig
 
 
 def evaluated_triangles(obj):
@@ -518,7 +459,11 @@ def evaluated_triangles(obj):
 
 @requires_map
 def test_rig_deforms_the_result_like_the_original(addon, api, native):
-    obj, rig = rigged_tube()
+    _open_sample("rigged_limb")
+    obj, rig = bpy.data.objects["limb"], bpy.data.objects["rig"]
+    for other in list(bpy.context.view_layer.objects.selected):
+        other.select_set(False)
+    bpy.context.view_layer.objects.active = obj
     new_obj = api.remesh_object(obj, apply_modifiers=False)
     rest = native.mesh_stats(*evaluated_triangles(obj), *evaluated_triangles(new_obj))
     rest_error = rest["distance"]["hausdorff_over_bbox_diag"]
@@ -528,7 +473,7 @@ def test_rig_deforms_the_result_like_the_original(addon, api, native):
     posed_original, posed_result = evaluated_triangles(obj), evaluated_triangles(new_obj)
     assert np.ptp(posed_original[0][:, 1]) > 1.0  # the pose does bend the limb
     posed = native.mesh_stats(*posed_original, *posed_result)
-    assert posed["distance"]["hausdorff_over_bbox_diag"] <= 1.5 * max(rest_error, 1e-6)
+    assert posed["distance"]["hausdorff_over_bbox_diag"] <= RIG_ERROR_RATIO * max(rest_error, 1e-6)
 
 
 def test_a_core_without_the_map_is_said_not_hidden(addon, api, conversion, native, monkeypatch):
