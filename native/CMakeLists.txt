@@ -35,6 +35,7 @@ add_library(esr_core STATIC
   esr/pipeline/final_repair.cpp
   esr/pipeline/memory_guard.cpp
   esr/pipeline/remesh_stats.cpp
+  esr/pipeline/result_map.cpp
   esr/pipeline/remesh.cpp
 )
 target_include_directories(esr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

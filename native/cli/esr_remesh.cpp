@@ -69,7 +69,7 @@ std::string usage()
     const esr::RemeshOptions d;
     return "usage: esr-remesh INPUT OUTPUT --target-vertices N [--feature-angle DEG] [--contrast G]\n"
            "                  [--density-weights FILE] [--stats-json FILE] [--seed S] [--no-regularize]\n"
-           "                  [--features-out FILE.obj] [--set NAME=VALUE ...]\n"
+           "                  [--features-out FILE.obj] [--map-out FILE] [--set NAME=VALUE ...]\n"
            "       esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
            "       esr-remesh --check --target-vertices N [...]\n"
            "\n"
@@ -92,6 +92,9 @@ std::string usage()
            "  --no-regularize           skip the connectivity regularization\n"
            "  --features-out FILE.obj   write the creases and corners found in INPUT (OBJ lines and\n"
            "                            points over its vertices; Blender imports it) to check them\n"
+           "  --map-out FILE            write where each output vertex, face corner and face lies on\n"
+           "                            INPUT (input triangles and barycentrics; format in\n"
+           "                            docs/DESIGN.md#result-map)\n"
            "  --set NAME=VALUE          any option below (angles in radians), e.g. --set angle_iterations=10,\n"
            "                            or a tuning value of esr/core/tuning.h (angles in degrees)\n"
            "\n"
@@ -229,6 +232,42 @@ void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options,
     if (!out) throw esr::RemeshError("cannot write '" + path + "'");
 }
 
+// The result's map as text (docs/DESIGN.md#result-map): a header, INPUT's triangles (corners as
+// INPUT's vertex indices, polygons fanned in order), then one line per output vertex and one per
+// output face. Full double precision, so a reader recovers the barycentrics exactly.
+void write_map(const esr::InputMesh& input, const esr::RemeshResult& result, const std::string& path)
+{
+    const esr::TriMesh& o = input.mesh;
+    const esr::ResultMap& map = result.map;
+    std::ofstream out(path);
+    if (!out) throw esr::RemeshError("cannot write '" + path + "'");
+    out.precision(17);
+    out << "esr-remesh map 1\n"
+        << "input_triangles " << o.n_faces() << "\n"
+        << "output_vertices " << map.vertex_face.size() << "\n"
+        << "output_faces " << map.face_source.size() << "\n";
+    for (auto f : o.faces()) {
+        out << "t";
+        for (auto h : esr::face_corners(o, f)) out << " " << input.input_vertex_of[o.to_vertex_handle(h).idx()];
+        out << "\n";
+    }
+    auto bary = [&](const esr::Bary& b) { out << " " << b[0] << " " << b[1] << " " << b[2]; };
+    for (std::size_t v = 0; v < map.vertex_face.size(); ++v) {
+        out << "v " << map.vertex_face[v];
+        bary(map.vertex_bary[v]);
+        out << "\n";
+    }
+    for (std::size_t f = 0; f < map.face_source.size(); ++f) {
+        out << "f " << map.face_source[f];
+        for (int k = 0; k < 3; ++k) {
+            out << " " << map.corner_face[f][k];
+            bary(map.corner_bary[f][k]);
+        }
+        out << "\n";
+    }
+    if (!out) throw esr::RemeshError("cannot write '" + path + "'");
+}
+
 // The checks of the options a run makes before it reads anything (--check makes only these).
 void check_remesh_options(const esr::RemeshOptions& options, const esr::Tuning& tuning, bool target_given)
 {
@@ -241,7 +280,7 @@ void check_remesh_options(const esr::RemeshOptions& options, const esr::Tuning& 
 
 int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options, const esr::Tuning& tuning,
                bool target_given, const std::string& weights_path, const std::string& stats_path,
-               const std::string& features_path)
+               const std::string& features_path, const std::string& map_path)
 {
     if (files.size() != 2) throw UsageError("remeshing takes INPUT and OUTPUT");
     check_remesh_options(options, tuning, target_given);
@@ -258,6 +297,7 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
     }
     const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights, nullptr, tuning);
     esr::write_mesh(result.mesh, files[1]);
+    if (!map_path.empty()) write_map(input, result, map_path);
     const esr::Record record = esr::remesh_stats_record(result.stats);
     if (!stats_path.empty()) {
         std::ofstream out(stats_path);
@@ -278,7 +318,7 @@ int run(const std::vector<std::string>& args)
     esr::DistanceOptions distance;
     esr::RemeshOptions options;
     esr::Tuning tuning;
-    std::string weights_path, stats_path, features_path;
+    std::string weights_path, stats_path, features_path, map_path;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
         auto value = [&]() -> const std::string& {
@@ -319,6 +359,8 @@ int run(const std::vector<std::string>& args)
             stats_path = value();
         } else if (a == "--features-out") {
             features_path = value();
+        } else if (a == "--map-out") {
+            map_path = value();
         } else if (a == "--no-regularize") {
             options.regularize = false;
         } else if (a == "--set") {
@@ -336,7 +378,8 @@ int run(const std::vector<std::string>& args)
         check_remesh_options(options, tuning, target_given);
         return kExitOk;
     }
-    if (!stats) return run_remesh(files, options, tuning, target_given, weights_path, stats_path, features_path);
+    if (!stats) return run_remesh(files, options, tuning, target_given, weights_path, stats_path, features_path,
+                                      map_path);
     if (files.empty() || files.size() > 2) throw UsageError("--stats takes one or two mesh files");
 
     const esr::InputMesh original = esr::read_mesh(files[0]);

@@ -186,6 +186,36 @@ py::array_t<std::int64_t> faces_array(const esr::TriMesh& mesh)
     return out;
 }
 
+// The result's map (esr/pipeline/result_map.h) as the arrays esr_native.remesh documents.
+void add_map_arrays(const esr::ResultMap& map, py::dict& out)
+{
+    const auto n = static_cast<py::ssize_t>(map.vertex_face.size());
+    const auto m = static_cast<py::ssize_t>(map.face_source.size());
+    py::array_t<std::int32_t> vertex_face(n), face_source(m), corner_face({m, py::ssize_t(3)});
+    py::array_t<double> vertex_bary({n, py::ssize_t(3)}), corner_bary({m, py::ssize_t(3), py::ssize_t(3)});
+    auto vf = vertex_face.mutable_unchecked<1>();
+    auto vb = vertex_bary.mutable_unchecked<2>();
+    for (py::ssize_t i = 0; i < n; ++i) {
+        vf(i) = map.vertex_face[i];
+        for (int j = 0; j < 3; ++j) vb(i, j) = map.vertex_bary[i][j];
+    }
+    auto fs = face_source.mutable_unchecked<1>();
+    auto cf = corner_face.mutable_unchecked<2>();
+    auto cb = corner_bary.mutable_unchecked<3>();
+    for (py::ssize_t f = 0; f < m; ++f) {
+        fs(f) = map.face_source[f];
+        for (int k = 0; k < 3; ++k) {
+            cf(f, k) = map.corner_face[f][k];
+            for (int j = 0; j < 3; ++j) cb(f, k, j) = map.corner_bary[f][k][j];
+        }
+    }
+    out["vertex_face"] = vertex_face;
+    out["vertex_barycentric"] = vertex_bary;
+    out["corner_face"] = corner_face;
+    out["corner_barycentric"] = corner_bary;
+    out["face_source"] = face_source;
+}
+
 // esr_native.validate_mesh: what the door accepted with warnings, or ValueError.
 py::object validate_mesh_arrays(const py::array& vertices, const py::array& faces)
 {
@@ -295,6 +325,9 @@ py::dict remesh_arrays(const py::array& vertices, const py::array& faces, const 
     out["vertices"] = points_array(result.mesh);
     out["faces"] = faces_array(result.mesh);
     out["stats"] = to_python(esr::remesh_stats_record(result.stats));
+    // build_mesh makes face t of its mesh from row t of `faces`, corners in the row's order, so
+    // the map's faces and barycentrics are already the caller's rows.
+    add_map_arrays(result.map, out);
     return out;
 }
 
@@ -391,7 +424,15 @@ PYBIND11_MODULE(esr_native, m)
         py::arg("vertices"), py::arg("faces"), py::kw_only(), py::arg("feature_edges") = py::none(),
         py::arg("density_weights") = py::none(), py::arg("options") = py::none(), py::arg("progress") = py::none(),
         "Remesh a triangle mesh (paper 3): returns {'vertices': (N,3) float64, 'faces': (M,3) int64, "
-        "'stats': dict}.\n\n"
+        "'stats': dict} and the result's map onto the input (docs/DESIGN.md#result-map):\n"
+        "  'vertex_face' (N,) int32: the row of `faces` on which output vertex i's tracked point lies\n"
+        "  'vertex_barycentric' (N,3) float64: that point's barycentrics w.r.t. faces[vertex_face[i]]\n"
+        "     in the row's corner order (sum 1, each >= 0)\n"
+        "  'corner_face' (M,3) int32: per output face f and corner k (vertex faces[f][k] of the\n"
+        "     result) a row on f's side of every constraint curve holding the corner's point\n"
+        "     (without constraint curves vertex_face of that vertex)\n"
+        "  'corner_barycentric' (M,3,3) float64: the corner's barycentrics w.r.t. that row\n"
+        "  'face_source' (M,) int32: the row output face f's interior lies on\n\n"
         "feature_edges: optional (k,2) integer vertex pairs kept as creases (e.g. Blender's sharp "
         "edges). density_weights: optional per-vertex weights in [0,1]; weight 1 asks for "
         "options.painted_density_ratio times the vertex density. progress: optional "

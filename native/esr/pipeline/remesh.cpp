@@ -271,6 +271,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     result.mesh = extract(tracking.work.mesh);
     stats.quality_after = measure_quality(result.mesh);
     count_work(tracking, ctx, stats);
+    result.map = map_result(tracking.work, tracking.map, face_islands(original, {}));
     clock.stop();
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;

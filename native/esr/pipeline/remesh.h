@@ -9,6 +9,7 @@
 #include "esr/core/progress.h"
 #include "esr/core/tuning.h"
 #include "esr/pipeline/remesh_stats.h"
+#include "esr/pipeline/result_map.h"
 #include "esr/surface/features.h"
 
 #include <utility>
@@ -19,6 +20,10 @@ namespace esr {
 struct RemeshResult {
     TriMesh mesh;
     RemeshStats stats;
+    /// Where each vertex, face corner and face of `mesh` lies on `original` (result_map.h):
+    /// original faces (for a mesh from build_mesh, the rows of its soup) and barycentrics in
+    /// their corner order (the row's). Computed after the statistics, which do not count it.
+    ResultMap map;
 };
 
 /// Remeshes `original` (a mesh from build_mesh or read_mesh). `marked_edges`: vertex pairs the

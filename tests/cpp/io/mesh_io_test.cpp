@@ -44,6 +44,23 @@ TEST(MeshIO, BuildsClosedTetrahedron)
     for (auto v : m.mesh.vertices()) EXPECT_FALSE(m.mesh.is_boundary(v));
 }
 
+// The result's map names faces and corner orders of the mesh as rows of the soup and their
+// order (docs/DESIGN.md#result-map): face t is row t, its circulator starts at the row's first
+// corner, also when an isolated vertex before them was dropped.
+TEST(MeshIO, FaceTIsRowTInTheRowsCornerOrder)
+{
+    TriangleSoup soup = cube();
+    soup.vertices.insert(soup.vertices.begin(), {9.0, 9.0, 9.0});  // isolated, dropped
+    for (auto& t : soup.triangles)
+        for (auto& i : t) ++i;
+    const InputMesh m = build_mesh(soup);
+    ASSERT_EQ(m.mesh.n_faces(), soup.triangles.size());
+    for (auto f : m.mesh.faces()) {
+        int k = 0;
+        for (auto v : m.mesh.fv_range(f)) EXPECT_EQ(m.input_vertex_of[v.idx()], soup.triangles[f.idx()][k++]);
+    }
+}
+
 TEST(MeshIO, BuildingPollsTheProgressAndCanBeCancelled)
 {
     // 1.75 s for 1.6 million faces: the Python module passes its progress in
