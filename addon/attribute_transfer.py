@@ -2,9 +2,9 @@
 """Carries what the input mesh holds onto the remeshed one by the core's map, with no
 projection.
 
-The core tracks, for every output vertex, the point of the original surface it sits on: an
-input triangle and barycentric coordinates (the paper's Section 3.1, "Mesh parameterization":
-the tracked point of each vertex). It also reports, for every output face corner, a triangle on
+The core references every output vertex with its exact position on the original surface (the
+paper's Section 3.2, "Back to the Original Surface"): an input triangle and barycentric
+coordinates (docs/DESIGN.md#result-map). It also reports, for every output face corner, a triangle on
 that face's side of any constraint curve, and the triangle each output face lies on. So every
 attribute is carried exactly, by its domain (docs/DESIGN.md#carrying-attributes):
 

@@ -6,6 +6,7 @@ Expected values are computed here from the original object's own data, through b
 output vertex and corner, the barycentric interpolation of the original triangle's values at
 the reported point.
 """
+import functools
 import importlib.util
 import math
 
@@ -17,8 +18,14 @@ import test_addon_inprocess as base
 from test_addon_inprocess import _open_sample
 from test_samples import addon  # noqa: F401  (the staged add-on, reused when registered)
 
-EXACT = 1e-6  # carried values against the interpolation at the reported point (float32 data)
-RIG_ERROR_RATIO = 1.5  # posed distance to the posed original over the rest-pose distance
+# Carried values against the interpolation at the reported point. Measured with the real map
+# (Blender 3.4): at most 3.0e-8 for the weights, 5.7e-8 for UVs, 4.3e-8 for the shape keys'
+# offsets on the cow and the fandisk: the float32 Blender stores.
+EXACT = 1e-6
+# Posed distance to the posed original over the rest-pose distance (both Hausdorff over the
+# bbox diagonal). Measured on the rigged limb (986 -> 2010 vertices, the lower bone turned
+# 60 degrees): 2.78e-3 at rest, 3.11e-3 posed, a ratio of 1.12.
+RIG_ERROR_RATIO = 1.5
 
 
 def _load_make_samples():
@@ -32,9 +39,11 @@ def _load_make_samples():
 
 make_samples = _load_make_samples()
 
-requires_map = pytest.mark.skipif(
-    "constraint_edges:" not in (getattr(base.esr_native, "remesh", None).__doc__ or ""),
-    reason="esr_native.remesh() reports no map yet")
+REMESH_DOC = getattr(base.esr_native, "remesh", None).__doc__ or ""
+requires_map = pytest.mark.skipif("'vertex_face'" not in REMESH_DOC,
+                                  reason="esr_native.remesh() reports no map yet")
+requires_constraints = pytest.mark.skipif("constraint_edges:" not in REMESH_DOC,
+                                          reason="esr_native.remesh() takes no constraint_edges")
 
 
 # -- the original's data, read through bpy --------------------------------------------------
@@ -418,26 +427,40 @@ def recorded_remesh(native, monkeypatch):
     real = native.remesh
     results = []
 
+    @functools.wraps(real)  # the add-on reads which keywords it takes from its docstring
     def remesh(*args, **kwargs):
         results.append(real(*args, **kwargs))
         return results[-1]
 
-    remesh.__doc__ = real.__doc__
     monkeypatch.setattr(native, "remesh", remesh)
     return results
 
 
-@requires_map
-@pytest.mark.parametrize("sample, name", [("textured_cow", "cow"), ("fandisk", "fandisk")])
-def test_real_map_carries_exactly_and_keeps_islands_and_materials(addon, api, native,
-                                                                   monkeypatch, sample, name):
+def remesh_decorated(sample, name, api, native, monkeypatch):
     _open_sample(sample)
     obj = bpy.data.objects[name]
     decorate_model(obj)
     results = recorded_remesh(native, monkeypatch)
     new_obj = api.remesh_object(obj, apply_modifiers=False)
-    result = results[0]
+    return obj, new_obj, results[0]
+
+
+SAMPLES = [("textured_cow", "cow"), ("fandisk", "fandisk")]
+
+
+@requires_map
+@pytest.mark.parametrize("sample, name", SAMPLES)
+def test_real_map_carries_uvs_weights_and_shape_keys_exactly(addon, api, native, monkeypatch,
+                                                             sample, name):
+    obj, new_obj, result = remesh_decorated(sample, name, api, native, monkeypatch)
     check_exact(obj, new_obj, result)
+
+
+@requires_constraints
+@pytest.mark.parametrize("sample, name", SAMPLES)
+def test_real_map_keeps_every_face_in_one_uv_island_and_material(addon, api, native,
+                                                                 monkeypatch, sample, name):
+    obj, new_obj, result = remesh_decorated(sample, name, api, native, monkeypatch)
     island = triangle_islands(obj.data)
     face_islands = island[np.asarray(result["corner_face"])]
     assert np.all(face_islands == face_islands[:, :1]), "a face has corners in two islands"
