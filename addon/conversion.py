@@ -61,18 +61,30 @@ def read_sharp_edge_mask(mesh):
     return mask
 
 
+def _checked_mask(mask, count):
+    mask = np.ascontiguousarray(mask, dtype=bool)
+    if mask.shape != (count,):
+        raise ValueError(f"mask must have shape ({count},), got {mask.shape}")
+    return mask
+
+
+def _write_flag(elements, bl_type, prop, mask, mesh, attribute, domain, attribute_mask):
+    """`mask` into the RNA property `prop` of `elements` where it is writable (3.x), else
+    `attribute_mask` into the BOOLEAN attribute `attribute` of `domain` (4.x)."""
+    if rna_writable(bl_type, prop):
+        elements.foreach_set(prop, mask)
+        return
+    attr = _bool_attribute(mesh, attribute, domain)
+    if attr is None:
+        attr = mesh.attributes.new(attribute, 'BOOLEAN', domain)
+    attr.data.foreach_set("value", attribute_mask)
+
+
 def write_sharp_edges(mesh, mask):
     """Marks `mesh.edges` sharp where `mask` (e,) is true and clears the others."""
-    mask = np.ascontiguousarray(mask, dtype=bool)
-    if mask.shape != (len(mesh.edges),):
-        raise ValueError(f"mask must have shape ({len(mesh.edges)},), got {mask.shape}")
-    if rna_writable(bpy.types.MeshEdge, "use_edge_sharp"):
-        mesh.edges.foreach_set("use_edge_sharp", mask)
-    else:
-        attr = _bool_attribute(mesh, SHARP_EDGE_ATTRIBUTE, 'EDGE')
-        if attr is None:
-            attr = mesh.attributes.new(SHARP_EDGE_ATTRIBUTE, 'BOOLEAN', 'EDGE')
-        attr.data.foreach_set("value", mask)
+    mask = _checked_mask(mask, len(mesh.edges))
+    _write_flag(mesh.edges, bpy.types.MeshEdge, "use_edge_sharp", mask, mesh,
+                SHARP_EDGE_ATTRIBUTE, 'EDGE', mask)
     mesh.update()
 
 
@@ -93,20 +105,14 @@ def read_smooth_mask(mesh):
 
 def write_smooth_mask(mesh, mask):
     """Shades smooth the polygons where `mask` (f,) is true, flat the others."""
-    mask = np.ascontiguousarray(mask, dtype=bool)
-    if mask.shape != (len(mesh.polygons),):
-        raise ValueError(f"mask must have shape ({len(mesh.polygons)},), got {mask.shape}")
-    if rna_writable(bpy.types.MeshPolygon, "use_smooth"):
-        mesh.polygons.foreach_set("use_smooth", mask)
-        return
-    attr = _bool_attribute(mesh, SHARP_FACE_ATTRIBUTE, 'FACE')
-    if mask.all():
-        if attr is not None:
+    mask = _checked_mask(mask, len(mesh.polygons))
+    if not rna_writable(bpy.types.MeshPolygon, "use_smooth") and mask.all():
+        attr = _bool_attribute(mesh, SHARP_FACE_ATTRIBUTE, 'FACE')
+        if attr is not None:  # 4.x: no "sharp_face" attribute means every face is smooth
             mesh.attributes.remove(attr)
         return
-    if attr is None:
-        attr = mesh.attributes.new(SHARP_FACE_ATTRIBUTE, 'BOOLEAN', 'FACE')
-    attr.data.foreach_set("value", ~mask)
+    _write_flag(mesh.polygons, bpy.types.MeshPolygon, "use_smooth", mask, mesh,
+                SHARP_FACE_ATTRIBUTE, 'FACE', ~mask)
 
 
 def _set_active_color(mesh, attr):
