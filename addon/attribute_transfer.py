@@ -110,6 +110,7 @@ class SourceAttributes:
     material_index: Optional[np.ndarray] = None     # (polygons,) int32
     smooth: Optional[np.ndarray] = None             # (polygons,) bool
     edge_flags: dict = field(default_factory=dict)  # MeshEdge property -> (e,) values
+    auto_smooth: Optional[tuple] = None             # (use_auto_smooth, angle) up to 4.0
     not_carried: list = field(default_factory=list)  # names of attributes left out, and why
 
 
@@ -212,6 +213,8 @@ def read_source(obj, mesh, positions):
     source.material_index = _foreach_get(mesh.polygons, "material_index", polygon_count, 1,
                                          np.int32).ravel()
     source.smooth = conversion.read_smooth_mask(mesh)
+    if conversion.rna_has(bpy.types.Mesh, "use_auto_smooth"):  # gone in 4.1 (a modifier)
+        source.auto_smooth = (bool(mesh.use_auto_smooth), float(mesh.auto_smooth_angle))
     edge_count = len(mesh.edges)
     source.edge_flags["use_edge_sharp"] = conversion.read_sharp_edge_mask(mesh)
     for name, dtype in EDGE_PROPERTIES.items():
@@ -395,6 +398,8 @@ def _write_layers(mesh, source, result, polygons, edge_source):
 def _write_faces(mesh, source, polygons):
     mesh.polygons.foreach_set("material_index", source.material_index[polygons])
     conversion.write_smooth_mask(mesh, source.smooth[polygons])
+    if source.auto_smooth is not None:
+        mesh.use_auto_smooth, mesh.auto_smooth_angle = source.auto_smooth
 
 
 def _write_edges(mesh, source, edge_source):

@@ -138,6 +138,8 @@ def decorated_sphere(conversion):
         mesh.attributes.new("crease_edge", 'FLOAT', 'EDGE').data.foreach_set("value", crease)
     smooth = centres[:, 2] > 0
     conversion.write_smooth_mask(mesh, smooth)
+    if hasattr(mesh, "use_auto_smooth"):  # up to 4.0
+        mesh.use_auto_smooth, mesh.auto_smooth_angle = True, math.radians(35)
     mesh.update()
     return obj
 
@@ -261,6 +263,9 @@ def test_subdivision_map_carries_every_attribute_exactly(addon, api, conversion,
     assert np.abs(carried - expected).max() < EXACT
     smooth = conversion.read_smooth_mask(mesh)[polygons[result["face_source"]]]
     assert np.array_equal(conversion.read_smooth_mask(new_mesh), smooth)
+    if hasattr(mesh, "use_auto_smooth"):
+        assert new_mesh.use_auto_smooth
+        assert new_mesh.auto_smooth_angle == pytest.approx(math.radians(35))
     assert new_mesh.shape_keys.key_blocks["Bulge"].value == pytest.approx(0.25)
     assert new_mesh.shape_keys.key_blocks["Bulge"].slider_max == pytest.approx(2.0)
     assert new_mesh.shape_keys.key_blocks["Bulge"].relative_key.name == "Basis"
