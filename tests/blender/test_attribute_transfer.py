@@ -116,6 +116,9 @@ def decorated_sphere(conversion):
     paint = mesh.attributes.new("paint", 'FLOAT_COLOR', 'CORNER')
     rgba = np.column_stack([0.5 + 0.5 * co[loop_vertex], np.ones(len(loop_vertex))])
     paint.data.foreach_set("color", rgba.astype(np.float32).ravel())
+    shade = mesh.attributes.new("shade", 'BYTE_COLOR', 'POINT')
+    shade.data.foreach_set("color", np.tile([0.2, 0.4, 0.6, 1.0], len(co)).astype(np.float32))
+    conversion.set_color_roles(mesh, "paint", "shade")
     for name in ("left", "right"):
         obj.data.materials.append(bpy.data.materials.new(name))
     centres = np.array([p.center[:] for p in mesh.polygons])
@@ -261,6 +264,9 @@ def test_subdivision_map_carries_every_attribute_exactly(addon, api, conversion,
     expected = interpolate(paint, loops[result["corner_face"].reshape(-1)],
                            result["corner_barycentric"].reshape(-1, 3))
     assert np.abs(carried - expected).max() < EXACT
+    colors = new_mesh.color_attributes
+    assert colors.active_color.name == "paint"
+    assert colors[colors.render_color_index].name == "shade"
     smooth = conversion.read_smooth_mask(mesh)[polygons[result["face_source"]]]
     assert np.array_equal(conversion.read_smooth_mask(new_mesh), smooth)
     if hasattr(mesh, "use_auto_smooth"):
