@@ -540,3 +540,19 @@ def test_a_map_of_the_wrong_size_is_refused_and_leaves_no_object(addon, api, con
     with pytest.raises(ValueError, match="map 'vertex_face' has shape"):
         api.remesh_object(obj)
     assert base._scene_snapshot() == before
+
+
+def test_operator_takes_the_keep_settings(addon, conversion, subdividing_remesh):
+    """bpy.ops.object.explicit_remesh carries attributes by default and not with
+    keep_attributes=False; keep_borders=False sends no constraint edges."""
+    obj = decorated_sphere(conversion)
+    bpy.ops.object.explicit_remesh()
+    kept = bpy.context.active_object
+    assert kept != obj and [layer.name for layer in kept.data.uv_layers] == ["UVMap", "Planar"]
+    assert subdividing_remesh[-1]["constraint_edges"] is not None
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    bpy.ops.object.explicit_remesh(keep_attributes=False, keep_borders=False)
+    bare = bpy.context.active_object
+    assert bare not in (obj, kept) and len(bare.data.uv_layers) == 0
+    assert subdividing_remesh[-1]["constraint_edges"] is None
