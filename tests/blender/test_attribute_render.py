@@ -5,7 +5,6 @@ import math
 
 import bpy
 import numpy as np
-import pytest
 
 from test_addon_inprocess import _open_sample
 from test_attribute_transfer import requires_map
