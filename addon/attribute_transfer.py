@@ -16,7 +16,8 @@ attribute is carried exactly, by its domain (docs/DESIGN.md#carrying-attributes)
 - FACE (material index, smooth shading, face attributes): the value of the polygon the face
   lies on (the loop-triangle -> polygon table maps triangles back to the user's polygons);
 - EDGE (seam, sharp, crease, bevel weight, edge attributes): the value of the original edge
-  an output edge runs along (both ends' tracked points on it), the default elsewhere.
+  an output edge runs along, or of the marked chain it follows (edge_map.py), the default
+  elsewhere.
 
 `read_source` copies everything out of Blender into numpy (main thread, before the native
 call); `carry` writes it onto the new object. The interpolation itself is numpy only.
@@ -27,16 +28,11 @@ from typing import Optional
 import bpy
 import numpy as np
 
-from . import conversion
+from . import conversion, edge_map
 
 # The map's keys in the native result (esr_native.remesh).
 MAP_KEYS = ("vertex_face", "vertex_barycentric", "corner_face", "corner_barycentric",
             "face_source")
-
-# A tracked point whose barycentric coordinate is at most this lies on the opposite edge of
-# its triangle (the core puts points on constraint and feature curves on the input's edges;
-# this is the rounding of its barycentric coordinates, not a geometric distance).
-ON_EDGE_BARYCENTRIC = 1e-7
 
 # Generic attribute types: the foreach field, the number of components and whether values may
 # be interpolated ('mix') or are taken from the nearest corner ('nearest').
@@ -95,6 +91,7 @@ class SourceAttributes:
     triangle_loops: np.ndarray        # (m, 3) their corners (loop indices)
     triangle_polygon: np.ndarray      # (m,) the polygon each triangle belongs to
     edges: np.ndarray                 # (e, 2) vertex pairs of mesh.edges, in edge order
+    positions: np.ndarray             # (n, 3) the positions that were remeshed
     group_names: list = field(default_factory=list)
     group_weights: Optional[np.ndarray] = None  # (n, groups) float32, 0 outside a group
     shape_keys: list = field(default_factory=list)  # of ShapeKey, the reference key first
@@ -196,7 +193,7 @@ def read_source(obj, mesh, positions):
                                     np.int32).astype(np.int64),
         triangle_polygon=_foreach_get(mesh.loop_triangles, "polygon_index", triangle_count, 1,
                                       np.int32).ravel().astype(np.int64),
-        edges=conversion.read_edges(mesh))
+        edges=conversion.read_edges(mesh), positions=np.asarray(positions, dtype=np.float64))
     source.group_names = [group.name for group in obj.vertex_groups]
     source.group_weights = _read_group_weights(mesh, len(source.group_names))
     _read_shape_keys(obj, positions, source)
@@ -261,63 +258,6 @@ def face_polygons(source, result):
     return source.triangle_polygon[np.asarray(result["face_source"], dtype=np.int64)]
 
 
-def _supports(source, result):
-    """Per output vertex, the input element its tracked point lies on, as a sorted vertex pair:
-    (u, u) at input vertex u, (u, w) on the edge u-w, (-1, -1) inside a triangle."""
-    corners = source.triangle_vertices[np.asarray(result["vertex_face"], dtype=np.int64)]
-    on = np.asarray(result["vertex_barycentric"], dtype=np.float64) > ON_EDGE_BARYCENTRIC
-    count = on.sum(axis=1)
-    first = np.where(on[:, 0], corners[:, 0], np.where(on[:, 1], corners[:, 1], corners[:, 2]))
-    last = np.where(on[:, 2], corners[:, 2], np.where(on[:, 1], corners[:, 1], corners[:, 0]))
-    lo, hi = np.minimum(first, last), np.maximum(first, last)
-    inside = count == 3
-    lo[inside] = -1
-    hi[inside] = -1
-    return lo, hi
-
-
-def edge_sources(source, result, output_edges):
-    """(e_out,) the index in `source.edges` of the input edge each output edge (e_out, 2) runs
-    along (both ends' tracked points on that edge), or -1."""
-    lo, hi = _supports(source, result)
-    a, b = np.asarray(output_edges, dtype=np.int64).T
-    a_vertex, b_vertex = lo[a] == hi[a], lo[b] == hi[b]
-    a_edge, b_edge = (lo[a] != hi[a]), (lo[b] != hi[b])
-    cand_lo = np.full(len(a), -1, dtype=np.int64)
-    cand_hi = np.full(len(a), -1, dtype=np.int64)
-    # both on the same input edge
-    same = a_edge & b_edge & (lo[a] == lo[b]) & (hi[a] == hi[b])
-    # one at an end of the other's edge
-    a_end = a_edge & b_vertex & ((lo[b] == lo[a]) | (lo[b] == hi[a]))
-    b_end = b_edge & a_vertex & ((lo[a] == lo[b]) | (lo[a] == hi[b]))
-    # at the two ends of an input edge
-    ends = a_vertex & b_vertex & (lo[a] != lo[b]) & (lo[a] >= 0) & (lo[b] >= 0)
-    for mask, pair_lo, pair_hi in ((same | a_end, lo[a], hi[a]), (b_end, lo[b], hi[b]),
-                                   (ends, np.minimum(lo[a], lo[b]), np.maximum(lo[a], lo[b]))):
-        cand_lo[mask], cand_hi[mask] = pair_lo[mask], pair_hi[mask]
-    edges = np.sort(np.asarray(source.edges, dtype=np.int64).reshape(-1, 2), axis=1)
-    found = np.full(len(a), -1, dtype=np.int64)
-    if len(edges) == 0:
-        return found
-    n = int(max(edges.max(), cand_hi.max(initial=0))) + 1
-    keys = edges[:, 0] * n + edges[:, 1]
-    order = np.argsort(keys)
-    wanted = cand_lo * n + cand_hi
-    at = np.clip(np.searchsorted(keys[order], wanted), 0, len(keys) - 1)
-    hit = (cand_lo >= 0) & (keys[order][at] == wanted)
-    found[hit] = order[at[hit]]
-    return found
-
-
-def edge_values(values, sources, default=0):
-    """Per output edge: values[sources] where it runs along an input edge, else `default`."""
-    values = np.asarray(values)
-    out = np.full((len(sources),) + values.shape[1:], default, dtype=values.dtype)
-    hit = sources >= 0
-    out[hit] = values[sources[hit]]
-    return out
-
-
 # -- writing --------------------------------------------------------------------------------
 
 def _write_groups(obj, source, result):
@@ -377,7 +317,7 @@ def _new_attribute(mesh, name, data_type, domain):
     return mesh.attributes.new(name, data_type, domain)
 
 
-def _write_layers(mesh, source, result, polygons, edge_source):
+def _write_layers(mesh, source, result, polygons, edges):
     for layer in source.layers:
         key, _, how = ATTRIBUTE_TYPES[layer.data_type]
         if layer.domain == 'POINT':
@@ -387,7 +327,7 @@ def _write_layers(mesh, source, result, polygons, edge_source):
         elif layer.domain == 'FACE':
             values = layer.values[polygons]
         else:
-            values = edge_values(layer.values, edge_source)
+            values = edge_map.carried(edges, layer.values)
         attr = _new_attribute(mesh, layer.name, layer.data_type, layer.domain)
         attr.data.foreach_set(key, np.ascontiguousarray(values, dtype=layer.values.dtype).ravel())
     colors = getattr(mesh, "color_attributes", None)
@@ -402,12 +342,12 @@ def _write_faces(mesh, source, polygons):
         mesh.use_auto_smooth, mesh.auto_smooth_angle = source.auto_smooth
 
 
-def _write_edges(mesh, source, edge_source):
-    sharp = edge_values(source.edge_flags["use_edge_sharp"], edge_source, False)
+def _write_edges(mesh, source, edges):
+    sharp = edge_map.carried(edges, source.edge_flags["use_edge_sharp"], False)
     conversion.write_sharp_edges(mesh, sharp)
     for name, values in source.edge_flags.items():
         if name != "use_edge_sharp" and conversion.rna_writable(bpy.types.MeshEdge, name):
-            mesh.edges.foreach_set(name, edge_values(values, edge_source))
+            mesh.edges.foreach_set(name, edge_map.carried(edges, values))
 
 
 def has_map(result):
@@ -433,12 +373,12 @@ def carry(obj, source, result):
         if index.size and (index.min() < 0 or index.max() >= triangles):
             raise ValueError(f"map '{key}' names triangles outside [0, {triangles})")
     polygons = face_polygons(source, result)
-    output_edges = conversion.read_edges(mesh)
-    edge_source = edge_sources(source, result, output_edges)
+    edges = edge_map.build(source.triangle_vertices, source.edges, source.positions, result,
+                           conversion.read_edges(mesh))
     _write_groups(obj, source, result)
     _write_uv_maps(mesh, source, result)
-    _write_layers(mesh, source, result, polygons, edge_source)
+    _write_layers(mesh, source, result, polygons, edges)
     _write_faces(mesh, source, polygons)
-    _write_edges(mesh, source, edge_source)
+    _write_edges(mesh, source, edges)
     _write_shape_keys(obj, source, result)
     mesh.update()

@@ -26,6 +26,13 @@ EXACT = 1e-6
 # bbox diagonal). Measured on the rigged limb (986 -> 2010 vertices, the lower bone turned
 # 60 degrees): 2.78e-3 at rest, 3.11e-3 posed, a ratio of 1.12.
 RIG_ERROR_RATIO = 1.5
+# The fandisk's sharp edges carried: their total length against the original's, and how far
+# an output sharp edge's midpoint may lie from a marked edge (a chord of a curved chain, on the
+# PN surface), over the bbox diagonal. Measured (Blender 3.4): 705 sharp edges of total length
+# 13.0351 against 706 of 13.0396 (-0.04 %), midpoints within 1.4e-3; 72 edges when only an
+# output edge with both ends on one input edge is marked.
+SHARP_LENGTH_TOLERANCE = 0.05
+SHARP_MIDPOINT_TOLERANCE = 0.01
 
 
 def _load_make_samples():
@@ -556,3 +563,36 @@ def test_operator_takes_the_keep_settings(addon, conversion, subdividing_remesh)
     bare = bpy.context.active_object
     assert bare not in (obj, kept) and len(bare.data.uv_layers) == 0
     assert subdividing_remesh[-1]["constraint_edges"] is None
+
+
+def edge_lengths(mesh, mask):
+    co = np.array([v.co[:] for v in mesh.vertices])
+    pairs = np.array([e.vertices[:] for e in mesh.edges])[mask]
+    return float(np.linalg.norm(co[pairs[:, 0]] - co[pairs[:, 1]], axis=1).sum())
+
+
+@requires_map
+def test_real_map_keeps_the_fandisk_sharp_edges_along_their_curves(addon, api, conversion,
+                                                                   native):
+    """The fandisk's marked sharp edges: the result's sharp edges have about their total
+    length, and each lies on a marked curve of the original (its midpoint on a marked edge)."""
+    _open_sample("fandisk")
+    obj = bpy.data.objects["fandisk"]
+    new_obj = api.remesh_object(obj, apply_modifiers=False)
+    marked = conversion.read_sharp_edge_mask(obj.data)
+    carried = conversion.read_sharp_edge_mask(new_obj.data)
+    before, after = edge_lengths(obj.data, marked), edge_lengths(new_obj.data, carried)
+    assert after == pytest.approx(before, rel=SHARP_LENGTH_TOLERANCE)
+    co = np.array([v.co[:] for v in obj.data.vertices])
+    pairs = np.array([e.vertices[:] for e in obj.data.edges])[marked]
+    p, q = co[pairs[:, 0]], co[pairs[:, 1]]
+    new_co = np.array([v.co[:] for v in new_obj.data.vertices])
+    new_pairs = np.array([e.vertices[:] for e in new_obj.data.edges])[carried]
+    middles = 0.5 * (new_co[new_pairs[:, 0]] + new_co[new_pairs[:, 1]])
+    d = q - p
+    t = np.clip(np.einsum("mkc,kc->mk", middles[:, None, :] - p[None], d)
+                / np.einsum("kc,kc->k", d, d), 0.0, 1.0)
+    nearest = np.linalg.norm(middles[:, None, :] - (p[None] + t[..., None] * d[None]),
+                             axis=2).min(axis=1)
+    diagonal = float(np.linalg.norm(np.ptp(co, axis=0)))
+    assert nearest.max() <= SHARP_MIDPOINT_TOLERANCE * diagonal
