@@ -56,6 +56,7 @@ TARGET_EXTRA = {'RATIO': ("min_vertices",)}  # shown below the mode's own value
 BASIC_GROUPS = (
     ("feature_angle", "use_sharp_edges", "keep_boundaries", "apply_modifiers"),  # the input
     ("density_group", "density_strength", "painted_density_ratio", "density_contrast"),
+    ("keep_attributes", "keep_borders"),  # what the result keeps of the input
     ("hide_original",),  # what is done with the result, just above the button
 )
 NEEDS_DENSITY_GROUP = {"density_strength", "painted_density_ratio"}
