@@ -7,7 +7,7 @@
 The core's options come from esr_native.RemeshOptions.field_info() (the module in
 build/python, or in $ESR_BUILD_DIR/python), the add-on's own settings from addon/settings.py.
 Run it with the Python the module was built for (scripts/blender_python.sh names it).
-tests/python/test_settings_table.py fails when README.md holds other tables than these.
+tests/python/test_settings.py fails when README.md holds other tables than these.
 """
 import importlib.util
 import math
