@@ -323,9 +323,27 @@ bool read_obj(const std::string& bytes, FileMesh& out, std::string& error)
     return true;
 }
 
-bool read_ply(const std::string& bytes, FileMesh& out, std::string& error)
+namespace {
+
+/// A PLY header: the body's format, its elements in file order, and where the body starts.
+struct PlyHeader {
+    PlyBody::Format format = PlyBody::Format::Ascii;
+    std::vector<PlyElement> elements;
+    std::size_t body_start = 0;
+};
+
+/// The index of the first property of `e` named one of `names`, or -1.
+int ply_property(const PlyElement& e, std::initializer_list<const char*> names)
 {
-    // the header: lines up to "end_header"
+    for (std::size_t i = 0; i < e.properties.size(); ++i)
+        for (const char* n : names)
+            if (e.properties[i].name == n) return static_cast<int>(i);
+    return -1;
+}
+
+/// Reads the header (the lines up to "end_header") into `header`.
+bool read_ply_header(const std::string& bytes, PlyHeader& header, std::string& error)
+{
     std::size_t pos = 0;
     auto next_line = [&](std::string_view& line) {
         if (pos >= bytes.size()) return false;
@@ -338,9 +356,8 @@ bool read_ply(const std::string& bytes, FileMesh& out, std::string& error)
     };
     std::string_view line;
     if (!next_line(line) || line != "ply") return fail(error, "not a PLY file (the first line is not 'ply')");
-    PlyBody::Format format = PlyBody::Format::Ascii;
     bool have_format = false, ended = false;
-    std::vector<PlyElement> elements;
+    std::vector<PlyElement>& elements = header.elements;
     for (std::size_t n = 0; !ended && next_line(line) && n < 100000; ++n) {
         Tokens tokens(line, false);
         std::string_view word, a, b, c, d;
@@ -349,9 +366,9 @@ bool read_ply(const std::string& bytes, FileMesh& out, std::string& error)
             ended = true;
         } else if (word == "format") {
             tokens.next(a);
-            if (a == "ascii") format = PlyBody::Format::Ascii;
-            else if (a == "binary_little_endian") format = PlyBody::Format::LittleEndian;
-            else if (a == "binary_big_endian") format = PlyBody::Format::BigEndian;
+            if (a == "ascii") header.format = PlyBody::Format::Ascii;
+            else if (a == "binary_little_endian") header.format = PlyBody::Format::LittleEndian;
+            else if (a == "binary_big_endian") header.format = PlyBody::Format::BigEndian;
             else return fail(error, "unsupported PLY format '" + std::string(a) + "'");
             have_format = true;
         } else if (word == "element") {
@@ -383,22 +400,24 @@ bool read_ply(const std::string& bytes, FileMesh& out, std::string& error)
     }
     if (!ended) return fail(error, "the PLY header has no end_header");
     if (!have_format) return fail(error, "the PLY header gives no format");
-    auto find = [](const PlyElement& e, std::initializer_list<const char*> names) {
-        for (std::size_t i = 0; i < e.properties.size(); ++i)
-            for (const char* n : names)
-                if (e.properties[i].name == n) return static_cast<int>(i);
-        return -1;
-    };
+    header.body_start = std::min(pos, bytes.size());
+    return true;
+}
+
+/// Checks that the header describes a surface (a vertex element with x, y, z and a face element
+/// with a vertex index list) and asks for no more than the file holds.
+bool check_ply_header(const PlyHeader& header, std::size_t body_bytes, std::string& error)
+{
     bool have_vertices = false, have_faces = false;
-    for (const PlyElement& e : elements) {
+    for (const PlyElement& e : header.elements) {
         if (e.name == "vertex") {
             have_vertices = true;
             for (const char* axis : {"x", "y", "z"})
-                if (find(e, {axis}) < 0 || e.properties[find(e, {axis})].list)
+                if (ply_property(e, {axis}) < 0 || e.properties[ply_property(e, {axis})].list)
                     return fail(error, std::string("the PLY vertex element has no property ") + axis);
         } else if (e.name == "face") {
             have_faces = true;
-            const int i = find(e, {"vertex_indices", "vertex_index"});
+            const int i = ply_property(e, {"vertex_indices", "vertex_index"});
             if (i < 0 || !e.properties[i].list)
                 return fail(error, "the PLY face element has no vertex_indices list");
         }
@@ -409,25 +428,28 @@ bool read_ply(const std::string& bytes, FileMesh& out, std::string& error)
     // Every item takes at least 2 characters per property in ASCII (a digit and a separator),
     // its properties' sizes in binary: a header that asks for more than the file holds is
     // refused before anything is allocated for it.
-    {
-        double least = 0.0;
-        for (const PlyElement& e : elements) {
-            double item = 0.0;
-            for (const PlyProperty& p : e.properties)
-                item += format == PlyBody::Format::Ascii ? 2.0 : static_cast<double>(ply_size(p.list ? p.count_type : p.type));
-            least += item * static_cast<double>(e.count);
-        }
-        if (least > static_cast<double>(bytes.size() - std::min(pos, bytes.size())))
-            return fail(error, "the PLY header asks for more elements than the file holds");
+    double least = 0.0;
+    for (const PlyElement& e : header.elements) {
+        double item = 0.0;
+        for (const PlyProperty& p : e.properties)
+            item += header.format == PlyBody::Format::Ascii ? 2.0
+                                                             : static_cast<double>(ply_size(p.list ? p.count_type : p.type));
+        least += item * static_cast<double>(e.count);
     }
+    if (least > static_cast<double>(body_bytes))
+        return fail(error, "the PLY header asks for more elements than the file holds");
+    return true;
+}
 
-    // the body, element by element in header order
-    PlyBody body(std::string_view(bytes).substr(std::min(pos, bytes.size())), format);
+/// Reads the body, element by element in header order: the vertices' x, y, z and the faces'
+/// index lists; every other property is read past.
+bool read_ply_body(std::string_view bytes, const PlyHeader& header, FileMesh& out, std::string& error)
+{
+    PlyBody body(bytes, header.format);
     std::vector<std::int64_t> polygon;
-    std::vector<double> values;
-    for (const PlyElement& e : elements) {
-        const int x = find(e, {"x"}), y = find(e, {"y"}), z = find(e, {"z"});
-        const int corners = e.name == "face" ? find(e, {"vertex_indices", "vertex_index"}) : -1;
+    for (const PlyElement& e : header.elements) {
+        const int x = ply_property(e, {"x"}), y = ply_property(e, {"y"}), z = ply_property(e, {"z"});
+        const int corners = e.name == "face" ? ply_property(e, {"vertex_indices", "vertex_index"}) : -1;
         const bool vertices = e.name == "vertex";
         if (vertices) out.soup.vertices.resize(static_cast<std::size_t>(e.count));
         for (std::int64_t item = 0; item < e.count; ++item) {
@@ -462,6 +484,16 @@ bool read_ply(const std::string& bytes, FileMesh& out, std::string& error)
         }
     }
     return true;
+}
+
+}  // namespace
+
+bool read_ply(const std::string& bytes, FileMesh& out, std::string& error)
+{
+    PlyHeader header;
+    if (!read_ply_header(bytes, header, error)) return false;
+    if (!check_ply_header(header, bytes.size() - header.body_start, error)) return false;
+    return read_ply_body(std::string_view(bytes).substr(header.body_start), header, out, error);
 }
 
 namespace {
