@@ -196,31 +196,76 @@ int containing_triangle(const StarMap& star, const Eigen::Vector2d& p, Bary& b)
     return j;
 }
 
+// The side normals of a star's vertices (SurfaceMap::append_side_normals), gathered once per
+// vertex and move: each face of the star takes from each of its corners the one closest to its
+// own normal, and a vertex is a corner of two faces (the centre of all of them) in every try of
+// a move. The ring's stay while the centre moves and are gathered at the first try that gets
+// as far as the faces (most refusals come before); the centre's where it stands.
+class StarNormals {
+public:
+    void begin_move() { ring_ready_ = false; }
+    /// The normals of the ring as it is and of the centre where it stands now.
+    void gather(const WorkMesh& work, const SurfaceMap& map, const StarMap& star)
+    {
+        if (!ring_ready_) {
+            normals_.clear();
+            first_.clear();
+            for (auto u : star.ring) {
+                first_.push_back(static_cast<int>(normals_.size()));
+                if (work.type(u) == VertexType::Smooth) normals_.push_back(work.surface_normal(u));  // most: inline
+                else map.append_side_normals(work, u, normals_);
+            }
+            first_.push_back(static_cast<int>(normals_.size()));
+            ring_end_ = normals_.size();
+            ring_ready_ = true;
+        }
+        normals_.resize(ring_end_);
+        first_.resize(star.ring.size() + 1);
+        map.append_side_normals(work, star.center, normals_);
+        first_.push_back(static_cast<int>(normals_.size()));
+    }
+    /// Ring vertex j's normal facing `face_normal`; j = ring size for the centre.
+    Vec3 facing(std::size_t j, const Vec3& face_normal) const
+    {
+        const Vec3* first = normals_.data() + first_[j];
+        const Vec3* last = normals_.data() + first_[j + 1];
+        return last - first == 1 ? *first : SurfaceMap::closest_normal(first, last, face_normal);  // smooth: one
+    }
+
+private:
+    std::vector<Vec3> normals_;
+    std::vector<int> first_;  // vertex j's normals are [first_[j], first_[j + 1])
+    std::size_t ring_end_ = 0;
+    bool ring_ready_ = false;
+};
+
 // Star triangle j with the centre at xv, and the surface normals facing it.
-FaceSample star_face(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, std::size_t j, const Vec3& xv)
+FaceSample star_face(const WorkMesh& work, const StarNormals& normals, const StarMap& star, std::size_t j, const Vec3& xv)
 {
     const TriMesh& m = work.mesh;
-    const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
+    const std::size_t next = static_cast<std::size_t>(star.next(static_cast<int>(j)));
     FaceSample f;
     f.x[0] = xv;
-    f.x[1] = m.point(a);
-    f.x[2] = m.point(b);
+    f.x[1] = m.point(star.ring[j]);
+    f.x[2] = m.point(star.ring[next]);
     Vec3 nf = (f.x[1] - f.x[0]) % (f.x[2] - f.x[0]);
     const double len = nf.norm();
     if (len > 0.0) nf /= len;
-    f.n[0] = map.normal_facing(work, star.center, nf);
-    f.n[1] = map.normal_facing(work, a, nf);
-    f.n[2] = map.normal_facing(work, b, nf);
+    f.n[0] = normals.facing(star.ring.size(), nf);
+    f.n[1] = normals.facing(j, nf);
+    f.n[2] = normals.facing(next, nf);
     return f;
 }
 
 // The star's worst fidelity error as it is, at least 1 (admissible stars count as 1).
-double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, const FidelityThresholds& t)
+double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, const FidelityThresholds& t,
+                        StarNormals& normals)
 {
+    normals.gather(work, map, star);
     double worst = 1.0;
     const Vec3 x = work.mesh.point(star.center);
     for (std::size_t j = 0; j < star.triangle_count(); ++j)
-        worst = std::max(worst, fidelity_error(star_face(work, map, star, j, x), t));
+        worst = std::max(worst, fidelity_error(star_face(work, normals, star, j, x), t));
     return worst;
 }
 
@@ -279,7 +324,7 @@ bool keeps_min_angle(const TriMesh& m, const StarMap& star, const Vec3& new_x, c
 // worse than it times 1 + no_worse_tolerance are accepted); 0 for the first try (admissible
 // faces only).
 MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& goal,
-                     const MoveOptions& options, double old_worst)
+                     const MoveOptions& options, double old_worst, StarNormals& normals)
 {
     TriMesh& m = work.mesh;
     const auto v = star.center;
@@ -312,9 +357,10 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     work.set_surface(v, new_point, map.normal(new_point));
     if (on_curve) work.set_curve_position(v, work.curve(v), new_arc);
     m.point(v) = new_x;
+    normals.gather(work, map, star);
     bool admissible = true;
     for (std::size_t j = 0; j < star.triangle_count() && admissible; ++j) {
-        const FaceSample f = star_face(work, map, star, j, new_x);
+        const FaceSample f = star_face(work, normals, star, j, new_x);
         // Moves give admissible faces (a "no worse" rule for every move, as collapses have,
         // raised the error: docs/DESIGN.md#no-worse-rules), except in move_vertex's second try
         // (old_worst > 0), which checks the gap to M_O, for stars that fail the test already
@@ -368,6 +414,8 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         return r;
     };
     if (!inside) return refuse(MoveRefusal::OutsideKernel);
+    thread_local StarNormals normals;  // every move of every pass: no allocation
+    normals.begin_move();
 
     // A step refused for fidelity or for the smallest angle is retried at half length
     // (`refused_step_halvings` times): a shorter move in the same direction often passes
@@ -377,7 +425,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         MoveRefusal r = MoveRefusal::None;
         Eigen::Vector2d step = goal;
         for (int attempt = 0; attempt <= options.refused_step_halvings; ++attempt, step *= 0.5) {
-            r = try_move(work, map, star, step, options, old_worst);
+            r = try_move(work, map, star, step, options, old_worst, normals);
             if (r != MoveRefusal::Inadmissible && r != MoveRefusal::NoGain) break;
         }
         return r;
@@ -387,7 +435,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         // the second try: faces no worse than the star's worst, if the gap to M_O stays small
         const double limit = std::max(star_gap(work, map, v), options.relaxed_gap_fraction * star.mean_radius);
         const VertexPlace old_place = VertexPlace::of(work, v);
-        r = attempts(star_worst_error(work, map, star, options.fidelity));
+        r = attempts(star_worst_error(work, map, star, options.fidelity, normals));
         if (r == MoveRefusal::None && star_gap(work, map, v) > limit) {
             old_place.restore(work, v);
             r = MoveRefusal::Inadmissible;

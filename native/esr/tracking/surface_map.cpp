@@ -220,9 +220,25 @@ Vec3 SurfaceMap::normal_facing(VertexType type, const SurfacePoint& p, int curve
     if (type == VertexType::Smooth) return normal(p);
     thread_local std::vector<Vec3> candidates;
     side_normals(type, p, curve, arc, origin, candidates);
-    Vec3 best = candidates.front();
-    for (const Vec3& n : candidates)
-        if ((n | face_normal) > (best | face_normal)) best = n;
+    return closest_normal(candidates.data(), candidates.data() + candidates.size(), face_normal);
+}
+
+void SurfaceMap::append_side_normals(const WorkMesh& work, TriMesh::VertexHandle v, std::vector<Vec3>& out) const
+{
+    if (work.type(v) == VertexType::Smooth) {
+        out.push_back(work.surface_normal(v));
+        return;
+    }
+    thread_local std::vector<Vec3> sides;
+    side_normals(work.type(v), work.surface(v), work.curve(v), work.arc(v), work.origin(v), sides);
+    out.insert(out.end(), sides.begin(), sides.end());
+}
+
+Vec3 SurfaceMap::closest_normal(const Vec3* first, const Vec3* last, const Vec3& face_normal)
+{
+    Vec3 best = *first;
+    for (const Vec3* n = first; n != last; ++n)
+        if ((*n | face_normal) > (best | face_normal)) best = *n;
     return best;
 }
 

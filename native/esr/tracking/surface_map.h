@@ -79,6 +79,13 @@ public:
     /// The same for a vertex that is not in M yet (a split's new vertex).
     Vec3 normal_facing(VertexType type, const SurfacePoint& p, int curve, double arc, int origin,
                        const Vec3& face_normal) const;
+    /// The normals normal_facing(work, v, .) chooses from, appended to `out`: v's surface normal
+    /// for a smooth vertex, one per side (sector) for curve and corner vertices. They depend on v
+    /// alone, so a caller that evaluates many faces around v gathers them once.
+    void append_side_normals(const WorkMesh& work, TriMesh::VertexHandle v, std::vector<Vec3>& out) const;
+    /// Of normals [first, last) (non-empty), the first closest to `face_normal`: the choice of
+    /// normal_facing.
+    static Vec3 closest_normal(const Vec3* first, const Vec3* last, const Vec3& face_normal);
 
     /// Arc length of vertex v on `curve`: its own for a curve vertex; for a corner the end of
     /// the curve it stands on, the one nearer `near_arc` when it stands on both.
