@@ -503,10 +503,18 @@ bool centroid_target(const StarMap& star, Eigen::Vector2d& target)
     return true;
 }
 
-bool star_angles(const StarMap& star, const Eigen::Vector2d& c, double& smallest, double& sum)
+namespace {
+
+// star_angles with a bound: gives up (false) as soon as the sum cannot exceed `above`, no
+// triangle's smallest angle being over pi / 3 (plus a margin far above atan2's rounding), so
+// that best_angle_target evaluates only the candidates that can win in full; the sum of one
+// that is evaluated in full is the same to the bit.
+bool star_angles_above(const StarMap& star, const Eigen::Vector2d& c, double above, double& smallest, double& sum)
 {
+    constexpr double kLargestSmallestAngle = M_PI / 3.0 + 1e-9;
     double low = M_PI, total = 0.0;
-    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+    const std::size_t n = star.triangle_count();
+    for (std::size_t j = 0; j < n; ++j) {
         const Eigen::Vector2d& p = star.p[j];
         const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(j))];
         const double twice_area = orient2d(c, p, q);
@@ -517,22 +525,30 @@ bool star_angles(const StarMap& star, const Eigen::Vector2d& c, double& smallest
         const double a = fast_atan2(twice_area, dot);
         low = std::min(low, a);
         total += a;
+        if (total + static_cast<double>(n - j - 1) * kLargestSmallestAngle <= above) return false;
     }
     smallest = low;
     sum = total;
     return true;
 }
 
+}  // namespace
+
+bool star_angles(const StarMap& star, const Eigen::Vector2d& c, double& smallest, double& sum)
+{
+    return star_angles_above(star, c, -HUGE_VAL, smallest, sum);
+}
+
 bool best_angle_target(const StarMap& star, Eigen::Vector2d& target)
 {
-    auto score = [&](const Eigen::Vector2d& c) {
+    auto score = [&](const Eigen::Vector2d& c, double above) {
         double smallest, sum;
-        return star_angles(star, c, smallest, sum) ? sum : -1.0;
+        return star_angles_above(star, c, above, smallest, sum) ? sum : -1.0;
     };
-    double best = score(Eigen::Vector2d::Zero()) + 1e-3;
+    double best = score(Eigen::Vector2d::Zero(), -HUGE_VAL) + 1e-3;
     bool found = false;
     for_each_nearby_point(star, {0.05, 0.15}, 6, [&](const Eigen::Vector2d& c) {
-        const double s = score(c);
+        const double s = score(c, best);
         if (s > best) {
             best = s;
             target = c;
