@@ -196,51 +196,42 @@ int containing_triangle(const StarMap& star, const Eigen::Vector2d& p, Bary& b)
     return j;
 }
 
-// The side normals of a star's vertices (SurfaceMap::append_side_normals), gathered once per
-// vertex and move: each face of the star takes from each of its corners the one closest to its
-// own normal, and a vertex is a corner of two faces (the centre of all of them) in every try of
-// a move. The ring's stay while the centre moves and are gathered at the first try that gets
-// as far as the faces (most refusals come before); the centre's where it stands.
+// The side normals of a star's curve and corner vertices (SurfaceMap::append_side_normals),
+// gathered once per vertex and move: each face of the star takes from each of its corners the
+// one closest to its own normal, and a vertex is a corner of two faces (the centre of all of
+// them) in every try of a move. A smooth vertex has one normal, cached in the work mesh, read
+// as it is. The ring's stay while the centre moves; the centre's are gathered where it stands.
 class StarNormals {
 public:
-    void begin_move() { ring_ready_ = false; }
-    /// The normals of the ring as it is and of the centre where it stands now.
-    void gather(const WorkMesh& work, const SurfaceMap& map, const StarMap& star)
+    void begin_move(const StarMap& star)
     {
-        if (!ring_ready_) {
-            normals_.clear();
-            first_.clear();
-            for (auto u : star.ring) {
-                first_.push_back(static_cast<int>(normals_.size()));
-                if (work.type(u) == VertexType::Smooth) normals_.push_back(work.surface_normal(u));  // most: inline
-                else map.append_side_normals(work, u, normals_);
-            }
-            first_.push_back(static_cast<int>(normals_.size()));
-            ring_end_ = normals_.size();
-            ring_ready_ = true;
-        }
-        normals_.resize(ring_end_);
-        first_.resize(star.ring.size() + 1);
-        map.append_side_normals(work, star.center, normals_);
-        first_.push_back(static_cast<int>(normals_.size()));
+        normals_.clear();
+        first_.assign(star.ring.size() + 1, -1);
+        count_.assign(star.ring.size() + 1, 0);
     }
+    void centre_moved(const StarMap& star) { first_[star.ring.size()] = -1; }
     /// Ring vertex j's normal facing `face_normal`; j = ring size for the centre.
-    Vec3 facing(std::size_t j, const Vec3& face_normal) const
+    Vec3 facing(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, std::size_t j, const Vec3& face_normal)
     {
+        const auto u = j < star.ring.size() ? star.ring[j] : star.center;
+        if (work.type(u) == VertexType::Smooth) return work.surface_normal(u);
+        if (first_[j] < 0) {
+            first_[j] = static_cast<int>(normals_.size());
+            map.append_side_normals(work, u, normals_);
+            count_[j] = static_cast<int>(normals_.size()) - first_[j];
+        }
         const Vec3* first = normals_.data() + first_[j];
-        const Vec3* last = normals_.data() + first_[j + 1];
-        return last - first == 1 ? *first : SurfaceMap::closest_normal(first, last, face_normal);  // smooth: one
+        return SurfaceMap::closest_normal(first, first + count_[j], face_normal);
     }
 
 private:
     std::vector<Vec3> normals_;
-    std::vector<int> first_;  // vertex j's normals are [first_[j], first_[j + 1])
-    std::size_t ring_end_ = 0;
-    bool ring_ready_ = false;
+    std::vector<int> first_, count_;  // vertex j's normals: count_[j] from first_[j], or first_[j] = -1
 };
 
 // Star triangle j with the centre at xv, and the surface normals facing it.
-FaceSample star_face(const WorkMesh& work, const StarNormals& normals, const StarMap& star, std::size_t j, const Vec3& xv)
+FaceSample star_face(const WorkMesh& work, const SurfaceMap& map, StarNormals& normals, const StarMap& star,
+                     std::size_t j, const Vec3& xv)
 {
     const TriMesh& m = work.mesh;
     const std::size_t next = static_cast<std::size_t>(star.next(static_cast<int>(j)));
@@ -251,9 +242,9 @@ FaceSample star_face(const WorkMesh& work, const StarNormals& normals, const Sta
     Vec3 nf = (f.x[1] - f.x[0]) % (f.x[2] - f.x[0]);
     const double len = nf.norm();
     if (len > 0.0) nf /= len;
-    f.n[0] = normals.facing(star.ring.size(), nf);
-    f.n[1] = normals.facing(j, nf);
-    f.n[2] = normals.facing(next, nf);
+    f.n[0] = normals.facing(work, map, star, star.ring.size(), nf);
+    f.n[1] = normals.facing(work, map, star, j, nf);
+    f.n[2] = normals.facing(work, map, star, next, nf);
     return f;
 }
 
@@ -261,11 +252,11 @@ FaceSample star_face(const WorkMesh& work, const StarNormals& normals, const Sta
 double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, const FidelityThresholds& t,
                         StarNormals& normals)
 {
-    normals.gather(work, map, star);
+    normals.centre_moved(star);
     double worst = 1.0;
     const Vec3 x = work.mesh.point(star.center);
     for (std::size_t j = 0; j < star.triangle_count(); ++j)
-        worst = std::max(worst, fidelity_error(star_face(work, normals, star, j, x), t));
+        worst = std::max(worst, fidelity_error(star_face(work, map, normals, star, j, x), t));
     return worst;
 }
 
@@ -357,10 +348,10 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     work.set_surface(v, new_point, map.normal(new_point));
     if (on_curve) work.set_curve_position(v, work.curve(v), new_arc);
     m.point(v) = new_x;
-    normals.gather(work, map, star);
+    normals.centre_moved(star);
     bool admissible = true;
     for (std::size_t j = 0; j < star.triangle_count() && admissible; ++j) {
-        const FaceSample f = star_face(work, normals, star, j, new_x);
+        const FaceSample f = star_face(work, map, normals, star, j, new_x);
         // Moves give admissible faces (a "no worse" rule for every move, as collapses have,
         // raised the error: docs/DESIGN.md#no-worse-rules), except in move_vertex's second try
         // (old_worst > 0), which checks the gap to M_O, for stars that fail the test already
@@ -415,7 +406,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
     };
     if (!inside) return refuse(MoveRefusal::OutsideKernel);
     thread_local StarNormals normals;  // every move of every pass: no allocation
-    normals.begin_move();
+    normals.begin_move(star);
 
     // A step refused for fidelity or for the smallest angle is retried at half length
     // (`refused_step_halvings` times): a shorter move in the same direction often passes
