@@ -537,3 +537,37 @@ TEST(RelocationTargets, AngleTargetPullsADisplacedCentreBack)
     ASSERT_TRUE(area_target(s, std::vector<double>(6, 1.0 / 6), t));
     EXPECT_NEAR((t + offset).norm(), 0.0, 1e-12);  // uniform areas: exactly the centre
 }
+
+TEST(RelocationTargets, BestAngleTargetIsTheBestOfEveryNearbyPoint)
+{
+    // best_angle_target gives up on candidates that cannot win; the point it picks must still be
+    // the first best of all of them, each scored in full, to the bit
+    Reference r(mesh_of(jittered_grid(12, 0.03)));
+    StarMap star;
+    int compared = 0, found = 0;
+    for (auto v : r.work->mesh.vertices()) {
+        if (!build_star_map(*r.work, v, star)) continue;
+        auto score = [&](const Eigen::Vector2d& c) {
+            double smallest, sum;
+            return star_angles(star, c, smallest, sum) ? sum : -1.0;
+        };
+        double best = score(Eigen::Vector2d::Zero()) + 1e-3;
+        bool expected_found = false;
+        Eigen::Vector2d expected(0.0, 0.0);
+        for_each_nearby_point(star, {0.05, 0.15}, 6, [&](const Eigen::Vector2d& c) {
+            const double s = score(c);
+            if (s > best) {
+                best = s;
+                expected = c;
+                expected_found = true;
+            }
+        });
+        Eigen::Vector2d target(0.0, 0.0);
+        ASSERT_EQ(best_angle_target(star, target), expected_found) << "vertex " << v.idx();
+        if (expected_found) EXPECT_EQ(target, expected) << "vertex " << v.idx();
+        ++compared;
+        found += expected_found;
+    }
+    EXPECT_GT(compared, 100);
+    EXPECT_GT(found, 20);  // the jitter leaves most stars improvable
+}
