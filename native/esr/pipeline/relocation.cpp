@@ -196,31 +196,67 @@ int containing_triangle(const StarMap& star, const Eigen::Vector2d& p, Bary& b)
     return j;
 }
 
+// The side normals of a star's curve and corner vertices (SurfaceMap::append_side_normals),
+// gathered once per vertex and move: each face of the star takes from each of its corners the
+// one closest to its own normal, and a vertex is a corner of two faces (the centre of all of
+// them) in every try of a move. A smooth vertex has one normal, cached in the work mesh, read
+// as it is. The ring's stay while the centre moves; the centre's are gathered where it stands.
+class StarNormals {
+public:
+    void begin_move(const StarMap& star)
+    {
+        normals_.clear();
+        first_.assign(star.ring.size() + 1, -1);
+        count_.assign(star.ring.size() + 1, 0);
+    }
+    void centre_moved(const StarMap& star) { first_[star.ring.size()] = -1; }
+    /// Ring vertex j's normal facing `face_normal`; j = ring size for the centre.
+    Vec3 facing(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, std::size_t j, const Vec3& face_normal)
+    {
+        const auto u = j < star.ring.size() ? star.ring[j] : star.center;
+        if (work.type(u) == VertexType::Smooth) return work.surface_normal(u);
+        if (first_[j] < 0) {
+            first_[j] = static_cast<int>(normals_.size());
+            map.append_side_normals(work, u, normals_);
+            count_[j] = static_cast<int>(normals_.size()) - first_[j];
+        }
+        const Vec3* first = normals_.data() + first_[j];
+        return SurfaceMap::closest_normal(first, first + count_[j], face_normal);
+    }
+
+private:
+    std::vector<Vec3> normals_;
+    std::vector<int> first_, count_;  // vertex j's normals: count_[j] from first_[j], or first_[j] = -1
+};
+
 // Star triangle j with the centre at xv, and the surface normals facing it.
-FaceSample star_face(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, std::size_t j, const Vec3& xv)
+FaceSample star_face(const WorkMesh& work, const SurfaceMap& map, StarNormals& normals, const StarMap& star,
+                     std::size_t j, const Vec3& xv)
 {
     const TriMesh& m = work.mesh;
-    const auto a = star.ring[j], b = star.ring[star.next(static_cast<int>(j))];
+    const std::size_t next = static_cast<std::size_t>(star.next(static_cast<int>(j)));
     FaceSample f;
     f.x[0] = xv;
-    f.x[1] = m.point(a);
-    f.x[2] = m.point(b);
+    f.x[1] = m.point(star.ring[j]);
+    f.x[2] = m.point(star.ring[next]);
     Vec3 nf = (f.x[1] - f.x[0]) % (f.x[2] - f.x[0]);
     const double len = nf.norm();
     if (len > 0.0) nf /= len;
-    f.n[0] = map.normal_facing(work, star.center, nf);
-    f.n[1] = map.normal_facing(work, a, nf);
-    f.n[2] = map.normal_facing(work, b, nf);
+    f.n[0] = normals.facing(work, map, star, star.ring.size(), nf);
+    f.n[1] = normals.facing(work, map, star, j, nf);
+    f.n[2] = normals.facing(work, map, star, next, nf);
     return f;
 }
 
 // The star's worst fidelity error as it is, at least 1 (admissible stars count as 1).
-double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, const FidelityThresholds& t)
+double star_worst_error(const WorkMesh& work, const SurfaceMap& map, const StarMap& star, const FidelityThresholds& t,
+                        StarNormals& normals)
 {
+    normals.centre_moved(star);
     double worst = 1.0;
     const Vec3 x = work.mesh.point(star.center);
     for (std::size_t j = 0; j < star.triangle_count(); ++j)
-        worst = std::max(worst, fidelity_error(star_face(work, map, star, j, x), t));
+        worst = std::max(worst, fidelity_error(star_face(work, map, normals, star, j, x), t));
     return worst;
 }
 
@@ -279,7 +315,7 @@ bool keeps_min_angle(const TriMesh& m, const StarMap& star, const Vec3& new_x, c
 // worse than it times 1 + no_worse_tolerance are accepted); 0 for the first try (admissible
 // faces only).
 MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const Eigen::Vector2d& goal,
-                     const MoveOptions& options, double old_worst)
+                     const MoveOptions& options, double old_worst, StarNormals& normals)
 {
     TriMesh& m = work.mesh;
     const auto v = star.center;
@@ -312,9 +348,10 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
     work.set_surface(v, new_point, map.normal(new_point));
     if (on_curve) work.set_curve_position(v, work.curve(v), new_arc);
     m.point(v) = new_x;
+    normals.centre_moved(star);
     bool admissible = true;
     for (std::size_t j = 0; j < star.triangle_count() && admissible; ++j) {
-        const FaceSample f = star_face(work, map, star, j, new_x);
+        const FaceSample f = star_face(work, map, normals, star, j, new_x);
         // Moves give admissible faces (a "no worse" rule for every move, as collapses have,
         // raised the error: docs/DESIGN.md#no-worse-rules), except in move_vertex's second try
         // (old_worst > 0), which checks the gap to M_O, for stars that fail the test already
@@ -368,6 +405,8 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         return r;
     };
     if (!inside) return refuse(MoveRefusal::OutsideKernel);
+    thread_local StarNormals normals;  // every move of every pass: no allocation
+    normals.begin_move(star);
 
     // A step refused for fidelity or for the smallest angle is retried at half length
     // (`refused_step_halvings` times): a shorter move in the same direction often passes
@@ -377,7 +416,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         MoveRefusal r = MoveRefusal::None;
         Eigen::Vector2d step = goal;
         for (int attempt = 0; attempt <= options.refused_step_halvings; ++attempt, step *= 0.5) {
-            r = try_move(work, map, star, step, options, old_worst);
+            r = try_move(work, map, star, step, options, old_worst, normals);
             if (r != MoveRefusal::Inadmissible && r != MoveRefusal::NoGain) break;
         }
         return r;
@@ -387,7 +426,7 @@ MoveRefusal move_vertex(WorkMesh& work, SurfaceMap& map, const StarMap& star, co
         // the second try: faces no worse than the star's worst, if the gap to M_O stays small
         const double limit = std::max(star_gap(work, map, v), options.relaxed_gap_fraction * star.mean_radius);
         const VertexPlace old_place = VertexPlace::of(work, v);
-        r = attempts(star_worst_error(work, map, star, options.fidelity));
+        r = attempts(star_worst_error(work, map, star, options.fidelity, normals));
         if (r == MoveRefusal::None && star_gap(work, map, v) > limit) {
             old_place.restore(work, v);
             r = MoveRefusal::Inadmissible;
@@ -455,10 +494,18 @@ bool centroid_target(const StarMap& star, Eigen::Vector2d& target)
     return true;
 }
 
-bool star_angles(const StarMap& star, const Eigen::Vector2d& c, double& smallest, double& sum)
+namespace {
+
+// star_angles with a bound: gives up (false) as soon as the sum cannot exceed `above`, no
+// triangle's smallest angle being over pi / 3 (plus a margin far above atan2's rounding), so
+// that best_angle_target evaluates only the candidates that can win in full; the sum of one
+// that is evaluated in full is the same to the bit.
+bool star_angles_above(const StarMap& star, const Eigen::Vector2d& c, double above, double& smallest, double& sum)
 {
+    constexpr double kLargestSmallestAngle = M_PI / 3.0 + 1e-9;
     double low = M_PI, total = 0.0;
-    for (std::size_t j = 0; j < star.triangle_count(); ++j) {
+    const std::size_t n = star.triangle_count();
+    for (std::size_t j = 0; j < n; ++j) {
         const Eigen::Vector2d& p = star.p[j];
         const Eigen::Vector2d& q = star.p[star.next(static_cast<int>(j))];
         const double twice_area = orient2d(c, p, q);
@@ -469,22 +516,30 @@ bool star_angles(const StarMap& star, const Eigen::Vector2d& c, double& smallest
         const double a = fast_atan2(twice_area, dot);
         low = std::min(low, a);
         total += a;
+        if (total + static_cast<double>(n - j - 1) * kLargestSmallestAngle <= above) return false;
     }
     smallest = low;
     sum = total;
     return true;
 }
 
+}  // namespace
+
+bool star_angles(const StarMap& star, const Eigen::Vector2d& c, double& smallest, double& sum)
+{
+    return star_angles_above(star, c, -HUGE_VAL, smallest, sum);
+}
+
 bool best_angle_target(const StarMap& star, Eigen::Vector2d& target)
 {
-    auto score = [&](const Eigen::Vector2d& c) {
+    auto score = [&](const Eigen::Vector2d& c, double above) {
         double smallest, sum;
-        return star_angles(star, c, smallest, sum) ? sum : -1.0;
+        return star_angles_above(star, c, above, smallest, sum) ? sum : -1.0;
     };
-    double best = score(Eigen::Vector2d::Zero()) + 1e-3;
+    double best = score(Eigen::Vector2d::Zero(), -HUGE_VAL) + 1e-3;
     bool found = false;
     for_each_nearby_point(star, {0.05, 0.15}, 6, [&](const Eigen::Vector2d& c) {
-        const double s = score(c);
+        const double s = score(c, best);
         if (s > best) {
             best = s;
             target = c;
