@@ -19,6 +19,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -69,7 +70,8 @@ std::string usage()
     const esr::RemeshOptions d;
     return "usage: esr-remesh INPUT OUTPUT --target-vertices N [--feature-angle DEG] [--contrast G]\n"
            "                  [--density-weights FILE] [--stats-json FILE] [--seed S] [--no-regularize]\n"
-           "                  [--features-out FILE.obj] [--map-out FILE] [--set NAME=VALUE ...]\n"
+           "                  [--features-out FILE.obj] [--constraint-edges FILE] [--map-out FILE]\n"
+           "                  [--set NAME=VALUE ...]\n"
            "       esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
            "       esr-remesh --check --target-vertices N [...]\n"
            "\n"
@@ -92,6 +94,9 @@ std::string usage()
            "  --no-regularize           skip the connectivity regularization\n"
            "  --features-out FILE.obj   write the creases and corners found in INPUT (OBJ lines and\n"
            "                            points over its vertices; Blender imports it) to check them\n"
+           "  --constraint-edges FILE   edges kept as curves, one 'a b' pair of INPUT's vertex indices\n"
+           "                            a line (UV seams, material borders): the result has edges\n"
+           "                            along them and no face across one\n"
            "  --map-out FILE            write where each output vertex, face corner and face lies on\n"
            "                            INPUT (input triangles and barycentrics; format in\n"
            "                            docs/DESIGN.md#result-map)\n"
@@ -162,6 +167,25 @@ std::vector<double> read_weights(const std::string& path)
         }
     }
     return w;
+}
+
+// One pair of vertex indices a line ('a b'), blank lines skipped, for --constraint-edges.
+std::vector<std::pair<std::int64_t, std::int64_t>> read_vertex_pairs(const std::string& path)
+{
+    std::ifstream in(path);
+    if (!in) throw esr::InvalidInputError("cannot read constraint edges '" + path + "'");
+    std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
+    std::string line;
+    for (std::size_t n = 1; std::getline(in, line); ++n) {
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        std::istringstream fields(line);
+        std::int64_t a = 0, b = 0;
+        std::string rest;
+        if (!(fields >> a >> b) || (fields >> rest))
+            throw esr::InvalidInputError("'" + path + "' line " + std::to_string(n) + ": not two vertex indices: " + line);
+        pairs.emplace_back(a, b);
+    }
+    return pairs;
 }
 
 // `text` read into `field` (a bool, a number or an integer), for --set NAME=VALUE.
@@ -280,7 +304,7 @@ void check_remesh_options(const esr::RemeshOptions& options, const esr::Tuning& 
 
 int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options, const esr::Tuning& tuning,
                bool target_given, const std::string& weights_path, const std::string& stats_path,
-               const std::string& features_path, const std::string& map_path)
+               const std::string& features_path, const std::string& constraints_path, const std::string& map_path)
 {
     if (files.size() != 2) throw UsageError("remeshing takes INPUT and OUTPUT");
     check_remesh_options(options, tuning, target_given);
@@ -295,7 +319,10 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
                                          " input vertices");
         weights = esr::per_mesh_vertex(input, given);
     }
-    const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights, nullptr, tuning);
+    const std::vector<std::pair<int, int>> constraints =
+        constraints_path.empty() ? std::vector<std::pair<int, int>>()
+                                 : esr::mesh_edges(input, read_vertex_pairs(constraints_path), "constraint edge");
+    const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights, nullptr, tuning, constraints);
     esr::write_mesh(result.mesh, files[1]);
     if (!map_path.empty()) write_map(input, result, map_path);
     const esr::Record record = esr::remesh_stats_record(result.stats);
@@ -318,7 +345,7 @@ int run(const std::vector<std::string>& args)
     esr::DistanceOptions distance;
     esr::RemeshOptions options;
     esr::Tuning tuning;
-    std::string weights_path, stats_path, features_path, map_path;
+    std::string weights_path, stats_path, features_path, constraints_path, map_path;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
         auto value = [&]() -> const std::string& {
@@ -359,6 +386,8 @@ int run(const std::vector<std::string>& args)
             stats_path = value();
         } else if (a == "--features-out") {
             features_path = value();
+        } else if (a == "--constraint-edges") {
+            constraints_path = value();
         } else if (a == "--map-out") {
             map_path = value();
         } else if (a == "--no-regularize") {
@@ -379,7 +408,7 @@ int run(const std::vector<std::string>& args)
         return kExitOk;
     }
     if (!stats) return run_remesh(files, options, tuning, target_given, weights_path, stats_path, features_path,
-                                      map_path);
+                                      constraints_path, map_path);
     if (files.empty() || files.size() > 2) throw UsageError("--stats takes one or two mesh files");
 
     const esr::InputMesh original = esr::read_mesh(files[0]);

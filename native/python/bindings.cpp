@@ -256,16 +256,18 @@ py::object mesh_stats_arrays(const py::array& vertices, const py::array& faces, 
     return to_python(report);
 }
 
-// feature_edges as pairs of input vertex indices: an integer array of shape (k, 2), or none.
-std::vector<std::pair<std::int64_t, std::int64_t>> feature_pairs(const std::optional<py::array>& feature_edges)
+// feature_edges or constraint_edges (`name`) as pairs of input vertex indices: an integer array
+// of shape (k, 2), or none.
+std::vector<std::pair<std::int64_t, std::int64_t>> vertex_pairs(const std::optional<py::array>& edges,
+                                                                const std::string& name)
 {
     std::vector<std::pair<std::int64_t, std::int64_t>> marked;
-    if (!feature_edges || feature_edges->size() == 0) return marked;
-    const py::array& fe = *feature_edges;
+    if (!edges || edges->size() == 0) return marked;
+    const py::array& fe = *edges;
     if (fe.ndim() != 2 || fe.shape(1) != 2 || (fe.dtype().kind() != 'i' && fe.dtype().kind() != 'u'))
-        throw esr::InvalidInputError("feature_edges must be an integer array of shape (k, 2), got " +
+        throw esr::InvalidInputError(name + " must be an integer array of shape (k, 2), got " +
                                      std::string(py::str(fe.attr("shape"))) + " " + std::string(py::str(fe.dtype())));
-    reject_huge_unsigned(fe, "feature_edges");
+    reject_huge_unsigned(fe, name);
     const auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(fe);
     const auto r = a.unchecked<2>();
     for (py::ssize_t i = 0; i < r.shape(0); ++i) marked.emplace_back(r(i, 0), r(i, 1));
@@ -285,32 +287,16 @@ std::vector<double> input_weights(const std::optional<py::array>& density_weight
     return weights;
 }
 
-// The input's vertex pairs as pairs of mesh vertices (isolated vertices were dropped).
-std::vector<std::pair<int, int>> mesh_edges(const esr::InputMesh& input,
-                                            const std::vector<std::pair<std::int64_t, std::int64_t>>& marked)
-{
-    const auto n = static_cast<std::int64_t>(input.report.input_vertex_count);
-    std::vector<int> mesh_index(static_cast<std::size_t>(n), -1);
-    for (std::size_t i = 0; i < input.input_vertex_of.size(); ++i)
-        mesh_index[static_cast<std::size_t>(input.input_vertex_of[i])] = static_cast<int>(i);
-    std::vector<std::pair<int, int>> edges;
-    for (const auto& [a, b] : marked) {
-        if (a < 0 || b < 0 || a >= n || b >= n || mesh_index[a] < 0 || mesh_index[b] < 0)
-            throw esr::InvalidInputError("feature edge (" + std::to_string(a) + ", " + std::to_string(b) +
-                                         ") refers to a vertex out of range or used by no face");
-        edges.emplace_back(mesh_index[a], mesh_index[b]);
-    }
-    return edges;
-}
-
 // esr_native.remesh: the arrays checked and copied with the GIL held, the remesh without it.
 py::dict remesh_arrays(const py::array& vertices, const py::array& faces, const std::optional<py::array>& feature_edges,
                        const std::optional<py::array>& density_weights,
-                       const std::optional<esr::RemeshOptions>& options, const py::object& progress)
+                       const std::optional<esr::RemeshOptions>& options, const py::object& progress,
+                       const std::optional<py::array>& constraint_edges)
 {
     const esr::TriangleSoup soup = soup_from_arrays(vertices, faces, "vertices", "faces");
     const esr::RemeshOptions opts = options.value_or(esr::RemeshOptions{});
-    const auto marked = feature_pairs(feature_edges);
+    const auto marked = vertex_pairs(feature_edges, "feature_edges");
+    const auto constraints = vertex_pairs(constraint_edges, "constraint_edges");
     const std::vector<double> weights = input_weights(density_weights, soup.vertices.size());
     PythonProgress reporter(progress);
     esr::RemeshResult result;
@@ -319,7 +305,8 @@ py::dict remesh_arrays(const py::array& vertices, const py::array& faces, const 
         const esr::InputMesh input = esr::build_mesh(soup, {}, &reporter);
         const std::vector<double> mesh_weights =
             weights.empty() ? std::vector<double>() : esr::per_mesh_vertex(input, weights);
-        result = esr::remesh(input.mesh, opts, mesh_edges(input, marked), mesh_weights, &reporter);
+        result = esr::remesh(input.mesh, opts, esr::mesh_edges(input, marked, "feature edge"), mesh_weights, &reporter, {},
+                             esr::mesh_edges(input, constraints, "constraint edge"));
     }
     py::dict out;
     out["vertices"] = points_array(result.mesh);
@@ -423,6 +410,7 @@ PYBIND11_MODULE(esr_native, m)
         "remesh", &remesh_arrays,
         py::arg("vertices"), py::arg("faces"), py::kw_only(), py::arg("feature_edges") = py::none(),
         py::arg("density_weights") = py::none(), py::arg("options") = py::none(), py::arg("progress") = py::none(),
+        py::arg("constraint_edges") = py::none(),
         "Remesh a triangle mesh (paper 3): returns {'vertices': (N,3) float64, 'faces': (M,3) int64, "
         "'stats': dict} and the result's map onto the input (docs/DESIGN.md#result-map):\n"
         "  'vertex_face' (N,) int32: the row of `faces` on which output vertex i's tracked point lies\n"
@@ -434,7 +422,10 @@ PYBIND11_MODULE(esr_native, m)
         "  'corner_barycentric' (M,3,3) float64: the corner's barycentrics w.r.t. that row\n"
         "  'face_source' (M,) int32: the row output face f's interior lies on\n\n"
         "feature_edges: optional (k,2) integer vertex pairs kept as creases (e.g. Blender's sharp "
-        "edges). density_weights: optional per-vertex weights in [0,1]; weight 1 asks for "
+        "edges). constraint_edges: optional (k,2) integer vertex pairs, each an edge of the input "
+        "(else ValueError naming the pair), kept as curves: the result has edges along them and "
+        "no face across one (UV island borders, material borders); unlike feature_edges they "
+        "change no normal and no fidelity test. density_weights: optional per-vertex weights in [0,1]; weight 1 asks for "
         "options.painted_density_ratio times the vertex density. progress: optional "
         "callable(stage: str, fraction: float) -> bool, called with the GIL held; returning True "
         "cancels (raises esr_native.Cancelled). Raises ValueError on bad input and RemeshError "

@@ -6,6 +6,7 @@
 #include "esr/surface/features.h"
 #include "esr/metrics/metrics.h"
 #include "esr/pipeline/remesh.h"
+#include "esr/surface/pn_triangles.h"
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,8 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 using namespace esr;
 
@@ -301,4 +304,88 @@ TEST(RemeshModels, RegularizationOfTheHelmetEndsBeforeItsBudget)
     EXPECT_LT(r.stats.regularization.long_splits, 1000u);
     EXPECT_LT(r.stats.regularization.short_collapses, 1000u);
     EXPECT_LE(measure_quality(r.mesh).irregular_vertex_percent, 10.0);
+}
+
+namespace {
+// The cow's faces labelled by the quadrant of their centroid between the planes through the
+// bounding-box centre across its two longest axes (4 labels), and the edges between labels.
+std::vector<std::pair<int, int>> quadrant_borders(const TriMesh& m, std::vector<int>& label)
+{
+    Vec3 lo = m.point(TriMesh::VertexHandle(0)), hi = lo;
+    for (auto v : m.vertices()) {
+        lo.minimize(m.point(v));
+        hi.maximize(m.point(v));
+    }
+    const Vec3 size = hi - lo, centre = (hi + lo) / 2.0;
+    int axes[3] = {0, 1, 2};
+    std::sort(axes, axes + 3, [&](int a, int b) { return size[a] > size[b]; });
+    label.assign(m.n_faces(), 0);
+    for (auto f : m.faces()) {
+        const Vec3 c = m.calc_face_centroid(f);
+        label[f.idx()] = (c[axes[0]] > centre[axes[0]] ? 1 : 0) + (c[axes[1]] > centre[axes[1]] ? 2 : 0);
+    }
+    std::vector<std::pair<int, int>> borders;
+    for (auto e : m.edges()) {
+        const auto h = m.halfedge_handle(e, 0);
+        const auto f0 = m.face_handle(h), f1 = m.opposite_face_handle(h);
+        if (f0.is_valid() && f1.is_valid() && label[f0.idx()] != label[f1.idx()])
+            borders.emplace_back(m.from_vertex_handle(h).idx(), m.to_vertex_handle(h).idx());
+    }
+    return borders;
+}
+}  // namespace
+
+// The result's map on the cow (docs/DESIGN.md#result-map): each vertex's reported point on the
+// flat input lies within the run's Hausdorff error of the vertex. Then the cow cut by two planes
+// into islands (docs/DESIGN.md#constraint-curves): no result face has corners on two of them,
+// and over seeds 1 and 2 the irregular share stays within 1.5 points of the runs without.
+TEST(RemeshModels, CowMapAndPlaneCutIslands)
+{
+    REQUIRE_MODEL("cow");
+    const TriMesh original = read_mesh(model_path("cow")).mesh;
+    std::vector<int> label;
+    const auto borders = quadrant_borders(original, label);
+    DistanceOptions fast;
+    fast.min_area_samples = 50000;
+    double irregular_plain = 0.0, irregular_cut = 0.0;
+    for (std::uint64_t seed : {1, 2}) {
+        RemeshOptions options;
+        options.target_vertex_count = 2904;
+        options.random_seed = seed;
+        const RemeshResult plain = remesh(original, options);
+        const SurfaceDistance d = surface_distance(original, plain.mesh, fast);
+        double gap = 0.0;
+        for (auto v : plain.mesh.vertices()) {
+            const auto c = face_corners(original, TriMesh::FaceHandle(plain.map.vertex_face[v.idx()]));
+            Vec3 x(0.0);
+            for (int i = 0; i < 3; ++i)
+                x += plain.map.vertex_bary[v.idx()][i] * original.point(original.to_vertex_handle(c[i]));
+            gap = std::max(gap, (x - plain.mesh.point(v)).norm());
+        }
+        std::printf("cow seed %d map: largest gap of a reported point to its vertex %.3fe-3, Hausdorff %.3fe-3\n",
+                    static_cast<int>(seed), 1e3 * gap / d.reference_bbox_diagonal, 1e3 * d.hausdorff);
+        EXPECT_LE(gap, d.hausdorff * d.reference_bbox_diagonal);
+
+        const RemeshResult cut = remesh(original, options, {}, {}, nullptr, {}, borders);
+        std::size_t mixed = 0;
+        for (auto f : cut.mesh.faces()) {
+            const int island = label[cut.map.face_source[f.idx()]];
+            for (int k = 0; k < 3; ++k) mixed += label[cut.map.corner_face[f.idx()][k]] != island;
+        }
+        EXPECT_EQ(mixed, 0u);
+        const MeshQuality a = measure_quality(plain.mesh), b = measure_quality(cut.mesh);
+        const double error = surface_distance(original, cut.mesh, fast).hausdorff;
+        std::printf("cow seed %d plane cuts, %zu constraint edges: irregular %.2f %% (without %.2f), min angle %.2f "
+                    "(%.2f), mean min angle %.2f (%.2f), Hausdorff %.2fe-3 (%.2fe-3)\n",
+                    static_cast<int>(seed), borders.size(), b.irregular_vertex_percent, a.irregular_vertex_percent,
+                    b.min_angle_deg, a.min_angle_deg, b.mean_min_angle_deg, a.mean_min_angle_deg, 1e3 * error,
+                    1e3 * d.hausdorff);
+        irregular_plain += a.irregular_vertex_percent / 2.0;
+        irregular_cut += b.irregular_vertex_percent / 2.0;
+        // measured 3.7-3.9 deg: the cuts turn back by 4.6 deg at a vertex of the cow's slivers, a
+        // corner any result keeping the islands has a face that thin at
+        EXPECT_GE(b.min_angle_deg, 3.0);
+        EXPECT_LE(error, 8e-3);  // measured 6.3e-3 and 6.7e-3
+    }
+    EXPECT_LE(irregular_cut, irregular_plain + 1.5);
 }

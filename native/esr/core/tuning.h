@@ -25,6 +25,12 @@ struct Tuning {
     /// Cone tips closer than this many result edges to another corner stay smooth: every face
     /// between such a pair was a needle. docs/DESIGN.md#cone-tips
     double cone_tip_spacing_edges = 0.5;
+    /// A constraint curve turns at a vertex by the angle between its chords to the points this
+    /// many result edges away along it; the sharpest vertex of a turn is its corner. Borders of
+    /// face sets zig-zag along the input's edges: by the edge rule of creases the cow's plane
+    /// cuts had 81 corners of their own, at 4 edges 19 (irregular 11.0 %, at 2-3 edges
+    /// 11.8-12.1 %, at 8 11.1 %). docs/DESIGN.md#constraint-curves
+    double constraint_turn_edges = 4.0;
 
     // --- the PN surface (paper §2.1), docs/DESIGN.md#pn-surface
     /// Edge curves bulge off M_O by at most this fraction of the bounding-box diagonal (coarse
@@ -155,6 +161,7 @@ void for_each_tuning(Visitor&& visit)
     visit("cone_deficit_deg", &T::cone_deficit_deg);
     visit("isolated_crease_edges", &T::isolated_crease_edges);
     visit("cone_tip_spacing_edges", &T::cone_tip_spacing_edges);
+    visit("constraint_turn_edges", &T::constraint_turn_edges);
     visit("pn_max_bulge_over_diagonal", &T::pn_max_bulge_over_diagonal);
     visit("pn_max_tilt_deg", &T::pn_max_tilt_deg);
     visit("pn_straight_edge_deg", &T::pn_straight_edge_deg);

@@ -357,6 +357,26 @@ std::vector<double> per_mesh_vertex(const InputMesh& input, const std::vector<do
     return out;
 }
 
+std::vector<std::pair<int, int>> mesh_edges(const InputMesh& input,
+                                            const std::vector<std::pair<std::int64_t, std::int64_t>>& pairs,
+                                            const std::string& what)
+{
+    const auto n = static_cast<std::int64_t>(input.report.input_vertex_count);
+    std::vector<int> mesh_index(static_cast<std::size_t>(n), -1);
+    for (std::size_t i = 0; i < input.input_vertex_of.size(); ++i)
+        mesh_index[static_cast<std::size_t>(input.input_vertex_of[i])] = static_cast<int>(i);
+    std::vector<std::pair<int, int>> edges;
+    for (const auto& [a, b] : pairs) {
+        const std::string pair = what + " (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+        if (a < 0 || b < 0 || a >= n || b >= n || mesh_index[a] < 0 || mesh_index[b] < 0)
+            throw InvalidInputError(pair + " refers to a vertex out of range or used by no face");
+        if (!joined(input.mesh, TriMesh::VertexHandle(mesh_index[a]), TriMesh::VertexHandle(mesh_index[b])))
+            throw InvalidInputError(pair + " is not an edge of the mesh");
+        edges.emplace_back(mesh_index[a], mesh_index[b]);
+    }
+    return edges;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Files
 

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace esr {
@@ -44,6 +45,14 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
 /// which has dropped the isolated ones. The caller checks that there is one value per input
 /// vertex, naming its argument (RemeshError otherwise).
 std::vector<double> per_mesh_vertex(const InputMesh& input, const std::vector<double>& per_input_vertex);
+
+/// Vertex pairs given in the input's vertex indices (feature or constraint edges) taken to the
+/// vertices of input.mesh. Throws InvalidInputError naming the pair as given, `what` first
+/// ("constraint edge (4, 9) is not an edge of the mesh"), when a vertex is out of range or used
+/// by no face, or the pair is not an edge.
+std::vector<std::pair<int, int>> mesh_edges(const InputMesh& input,
+                                            const std::vector<std::pair<std::int64_t, std::int64_t>>& pairs,
+                                            const std::string& what);
 
 /// Reads OFF, OBJ, PLY (ours, in double precision: mesh_formats.h) or STL (OpenMesh's reader),
 /// triangulates polygons and builds the mesh as build_mesh does. Throws InvalidInputError for a missing or unreadable file, an

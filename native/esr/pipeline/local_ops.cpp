@@ -200,6 +200,12 @@ OpRefusal LocalOps::split(TriMesh::EdgeHandle e, TriMesh::VertexHandle* created,
         const auto lifted = map_.lift(work_, {a, b, c}, {0.5, 0.5, 0.0}, 0);
         if (!lifted) return refuse(OpRefusal::PatchFailed);
         sp = *lifted;
+        // the new vertex in the island of the smooth vertices around it, not across a
+        // constraint curve between chords of M (docs/DESIGN.md#constraint-curves)
+        for (const auto w : {a, b, c, d})
+            if (w.is_valid() && work_.type(w) == VertexType::Smooth &&
+                !map_.features().same_island(work_.surface(w).face, sp.face))
+                return refuse(OpRefusal::Feature);
     }
     const Vec3 x = map_.position(sp);
     const VertexType type = feature ? VertexType::Curve : VertexType::Smooth;

@@ -295,6 +295,9 @@ MoveRefusal try_move(WorkMesh& work, SurfaceMap& map, const StarMap& star, const
         const int j = containing_triangle(star, goal, b);
         const auto lifted = map.lift(work, {v, star.ring[j], star.ring[star.next(j)]}, b, 0);
         if (!lifted) return MoveRefusal::PatchFailed;
+        // A smooth vertex stays in its island: the chords of M along a zig-zag constraint curve
+        // leave room in the star to step across the curve itself (docs/DESIGN.md#constraint-curves).
+        if (!map.features().same_island(work.surface(v).face, lifted->face)) return MoveRefusal::OutsideKernel;
         new_point = *lifted;
     }
     const Vec3 new_x = map.position(new_point);

@@ -54,7 +54,8 @@ struct VertexPlace {
 /// Why a move was not made. A refused move leaves M exactly as it was.
 enum class MoveRefusal {
     None,
-    OutsideKernel,  // the 2-D target folds a star triangle (even after back-off)
+    OutsideKernel,  // the 2-D target folds a star triangle (even after back-off), or its lift
+                    // leaves a smooth vertex's island (docs/DESIGN.md#constraint-curves)
     PatchFailed,    // no patch could be built to lift the point
     FoldOver,       // a star face would turn over in 3-D
     Inadmissible,   // a star face would fail E_smth or E_dist

@@ -82,9 +82,11 @@ DensityOptions density_options(const RemeshOptions& options, const Tuning& tunin
 
 Reference prepare_reference(const TriMesh& original, const RemeshOptions& options, const Tuning& tuning,
                             const std::vector<std::pair<int, int>>& marked_edges,
+                            const std::vector<std::pair<int, int>>& constraint_edges,
                             const std::vector<double>& density_weights, Progress& progress)
 {
-    Features features = detect_features(original, feature_options(options, original, tuning), marked_edges, &progress);
+    Features features = detect_features(original, feature_options(options, original, tuning), marked_edges, &progress,
+                                        constraint_edges);
     PnSurface pn(original, features, pn_options(tuning), &progress);
     Density density(original, features, density_options(options, tuning), density_weights);
     progress.poll(Stage::Preparation);
@@ -227,13 +229,15 @@ FeatureOptions feature_options(const RemeshOptions& options, const TriMesh& orig
         const double edge = std::sqrt(2.0 * area / (std::sqrt(3.0) * n));
         f.min_isolated_crease_length = tuning.isolated_crease_edges * edge;
         f.min_cone_tip_spacing = tuning.cone_tip_spacing_edges * edge;
+        f.constraint_turn_span = tuning.constraint_turn_edges * edge;
     }
     return f;
 }
 
 RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
                     const std::vector<std::pair<int, int>>& marked_edges, const std::vector<double>& density_weights,
-                    Progress* progress_in, const Tuning& tuning)
+                    Progress* progress_in, const Tuning& tuning,
+                    const std::vector<std::pair<int, int>>& constraint_edges)
 {
     const auto start = std::chrono::steady_clock::now();
     validate(options);
@@ -251,7 +255,8 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     clock.start(Stage::Preparation);
     stats.quality_before = measure_quality(original, &progress);
     progress.poll(Stage::Preparation);
-    const Reference reference = prepare_reference(original, options, tuning, marked_edges, density_weights, progress);
+    const Reference reference = prepare_reference(original, options, tuning, marked_edges, constraint_edges,
+                                                  density_weights, progress);
     stats.features.feature_edges = reference.features.feature_edge_count;
     stats.features.corners = reference.features.corner_count;
     stats.features.curves = reference.features.curves.size();
@@ -271,7 +276,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     result.mesh = extract(tracking.work.mesh);
     stats.quality_after = measure_quality(result.mesh);
     count_work(tracking, ctx, stats);
-    result.map = map_result(tracking.work, tracking.map, face_islands(original, {}));
+    result.map = map_result(tracking.work, tracking.map);
     clock.stop();
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;

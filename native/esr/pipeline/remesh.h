@@ -31,11 +31,14 @@ struct RemeshResult {
 /// [0, 1] per vertex (the painted vertex group). Throws InvalidInputError for bad options or
 /// arguments, RemeshError when the method fails, Cancelled when `progress` asks to stop.
 /// `tuning`: the method's tuning values (core/tuning.h), the measured defaults unless a
-/// benchmark asks for others.
+/// benchmark asks for others. `constraint_edges`: vertex pairs, each an edge of `original`,
+/// that the result keeps as curves (UV seams, material borders): it has edges along them and
+/// no face across one; they change no normal, no PN patch, no fidelity test
+/// (docs/DESIGN.md#constraint-curves).
 RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
                     const std::vector<std::pair<int, int>>& marked_edges = {},
                     const std::vector<double>& density_weights = {}, Progress* progress = nullptr,
-                    const Tuning& tuning = {});
+                    const Tuning& tuning = {}, const std::vector<std::pair<int, int>>& constraint_edges = {});
 
 /// The feature detection options remesh() derives from `options` (feature angle, boundary
 /// corners), `tuning` and the target edge length on `original` (isolated creases too short to

@@ -60,53 +60,28 @@ void placements(const TriMesh& o, const SurfacePoint& p, std::vector<Placement>&
     }
 }
 
-bool touches(const std::vector<Placement>& at, const std::vector<int>& islands, int island)
+bool touches(const std::vector<Placement>& at, const Features& features, int island)
 {
     for (const auto& q : at)
-        if (islands[q.face] == island) return true;
+        if (features.island(q.face) == island) return true;
     return false;
 }
 
 // The placement of a point on `island`, its own face's when that is there; nullptr if none.
-const Placement* on_island(const std::vector<Placement>& at, const std::vector<int>& islands, int island)
+const Placement* on_island(const std::vector<Placement>& at, const Features& features, int island)
 {
     for (const auto& q : at)
-        if (islands[q.face] == island) return &q;
+        if (features.island(q.face) == island) return &q;
     return nullptr;
 }
 
 }  // namespace
 
-std::vector<int> face_islands(const TriMesh& original, const std::vector<char>& is_constraint_edge)
-{
-    std::vector<int> island(original.n_faces(), -1);
-    std::vector<TriMesh::FaceHandle> stack;
-    int next = 0;
-    for (const auto seed : original.faces()) {
-        if (island[seed.idx()] >= 0) continue;
-        island[seed.idx()] = next;
-        stack.assign(1, seed);
-        while (!stack.empty()) {  // each face is pushed once: bounded by the face count
-            const auto f = stack.back();
-            stack.pop_back();
-            for (const auto h : original.fh_range(f)) {
-                const auto e = original.edge_handle(h);
-                if (!is_constraint_edge.empty() && is_constraint_edge[e.idx()]) continue;
-                const auto g = original.opposite_face_handle(h);
-                if (!g.is_valid() || island[g.idx()] >= 0) continue;
-                island[g.idx()] = next;
-                stack.push_back(g);
-            }
-        }
-        ++next;
-    }
-    return island;
-}
-
-ResultMap map_result(const WorkMesh& work, SurfaceMap& map, const std::vector<int>& islands)
+ResultMap map_result(const WorkMesh& work, SurfaceMap& map)
 {
     const TriMesh& m = work.mesh;
     const TriMesh& o = map.original();
+    const Features& features = map.features();
     ResultMap out;
     std::array<std::vector<Placement>, 3> at;
     for (const auto v : m.vertices()) {
@@ -121,16 +96,16 @@ ResultMap map_result(const WorkMesh& work, SurfaceMap& map, const std::vector<in
         for (k = 0; k < 3; ++k) placements(o, work.surface(u[k]), at[k]);
         const std::optional<SurfacePoint> centroid = map.lift(work, u, {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0});
         const int lifted = centroid ? centroid->face.idx() : at[0].front().face;
-        auto on_all = [&](int island) { return touches(at[0], islands, island) && touches(at[1], islands, island) &&
-                                               touches(at[2], islands, island); };
+        auto on_all = [&](int island) { return touches(at[0], features, island) && touches(at[1], features, island) &&
+                                               touches(at[2], features, island); };
         // The island of f: the centroid's when all three corners touch it, else one they all
         // touch (the lift of a thin face along a curve may land across it), else the centroid's
         // (the face spans two islands, which the constraint curves of the run prevent).
-        int island = islands[lifted], source = lifted;
+        int island = features.island(lifted), source = lifted;
         if (!on_all(island)) {
             for (const auto& q : at[0])
-                if (on_all(islands[q.face])) {
-                    island = islands[q.face];
+                if (on_all(features.island(q.face))) {
+                    island = features.island(q.face);
                     source = q.face;
                     break;
                 }
@@ -138,7 +113,7 @@ ResultMap map_result(const WorkMesh& work, SurfaceMap& map, const std::vector<in
         std::array<int, 3> faces;
         std::array<Bary, 3> barys;
         for (k = 0; k < 3; ++k) {
-            const Placement* q = on_island(at[k], islands, island);
+            const Placement* q = on_island(at[k], features, island);
             if (!q) q = &at[k].front();
             faces[k] = q->face;
             barys[k] = q->bary;

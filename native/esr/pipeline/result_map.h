@@ -33,14 +33,9 @@ struct ResultMap {
     std::vector<int> face_source;
 };
 
-/// Connected regions of M_O's faces across edges that are not constraint edges, one id per
-/// face: the islands (UV islands, materials) no result face may span. `is_constraint_edge`: one
-/// entry per original edge, or empty for none (one island per connected component).
-std::vector<int> face_islands(const TriMesh& original, const std::vector<char>& is_constraint_edge);
-
 /// The map of M's live vertices and faces, in the order extract() writes them (live elements in
-/// index order). Lifts each face's centroid through `map` (counted in its statistics).
-/// `islands`: face_islands() of M_O.
-ResultMap map_result(const WorkMesh& work, SurfaceMap& map, const std::vector<int>& islands);
+/// index order). Lifts each face's centroid through `map` (counted in its statistics). The
+/// islands are those of map.features() (Features::face_island).
+ResultMap map_result(const WorkMesh& work, SurfaceMap& map);
 
 }  // namespace esr

@@ -7,10 +7,37 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace esr {
+
+std::vector<int> face_islands(const TriMesh& mesh, const std::vector<char>& is_constraint_edge)
+{
+    std::vector<int> island(mesh.n_faces(), -1);
+    std::vector<TriMesh::FaceHandle> stack;
+    int next = 0;
+    for (const auto seed : mesh.faces()) {
+        if (island[seed.idx()] >= 0) continue;
+        island[seed.idx()] = next;
+        stack.assign(1, seed);
+        while (!stack.empty()) {  // each face is pushed once: bounded by the face count
+            const auto f = stack.back();
+            stack.pop_back();
+            for (const auto h : mesh.fh_range(f)) {
+                const auto e = mesh.edge_handle(h);
+                if (!is_constraint_edge.empty() && is_constraint_edge[e.idx()]) continue;
+                const auto g = mesh.opposite_face_handle(h);
+                if (!g.is_valid() || island[g.idx()] >= 0) continue;
+                island[g.idx()] = next;
+                stack.push_back(g);
+            }
+        }
+        ++next;
+    }
+    return island;
+}
 
 Vec3 face_normal(const TriMesh& mesh, TriMesh::FaceHandle f)
 {
@@ -245,10 +272,26 @@ std::size_t thin_cone_tips(const TriMesh& m, std::vector<std::pair<double, TriMe
     return demoted;
 }
 
+// The edge joining vertices a and b, or InvalidInputError naming the pair as `what`.
+TriMesh::EdgeHandle edge_of(const TriMesh& m, int a, int b, const char* what)
+{
+    const int n = static_cast<int>(m.n_vertices());
+    if (a < 0 || b < 0 || a >= n || b >= n)
+        throw InvalidInputError(std::string(what) + " (" + std::to_string(a) + ", " + std::to_string(b) +
+                                ") refers to a vertex out of range [0, " + std::to_string(n) + ")");
+    const auto h = find_halfedge(m, TriMesh::VertexHandle(a), TriMesh::VertexHandle(b));
+    if (!h.is_valid())
+        throw InvalidInputError(std::string(what) + " (" + std::to_string(a) + ", " + std::to_string(b) +
+                                ") is not an edge of the mesh");
+    return m.edge_handle(h);
+}
+
 // Feature edges: boundary edges, edges whose faces' normals differ by more than the feature angle
-// (less noise chains, short isolated creases and wedges), and the caller's marked edges.
+// (less noise chains, short isolated creases and wedges), and the caller's marked edges: the
+// creases. Then the caller's constraint edges, which are features but not creases.
 void find_feature_edges(const TriMesh& m, const std::vector<Vec3>& fn, const FeatureOptions& options,
-                        const std::vector<std::pair<int, int>>& marked_edges, Poller& poll, Features& out)
+                        const std::vector<std::pair<int, int>>& marked_edges,
+                        const std::vector<std::pair<int, int>>& constraint_edges, Poller& poll, Features& out)
 {
     for (auto e : m.edges()) {
         poll();
@@ -267,31 +310,102 @@ void find_feature_edges(const TriMesh& m, const std::vector<Vec3>& fn, const Fea
     // creases meeting at tiny angles (folds of organic inputs: cow 2.8 deg, triceratops 2.0)
     if (drop_wedges(m, out.is_feature_edge, fn, options.min_wedge_angle_rad) > 0)
         drop_noise_chains(m, out.is_feature_edge, options.max_noise_chain_edges);
-    for (const auto& [a, b] : marked_edges) {
-        const int n = static_cast<int>(m.n_vertices());
-        if (a < 0 || b < 0 || a >= n || b >= n)
-            throw InvalidInputError("marked edge (" + std::to_string(a) + ", " + std::to_string(b) +
-                                    ") refers to a vertex out of range [0, " + std::to_string(n) + ")");
-        const auto h = find_halfedge(m, TriMesh::VertexHandle(a), TriMesh::VertexHandle(b));
-        if (!h.is_valid())
-            throw InvalidInputError("marked edge (" + std::to_string(a) + ", " + std::to_string(b) +
-                                    ") is not an edge of the mesh");
-        out.is_feature_edge[m.edge_handle(h).idx()] = 1;
+    for (const auto& [a, b] : marked_edges) out.is_feature_edge[edge_of(m, a, b, "marked edge").idx()] = 1;
+    out.is_crease_edge = out.is_feature_edge;
+    for (const auto& [a, b] : constraint_edges) {
+        const auto e = edge_of(m, a, b, "constraint edge");
+        out.is_constraint_edge[e.idx()] = 1;
+        out.is_feature_edge[e.idx()] = 1;
     }
     for (char f : out.is_feature_edge) out.feature_edge_count += f != 0;
+}
+
+// Walks the chain of feature edges that leaves its start by h for at most arc length `span`,
+// through vertices with exactly two feature edges, calling visit(vertex) for each vertex
+// passed. Returns the point at `span`, or nullopt when the chain ends (at a corner, a junction
+// or a dead end) before.
+template <class Visit>
+std::optional<Vec3> walk_chain(const TriMesh& m, const std::vector<char>& feature, TriMesh::HalfedgeHandle h,
+                               double span, Visit&& visit)
+{
+    double arc = 0.0;
+    for (std::size_t step = 0; step < m.n_edges(); ++step) {
+        const Vec3& a = m.point(m.from_vertex_handle(h));
+        const Vec3& b = m.point(m.to_vertex_handle(h));
+        const double length = (b - a).norm();
+        if (arc + length >= span) return length > 0.0 ? a + ((span - arc) / length) * (b - a) : b;
+        arc += length;
+        const auto at = m.to_vertex_handle(h);
+        if (count_feature_edges(m, feature, at) != 2) return std::nullopt;
+        visit(at);
+        const auto next = next_feature_halfedge(m, feature, at, m.edge_handle(h));
+        if (!next.is_valid()) return std::nullopt;
+        h = next;
+    }
+    return std::nullopt;
+}
+
+// The corners inside constraint curves (docs/DESIGN.md#constraint-curves): a border of a face
+// set zig-zags along the input's edges, so its turn at v is taken between the chords to the
+// points `span` away along it either way, and of the vertices of one turn only the sharpest is a
+// corner (ties to the lower index). Within `span` of a curve's end the chord is too short to
+// tell a turn from the zig-zag, and the end is a corner already: no corner there.
+void constraint_corners(const TriMesh& m, const FeatureOptions& options, const std::vector<TriMesh::VertexHandle>& inside,
+                        Poller& poll, Features& out)
+{
+    std::vector<double> turn(m.n_vertices(), -1.0);
+    for (const auto v : inside) {
+        poll();
+        std::optional<Vec3> ends[2];
+        int k = 0;
+        for (auto h : m.voh_range(v))
+            if (out.is_feature_edge[m.edge_handle(h).idx()] && k < 2)
+                ends[k++] = walk_chain(m, out.is_feature_edge, h, options.constraint_turn_span, [](auto) {});
+        const Vec3& x = m.point(v);
+        if (ends[0] && ends[1]) turn[v.idx()] = angle_between(x - *ends[0], *ends[1] - x);
+    }
+    for (const auto v : inside) {
+        poll();
+        if (!(turn[v.idx()] > options.corner_angle_rad)) continue;
+        bool sharpest = true;
+        for (auto h : m.voh_range(v))
+            if (out.is_feature_edge[m.edge_handle(h).idx()])
+                walk_chain(m, out.is_feature_edge, h, options.constraint_turn_span, [&](TriMesh::VertexHandle u) {
+                    const double t = turn[u.idx()];
+                    if (t > turn[v.idx()] || (t == turn[v.idx()] && u.idx() < v.idx())) sharpest = false;
+                });
+        if (!sharpest) continue;
+        out.vertex_type[v.idx()] = VertexType::Corner;
+        ++out.corner_count;
+        --out.curve_vertex_count;
+    }
+}
+
+// True if both feature edges of v (which has two) are constraint edges and neither is a crease.
+bool inside_constraint_curve(const TriMesh& m, const Features& out, TriMesh::VertexHandle v)
+{
+    for (auto h : m.voh_range(v)) {
+        const auto e = m.edge_handle(h).idx();
+        if (out.is_feature_edge[e] && (!out.is_constraint_edge[e] || out.is_crease_edge[e])) return false;
+    }
+    return true;
 }
 
 // Vertex classes: curve vertices on two feature edges, corners on one or three or more, at sharp
 // turns of a curve and at cone tips; the rest smooth.
 void classify_vertices(const TriMesh& m, const FeatureOptions& options, Poller& poll, Features& out)
 {
+    std::vector<TriMesh::VertexHandle> inside_constraints;  // their turns are taken at a span
     std::vector<std::pair<double, TriMesh::VertexHandle>> cone_tips;  // (deficit, vertex)
     poll.now();
     for (auto v : m.vertices()) {
         poll();
         const int n_feature = count_feature_edges(m, out.is_feature_edge, v);
         VertexType type = VertexType::Smooth;
-        if (n_feature == 2) {
+        if (n_feature == 2 && options.constraint_turn_span > 0.0 && inside_constraint_curve(m, out, v)) {
+            type = VertexType::Curve;
+            inside_constraints.push_back(v);
+        } else if (n_feature == 2) {
             type = VertexType::Curve;
             // a sharp turn of the curve makes a corner
             Vec3 ends[2];
@@ -320,6 +434,7 @@ void classify_vertices(const TriMesh& m, const FeatureOptions& options, Poller& 
     }
 
     out.corner_count -= thin_cone_tips(m, cone_tips, options.min_cone_tip_spacing, out.vertex_type);
+    constraint_corners(m, options, inside_constraints, poll, out);
 }
 
 // Feature curves: chains from a corner to a corner, then closed loops.
@@ -359,11 +474,13 @@ void trace_curves(const TriMesh& m, Features& out)
 }  // namespace
 
 Features detect_features(const TriMesh& m, const FeatureOptions& options,
-                         const std::vector<std::pair<int, int>>& marked_edges, Progress* progress)
+                         const std::vector<std::pair<int, int>>& marked_edges, Progress* progress,
+                         const std::vector<std::pair<int, int>>& constraint_edges)
 {
     Poller poll(progress);
     Features out;
     out.is_feature_edge.assign(m.n_edges(), 0);
+    out.is_constraint_edge.assign(m.n_edges(), 0);
     out.vertex_type.assign(m.n_vertices(), VertexType::Smooth);
     out.curve_of_edge.assign(m.n_edges(), -1);
     out.corner_normal.assign(m.n_halfedges(), Vec3(0.0));
@@ -373,14 +490,15 @@ Features detect_features(const TriMesh& m, const FeatureOptions& options,
         poll();
         fn[f.idx()] = face_normal(m, f);
     }
-    find_feature_edges(m, fn, options, marked_edges, poll, out);
+    find_feature_edges(m, fn, options, marked_edges, constraint_edges, poll, out);
     classify_vertices(m, options, poll, out);
-    // sector normals
+    // sector normals, bounded by creases only: a constraint edge changes no normal
     for (auto v : m.vertices()) {
         poll();
-        sector_normals(m, out.is_feature_edge, fn, v, out.corner_normal);
+        sector_normals(m, out.is_crease_edge, fn, v, out.corner_normal);
     }
     trace_curves(m, out);
+    if (!constraint_edges.empty()) out.face_island = face_islands(m, out.is_constraint_edge);
     return out;
 }
 

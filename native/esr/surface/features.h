@@ -35,6 +35,17 @@ struct FeatureCurve {
 
 struct Features {
     std::vector<char> is_feature_edge;     // per original edge; boundary edges are features
+    /// Per original edge: a feature edge with geometric meaning (a crease, a marked or a
+    /// boundary edge). These bound the normal sectors and keep PN edges straight; a constraint
+    /// edge that is nothing else is a feature edge (M keeps edges along it, its vertices are
+    /// curve vertices and corners) but no crease (docs/DESIGN.md#constraint-curves).
+    std::vector<char> is_crease_edge;
+    /// Per original edge: given by the caller as a constraint edge (a UV seam, a material
+    /// border). Islands of faces between them are what the result's faces may not span.
+    std::vector<char> is_constraint_edge;
+    /// Per original face: its island (face_islands of the constraint edges), the region no
+    /// result face may leave; empty when there are no constraint edges.
+    std::vector<int> face_island;
     std::vector<VertexType> vertex_type;   // per original vertex
     std::vector<int> curve_of_edge;        // per original edge: index into curves, or -1
     std::vector<FeatureCurve> curves;
@@ -47,6 +58,10 @@ struct Features {
     std::size_t curve_vertex_count = 0;
 
     bool is_feature(TriMesh::EdgeHandle e) const { return is_feature_edge[e.idx()] != 0; }
+    bool is_crease(TriMesh::EdgeHandle e) const { return is_crease_edge[e.idx()] != 0; }
+    /// Island of original face f (0 for all without constraint edges).
+    int island(int f) const { return face_island.empty() ? 0 : face_island[f]; }
+    bool same_island(TriMesh::FaceHandle a, TriMesh::FaceHandle b) const { return island(a.idx()) == island(b.idx()); }
     VertexType type(TriMesh::VertexHandle v) const { return vertex_type[v.idx()]; }
 };
 
@@ -74,6 +89,12 @@ struct FeatureOptions {
     /// Cone tips closer than this to another corner (the sharper tip kept) stay smooth (remesh()
     /// sets it from the target edge length). 0 keeps every tip.
     double min_cone_tip_spacing = 0.0;
+    /// A vertex inside a constraint curve (both its feature edges constraint edges and no
+    /// creases) turns by the angle between the chords to the points this far along the curve
+    /// either way, and is a corner when that exceeds the corner angle and no vertex within this
+    /// arc length turns more (docs/DESIGN.md#constraint-curves). 0: by its own two edges, as a
+    /// crease vertex. remesh() sets it from the target edge length.
+    double constraint_turn_span = 0.0;
     /// When false, a boundary vertex is a corner only where the boundary meets a crease or
     /// has a single face: the turning-angle rule is not applied along boundaries.
     bool boundary_corners = true;
@@ -81,11 +102,19 @@ struct FeatureOptions {
 
 /// Finds the features of `original`: edges whose face normals differ by more than the feature
 /// angle (less short dangling chains and short isolated creases), every edge in `marked_edges`
-/// (pairs of vertex indices, e.g. Blender's sharp edges), and every boundary edge. Throws
-/// InvalidInputError when a marked pair is not an edge. `progress`, when given, is polled for
-/// cancellation as it goes.
+/// (pairs of vertex indices, e.g. Blender's sharp edges), and every boundary edge; these are
+/// its creases. Every edge in `constraint_edges` (pairs of vertex indices, e.g. UV seams) is a
+/// feature edge too, never dropped, but no crease unless it is one anyway. Throws
+/// InvalidInputError when a marked or constraint pair is not an edge. `progress`, when given,
+/// is polled for cancellation as it goes.
 Features detect_features(const TriMesh& original, const FeatureOptions& options,
-                         const std::vector<std::pair<int, int>>& marked_edges = {}, Progress* progress = nullptr);
+                         const std::vector<std::pair<int, int>>& marked_edges = {}, Progress* progress = nullptr,
+                         const std::vector<std::pair<int, int>>& constraint_edges = {});
+
+/// Connected regions of the faces of `mesh` across edges that are not constraint edges, one id
+/// per face: the islands (UV islands, materials) no result face may span. `is_constraint_edge`:
+/// one entry per edge, or empty for none (one island per connected component).
+std::vector<int> face_islands(const TriMesh& mesh, const std::vector<char>& is_constraint_edge);
 
 /// Unit normal of a face from its corners (zero vector for a degenerate face).
 Vec3 face_normal(const TriMesh& mesh, TriMesh::FaceHandle f);

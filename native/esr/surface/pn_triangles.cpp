@@ -43,7 +43,7 @@ PnSurface::PnSurface(const TriMesh& m, const Features& features, const PnOptions
         // a sharp edge that is not a crease (below the feature angle, or a pruned fold): the
         // cubic edge curve would bulge far off the mesh, so keep it straight too
         const auto f0 = m.face_handle(m.halfedge_handle(e, 0)), f1 = m.face_handle(m.halfedge_handle(e, 1));
-        if (features.is_feature(e) || !f0.is_valid() || !f1.is_valid()) continue;
+        if (features.is_crease(e) || !f0.is_valid() || !f1.is_valid()) continue;
         straight_edge[e.idx()] = angle_between(face_normals[f0.idx()], face_normals[f1.idx()]) > options.straight_edge_angle_rad;
     }
     for (auto f : m.faces()) {

@@ -7,8 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 using namespace esr;
 using namespace esr::test;
@@ -204,4 +207,77 @@ TEST(Remesh, BadOptionsAndTargetsAreInvalidInput)
     o.area_steps = 0;
     EXPECT_THROW(remesh(m, o), InvalidInputError);
     EXPECT_THROW(remesh(m, with_target(std::int64_t(1) << 40)), InvalidInputError);
+}
+
+namespace {
+// Distance from x to the segment (a, b).
+double segment_distance(const Vec3& x, const Vec3& a, const Vec3& b)
+{
+    const double t = std::clamp(((x - a) | (b - a)) / (b - a).sqrnorm(), 0.0, 1.0);
+    return (x - (a + t * (b - a))).norm();
+}
+}  // namespace
+
+// A constraint loop (docs/DESIGN.md#constraint-curves): the square [0.25, 0.75]^2 on a 12 x 12
+// grid. The result has edges along every constraint edge, no face with corners strictly inside
+// and strictly outside, the loop's four corners as vertices, and a map whose corners read the
+// island of their face.
+TEST(Remesh, ConstraintLoopIsKeptAsEdgesAndNoFaceCrossesIt)
+{
+    const TriMesh g = mesh_of(grid(12, 12));  // vertex (i, j) is 13 j + i
+    std::vector<std::pair<int, int>> loop;
+    for (int k = 3; k < 9; ++k) {
+        loop.emplace_back(13 * 3 + k, 13 * 3 + k + 1);  // bottom
+        loop.emplace_back(13 * 9 + k, 13 * 9 + k + 1);  // top
+        loop.emplace_back(13 * k + 3, 13 * (k + 1) + 3);  // left
+        loop.emplace_back(13 * k + 9, 13 * (k + 1) + 9);  // right
+    }
+    const RemeshResult r = remesh(g, with_target(300), {}, {}, nullptr, {}, loop);
+    const TriMesh& m = r.mesh;
+    auto side = [](const Vec3& x) {  // -1 inside, 1 outside, 0 on the loop
+        const double d = std::max(std::abs(x[0] - 0.5), std::abs(x[1] - 0.5)) - 0.25;
+        return d < -1e-9 ? -1 : (d > 1e-9 ? 1 : 0);
+    };
+    for (auto f : m.faces()) {
+        bool inside = false, outside = false;
+        for (auto v : m.fv_range(f)) {
+            inside |= side(m.point(v)) < 0;
+            outside |= side(m.point(v)) > 0;
+        }
+        EXPECT_FALSE(inside && outside) << "face " << f.idx() << " crosses the loop";
+    }
+    for (const auto& [a, b] : loop)
+        for (double t : {0.1, 0.5, 0.9}) {
+            const Vec3 x = (1.0 - t) * g.point(TriMesh::VertexHandle(a)) + t * g.point(TriMesh::VertexHandle(b));
+            double nearest = 1.0;
+            for (auto e : m.edges()) {
+                const auto h = m.halfedge_handle(e, 0);
+                nearest = std::min(nearest, segment_distance(x, m.point(m.from_vertex_handle(h)), m.point(m.to_vertex_handle(h))));
+            }
+            EXPECT_LT(nearest, 1e-9) << "no result edge along the constraint edge (" << a << ", " << b << ")";
+        }
+    for (const Vec3 corner : {Vec3(0.25, 0.25, 0), Vec3(0.75, 0.25, 0), Vec3(0.75, 0.75, 0), Vec3(0.25, 0.75, 0)}) {
+        double nearest = 1.0;
+        for (auto v : m.vertices()) nearest = std::min(nearest, (m.point(v) - corner).norm());
+        EXPECT_LT(nearest, 1e-12);
+    }
+    // the map: each face's corners and source on one island; corners at loop vertices differ by face
+    std::vector<char> constraint(g.n_edges(), 0);
+    for (const auto& [a, b] : loop)
+        constraint[g.edge_handle(find_halfedge(g, TriMesh::VertexHandle(a), TriMesh::VertexHandle(b))).idx()] = 1;
+    const std::vector<int> islands = face_islands(g, constraint);
+    const int inner_island = islands[2 * (6 * 12 + 6)], outer_island = islands[0];  // cells (6, 6), (0, 0)
+    ASSERT_NE(inner_island, outer_island);
+    std::size_t differing = 0;
+    for (auto f : m.faces()) {
+        const int island = islands[r.map.face_source[f.idx()]];
+        EXPECT_EQ(island, side(m.calc_face_centroid(f)) < 0 ? inner_island : outer_island) << "face " << f.idx();
+        int k = 0;
+        for (auto v : m.fv_range(f)) {
+            EXPECT_EQ(islands[r.map.corner_face[f.idx()][k]], island) << "face " << f.idx() << " corner " << k;
+            differing += r.map.corner_face[f.idx()][k] != r.map.vertex_face[v.idx()];
+            ++k;
+        }
+    }
+    EXPECT_GT(differing, 0u);
 }

@@ -97,6 +97,63 @@ TEST(Features, BoundaryCornersCanBeTurnedOff)
     EXPECT_EQ(f.curves.size(), 2u);
 }
 
+// A constraint curve is a curve of the feature machinery but no crease: across the middle of a
+// curved sheet it makes curve vertices and corners where it ends, and leaves every normal as it
+// was (docs/DESIGN.md#constraint-curves).
+TEST(Features, ConstraintEdgesAreCurvesButChangeNoNormal)
+{
+    TriangleSoup sheet = grid(6, 6);
+    for (auto& x : sheet.vertices) x[2] = 0.3 * std::sin(3.0 * x[0]) * std::cos(2.0 * x[1]);
+    const TriMesh m = mesh_of(sheet);
+    // the grid line x = 1/2 from (3, 1) to (3, 5): vertex (i, j) is 7 j + i
+    std::vector<std::pair<int, int>> line;
+    for (int j = 1; j < 5; ++j) line.emplace_back(7 * j + 3, 7 * (j + 1) + 3);
+    const Features plain = detect_features(m, FeatureOptions{});
+    const Features cut = detect_features(m, FeatureOptions{}, {}, nullptr, line);
+    EXPECT_EQ(cut.feature_edge_count, plain.feature_edge_count + 4);
+    for (const auto& [a, b] : line) {
+        const auto e = m.edge_handle(find_halfedge(m, TriMesh::VertexHandle(a), TriMesh::VertexHandle(b)));
+        EXPECT_TRUE(cut.is_feature(e));
+        EXPECT_TRUE(cut.is_constraint_edge[e.idx()]);
+        EXPECT_FALSE(cut.is_crease(e));
+    }
+    EXPECT_EQ(cut.type(TriMesh::VertexHandle(7 * 1 + 3)), VertexType::Corner);  // the ends
+    EXPECT_EQ(cut.type(TriMesh::VertexHandle(7 * 5 + 3)), VertexType::Corner);
+    for (int j = 2; j < 5; ++j) EXPECT_EQ(cut.type(TriMesh::VertexHandle(7 * j + 3)), VertexType::Curve);
+    EXPECT_EQ(cut.curves.size(), plain.curves.size() + 1);
+    ASSERT_EQ(cut.corner_normal.size(), plain.corner_normal.size());
+    for (std::size_t h = 0; h < cut.corner_normal.size(); ++h) EXPECT_EQ(cut.corner_normal[h], plain.corner_normal[h]);
+    EXPECT_EQ(cut.is_crease_edge, plain.is_feature_edge);
+    try {
+        detect_features(m, FeatureOptions{}, {}, nullptr, {{0, 24}});
+        FAIL() << "no error";
+    } catch (const InvalidInputError& e) {
+        EXPECT_NE(std::string(e.what()).find("constraint edge (0, 24) is not an edge"), std::string::npos) << e.what();
+    }
+}
+
+// A constraint curve that zig-zags along the input's edges (a staircase from (1, 1) to (6, 6) on
+// an 8 x 8 grid, a right angle at every step) turns at every vertex by its own edges, but not at
+// the scale of the result: measured over a span its only corners are its ends.
+TEST(Features, ZigZagConstraintCurvesTurnAtTheResultsScale)
+{
+    const TriMesh m = mesh_of(grid(8, 8));  // vertex (i, j) is 9 j + i, spacing 1/8
+    std::vector<std::pair<int, int>> stairs;
+    for (int k = 1; k < 6; ++k) {
+        stairs.emplace_back(9 * k + k, 9 * k + k + 1);            // (k, k) to (k + 1, k)
+        stairs.emplace_back(9 * k + k + 1, 9 * (k + 1) + k + 1);  // to (k + 1, k + 1)
+    }
+    FeatureOptions edge_rule, span_rule;
+    span_rule.constraint_turn_span = 3.0 / 8.0;
+    const std::size_t boundary_corners = detect_features(m, edge_rule).corner_count;  // the square's 4
+    EXPECT_EQ(detect_features(m, edge_rule, {}, nullptr, stairs).corner_count, boundary_corners + 2 + 9);
+    const Features f = detect_features(m, span_rule, {}, nullptr, stairs);
+    EXPECT_EQ(f.corner_count, boundary_corners + 2);
+    EXPECT_EQ(f.type(TriMesh::VertexHandle(9 * 1 + 1)), VertexType::Corner);
+    EXPECT_EQ(f.type(TriMesh::VertexHandle(9 * 6 + 6)), VertexType::Corner);
+    EXPECT_EQ(f.type(TriMesh::VertexHandle(9 * 3 + 4)), VertexType::Curve);
+}
+
 TEST(Features, ClosedBoundaryWithoutCornersIsOneClosedCurve)
 {
     // An open fan is a disk whose boundary is a regular polygon: turns of 360/12 = 30 degrees.

@@ -1,8 +1,10 @@
+#include "esr/surface/features.h"
 #include "esr/surface/pn_triangles.h"
 #include "fixtures.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -132,4 +134,28 @@ TEST(PnTriangles, ClampBaryRepairsRounding)
     const Bary b = clamp_bary({-1e-12, 0.5, 0.5 + 1e-12});
     EXPECT_EQ(b[0], 0.0);
     EXPECT_NEAR(b[0] + b[1] + b[2], 1.0, 1e-15);
+}
+
+// A constraint curve is no crease (docs/DESIGN.md#constraint-curves): the PN surface of a curved
+// sheet with one across its middle is the surface without it, point for point and normal for
+// normal, where a crease there would straighten the edges along it.
+TEST(PnTriangles, ConstraintEdgesLeaveTheSurfaceAsItWas)
+{
+    TriangleSoup sheet = grid(6, 6);
+    for (auto& x : sheet.vertices) x[2] = 0.3 * std::sin(3.0 * x[0]) * std::cos(2.0 * x[1]);
+    const TriMesh m = mesh_of(sheet);
+    std::vector<std::pair<int, int>> line;  // x = 1/2 from y = 1/6 to 5/6; vertex (i, j) is 7 j + i
+    for (int j = 1; j < 5; ++j) line.emplace_back(7 * j + 3, 7 * (j + 1) + 3);
+    const Features plain = detect_features(m, FeatureOptions{});
+    const Features cut = detect_features(m, FeatureOptions{}, {}, nullptr, line);
+    const Features crease = detect_features(m, FeatureOptions{}, line);
+    const PnSurface a(m, plain), b(m, cut), c(m, crease);
+    double crease_moved = 0.0;
+    for (auto f : m.faces())
+        for (const Bary& w : {Bary{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}, Bary{0.5, 0.5, 0.0}, Bary{0.1, 0.2, 0.7}}) {
+            EXPECT_EQ(a.point(f, w), b.point(f, w));
+            EXPECT_EQ(a.normal(f, w), b.normal(f, w));
+            crease_moved = std::max(crease_moved, (a.point(f, w) - c.point(f, w)).norm());
+        }
+    EXPECT_GT(crease_moved, 1e-4);  // the test can tell a crease from a constraint
 }
