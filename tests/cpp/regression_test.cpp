@@ -337,8 +337,9 @@ std::vector<std::pair<int, int>> quadrant_borders(const TriMesh& m, std::vector<
 
 // The result's map on the cow (docs/DESIGN.md#result-map): each vertex's reported point on the
 // flat input lies within the run's Hausdorff error of the vertex. Then the cow cut by two planes
-// into islands (docs/DESIGN.md#constraint-curves): no result face has corners on two of them,
-// and over seeds 1 and 2 the irregular share stays within 1.5 points of the runs without.
+// into islands (docs/DESIGN.md#constraint-curves): no result face has corners on two of them
+// (seed 3 had three such faces before smooth vertices were kept on their islands), and over
+// seeds 1-3 the irregular share stays within 1.5 points of the runs without.
 TEST(RemeshModels, CowMapAndPlaneCutIslands)
 {
     REQUIRE_MODEL("cow");
@@ -348,7 +349,7 @@ TEST(RemeshModels, CowMapAndPlaneCutIslands)
     DistanceOptions fast;
     fast.min_area_samples = 50000;
     double irregular_plain = 0.0, irregular_cut = 0.0;
-    for (std::uint64_t seed : {1, 2}) {
+    for (std::uint64_t seed : {1, 2, 3}) {
         RemeshOptions options;
         options.target_vertex_count = 2904;
         options.random_seed = seed;
@@ -380,8 +381,8 @@ TEST(RemeshModels, CowMapAndPlaneCutIslands)
                     static_cast<int>(seed), borders.size(), b.irregular_vertex_percent, a.irregular_vertex_percent,
                     b.min_angle_deg, a.min_angle_deg, b.mean_min_angle_deg, a.mean_min_angle_deg, 1e3 * error,
                     1e3 * d.hausdorff);
-        irregular_plain += a.irregular_vertex_percent / 2.0;
-        irregular_cut += b.irregular_vertex_percent / 2.0;
+        irregular_plain += a.irregular_vertex_percent / 3.0;
+        irregular_cut += b.irregular_vertex_percent / 3.0;
         // measured 3.7-3.9 deg: the cuts turn back by 4.6 deg at a vertex of the cow's slivers, a
         // corner any result keeping the islands has a face that thin at
         EXPECT_GE(b.min_angle_deg, 3.0);
