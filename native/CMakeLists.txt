@@ -27,6 +27,7 @@ add_library(esr_core STATIC
   esr/pipeline/area_remeshing.cpp
   esr/pipeline/vertex_count.cpp
   esr/pipeline/regularization.cpp
+  esr/pipeline/result_check.cpp
   esr/pipeline/remesh.cpp
 )
 target_include_directories(esr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -270,6 +270,9 @@ int main(int argc, char** argv)
     } catch (const esr::InvalidInputError& e) {
         std::cerr << "esr-remesh: bad input: " << e.what() << "\n";
         return kExitBadInput;
+    } catch (const esr::RemeshError& e) {  // the method failed or its result broke a promise
+        std::cerr << "esr-remesh: remeshing failed: " << e.what() << "\n";
+        return kExitInternal;
     } catch (const std::exception& e) {
         std::cerr << "esr-remesh: internal error: " << e.what() << "\n";
         return kExitInternal;

@@ -459,6 +459,21 @@ def test_missing_remesh_is_an_error_report_not_a_crash(addon, native, monkeypatc
     assert _scene_snapshot() == before
 
 
+@requires_remesh
+def test_a_result_that_breaks_a_promise_is_an_error_and_changes_nothing(addon):
+    # a tetrahedron has no fewer than four vertices: the result's check (or a refusal before
+    # the work) stops the run, and nothing reaches the scene
+    add_mesh_object("tet", [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)],
+                    [(0, 2, 1), (0, 1, 3), (1, 2, 3), (0, 3, 2)])
+    settings = bpy.context.scene.esr_settings
+    settings.target_mode = 'COUNT'
+    settings.target_vertex_count = 3
+    before = _scene_snapshot()
+    with pytest.raises(RuntimeError, match="(Remeshing 'tet' failed|Cannot remesh 'tet'): .*3"):
+        bpy.ops.object.explicit_remesh()
+    assert _scene_snapshot() == before
+
+
 # -- the panel when the native module cannot be loaded -------------------------------------
 
 class _FakeLayout:

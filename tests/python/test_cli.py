@@ -81,3 +81,12 @@ def test_features_out_lists_the_detected_creases_and_corners(cli, models, tmp_pa
     assert len(corners) == expected["corners"] > 0
     assert all(1 <= i <= n_vertices for e in edges for i in e) and all(1 <= i <= n_vertices for i in corners)
     assert lines[0].startswith("# esr-remesh features: %d feature edges" % expected["feature_edges"])
+
+
+def test_a_result_that_breaks_a_promise_is_not_written(cli, tmp_path):
+    # a tetrahedron has no fewer than four vertices: the result's check (exit 1), or a refusal
+    # before the work (exit 2), and no file
+    out = tmp_path / "out.off"
+    r = run(cli, write(tmp_path, "tet.off", "OFF\n4 4 0\n" + TETRA + TETRA_FACES), out, "--target-vertices", 3)
+    assert r.returncode in (1, 2), (r.stdout, r.stderr)
+    assert "3" in r.stderr and not out.exists()

@@ -160,3 +160,12 @@ def read_off(path):
     v = np.array(tokens[4:4 + 3 * nv], dtype=np.float64).reshape(nv, 3)
     rest = np.array(tokens[4 + 3 * nv:], dtype=np.int64).reshape(nf, 4)
     return v, rest[:, 1:]
+
+
+def test_a_result_that_breaks_a_promise_is_not_returned(native):
+    # a tetrahedron has no fewer than four vertices: the result's check (or a refusal before
+    # the work) raises, naming the target
+    options = native.RemeshOptions()
+    options.target_vertex_count = 3
+    with pytest.raises((native.RemeshError, ValueError), match="3"):
+        native.remesh(*tetrahedron(), options=options)

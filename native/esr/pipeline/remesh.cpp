@@ -1,6 +1,7 @@
 #include "esr/pipeline/remesh.h"
 
 #include "esr/pipeline/area_remeshing.h"
+#include "esr/pipeline/result_check.h"
 #include "esr/surface/density.h"
 #include "esr/core/errors.h"
 #include "esr/surface/features.h"
@@ -313,6 +314,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
 
     timer.emplace(progress, stats.stage_seconds, Stage::Output);
     result.mesh = extract(work.mesh);
+    check_result(result.mesh, {stats.quality_before.topology, target});
     stats.quality_after = measure_quality(result.mesh);
     stats.operations = ops.stats();
     stats.moves = ctx.moves;

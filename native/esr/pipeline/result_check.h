@@ -1,0 +1,37 @@
+// esr/pipeline/result_check.h: the result checks itself before anyone sees it. remesh() calls
+// check_result() once, on the mesh it is about to return; a result that fails is an error
+// naming what broke, never a file written or an object shown.
+#pragma once
+
+#include "esr/core/mesh.h"
+#include "esr/metrics/metrics.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace esr {
+
+/// The count promise: the result has the target's vertex count within this fraction of it, or
+/// within one vertex where that is more (targets under 100): at 60, from 59 to 61; at 10,000,
+/// from 9,900 to 10,100. One vertex because the last repairs may take one away or put one back
+/// on a small mesh (a tetrahedron remeshed to 60 vertices ends at 61).
+constexpr double kVertexCountTolerance = 0.01;
+
+/// What a result must keep of its input.
+struct ResultPromise {
+    Topology topology;              // components, boundary loops and genus of the input
+    std::int64_t target_vertex_count = 0;
+    double vertex_count_tolerance = kVertexCountTolerance;
+};
+
+/// Every promise `result` breaks, one readable sentence each (empty when it keeps them all):
+/// a non-finite coordinate, a vertex in no face, a non-manifold vertex (its faces form several
+/// fans), components, boundary loops or genus other than the input's, a vertex count farther
+/// from the target than the tolerance (and than one vertex).
+std::vector<std::string> broken_promises(const TriMesh& result, const ResultPromise& promise);
+
+/// Throws RemeshError naming every broken promise ("the result is not what was asked: ...").
+void check_result(const TriMesh& result, const ResultPromise& promise);
+
+}  // namespace esr
