@@ -7,6 +7,8 @@ add_library(esr_core STATIC
   # io: reading, validating and writing meshes
   esr/io/mesh_io.cpp
   esr/io/mesh_formats.cpp
+  esr/io/stl_format.cpp
+  esr/io/files.cpp
   # metrics: Table 1's quality, distances
   esr/metrics/triangle_tree.cpp
   esr/metrics/metrics.cpp

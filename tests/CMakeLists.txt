@@ -10,6 +10,8 @@ add_executable(esr_unit_tests
   cpp/core/options_test.cpp
   cpp/core/record_test.cpp
   cpp/io/mesh_io_test.cpp
+  cpp/io/stl_format_test.cpp
+  cpp/io/files_test.cpp
   cpp/metrics/metrics_test.cpp
   cpp/surface/features_test.cpp
   cpp/surface/pn_triangles_test.cpp

@@ -1,8 +1,8 @@
 // esr/io/mesh_formats.h: the mesh files read and written here rather than by OpenMesh, whose
 // readers and writers go through float (the cow's output vertex 0.30274687078005846 came back
-// from PLY as 0.30274686217308044): OFF, OBJ and PLY, in full double precision. STL stays
-// with OpenMesh: its binary form stores float by definition. Used by mesh_io.cpp, which checks
-// what these return (build_mesh) and names the file in every message.
+// from PLY as 0.30274686217308044): OFF, OBJ and PLY, in full double precision. STL, float by
+// definition, is stl_format.h. Used by mesh_io.cpp, which checks what these return
+// (build_mesh) and names the file in every message.
 #pragma once
 
 #include "esr/core/mesh.h"

@@ -1,12 +1,9 @@
 #include "esr/io/mesh_io.h"
 
 #include "esr/core/errors.h"
+#include "esr/io/files.h"
 #include "esr/io/mesh_formats.h"
-
-#include <OpenMesh/Core/IO/IOManager.hh>
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/IO/importer/ImporterT.hh>
-#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include "esr/io/stl_format.h"
 
 #include <algorithm>
 #include <cctype>
@@ -309,36 +306,6 @@ InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& 
 
 namespace {
 
-using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<OpenMesh::DefaultTraitsDouble>;
-
-// Lets OpenMesh's readers parse the file, but records the faces as raw index lists instead of
-// adding them to a mesh: OpenMesh would silently split non-manifold faces off, and we want to
-// name them. Vertices still go into the scratch mesh so the readers' vertex calls stay valid;
-// face attributes are ignored (no face attribute is requested, and the texture calls are
-// overridden because they would walk the halfedges of a face that does not exist).
-class RecordingImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
-public:
-    using FaceHandle = OpenMesh::FaceHandle;
-    using VertexHandle = OpenMesh::VertexHandle;
-    explicit RecordingImporter(PolyMesh& scratch) : ImporterT<PolyMesh>(scratch) {}
-
-    FaceHandle add_face(const VHandles& indices) override
-    {
-        offsets.push_back(indices_flat.size());
-        for (auto vh : indices) indices_flat.push_back(vh.idx());
-        return FaceHandle();
-    }
-    void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec2f>&) override {}
-    void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec3f>&) override {}
-    void set_face_texindex(FaceHandle, int) override {}
-    void request_face_texcoords2D() override {}
-    void set_status(FaceHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-    size_t n_faces() const override { return offsets.size(); }
-
-    std::vector<std::size_t> offsets;  // face k has indices_flat[offsets[k] .. offsets[k+1])
-    std::vector<std::int64_t> indices_flat;
-};
-
 std::string lower_extension(const std::string& path)
 {
     const auto dot = path.find_last_of('.');
@@ -379,41 +346,23 @@ InputMesh read_mesh(const std::string& path)
     if (!is_supported(ext))
         throw InvalidInputError("cannot read '" + path + "': unsupported file type '" + ext +
                                 "' (use OFF, OBJ, PLY or STL)");
+    try {
+        check_readable_file(path, "");
+    } catch (const InvalidInputError& e) {
+        throw InvalidInputError(std::string("cannot read: ") + e.what());
+    }
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InvalidInputError("cannot read '" + path + "': the file does not exist or is not readable");
 
     FileMesh file;
-    if (ext == "stl") {
-        PolyMesh scratch;
-        RecordingImporter importer(scratch);
-        OpenMesh::IO::Options io_options;
-        if (!OpenMesh::IO::IOManager().read(path, importer, io_options))
-            throw InvalidInputError("cannot read '" + path + "': OpenMesh could not parse it as " + ext);
-        file.soup.vertices.resize(scratch.n_vertices());
-        for (auto v : scratch.vertices()) {
-            const auto& p = scratch.point(v);
-            file.soup.vertices[v.idx()] = {p[0], p[1], p[2]};
-        }
-        importer.offsets.push_back(importer.indices_flat.size());
-        std::vector<std::int64_t> polygon;
-        for (std::size_t f = 0; f + 1 < importer.offsets.size(); ++f) {
-            const auto begin = importer.indices_flat.begin() + static_cast<std::ptrdiff_t>(importer.offsets[f]);
-            const auto end = importer.indices_flat.begin() + static_cast<std::ptrdiff_t>(importer.offsets[f + 1]);
-            if (end - begin < 3)
-                throw InvalidInputError("'" + path + "': face " + std::to_string(f) + " has only " +
-                                        std::to_string(end - begin) + " corners");
-            polygon.assign(begin, end);
-            add_polygon(file, polygon, static_cast<std::int64_t>(f));
-        }
-    } else {
-        const std::string bytes = file_bytes(probe);
-        if (probe.bad()) throw InvalidInputError("cannot read '" + path + "': reading failed");
-        std::string error;
-        const bool ok = ext == "off"   ? read_off(bytes, file, error)
-                        : ext == "obj" ? read_obj(bytes, file, error)
-                                       : read_ply(bytes, file, error);
-        if (!ok) throw InvalidInputError("cannot read '" + path + "': " + error);
-    }
+    const std::string bytes = file_bytes(probe);
+    if (probe.bad()) throw InvalidInputError("cannot read '" + path + "': reading failed");
+    std::string error;
+    const bool ok = ext == "off"   ? read_off(bytes, file, error)
+                    : ext == "obj" ? read_obj(bytes, file, error)
+                    : ext == "ply" ? read_ply(bytes, file, error)
+                                   : read_stl(bytes, file, error);
+    if (!ok) throw InvalidInputError("cannot read '" + path + "': " + error);
     const TriangleSoup& soup = file.soup;
     const std::vector<std::int64_t>& source_face_of = file.source_face_of;
     const std::size_t polygons_triangulated = file.polygons_triangulated;
@@ -429,22 +378,32 @@ InputMesh read_mesh(const std::string& path)
     }
 }
 
-void write_mesh(const TriMesh& mesh, const std::string& path)
+void check_mesh_file_type(const std::string& path, const std::string& role)
+{
+    const std::string ext = lower_extension(path);
+    if (!is_supported(ext))
+        throw InvalidInputError(role + " '" + path + "': unsupported file type '" + ext + "' (use OFF, OBJ, PLY or STL)");
+}
+
+std::string mesh_file_bytes(const TriMesh& mesh, const std::string& path)
 {
     const std::string ext = lower_extension(path);
     if (!is_supported(ext))
         throw InvalidInputError("cannot write '" + path + "': unsupported file type '" + ext +
                                 "' (use OFF, OBJ, PLY or STL)");
-    if (ext != "stl") {
-        const std::string text = ext == "off" ? off_text(mesh) : (ext == "obj" ? obj_text(mesh) : ply_text(mesh));
-        std::ofstream out(path, std::ios::binary);
-        out.write(text.data(), static_cast<std::streamsize>(text.size()));
-        if (!out) throw RemeshError("cannot write '" + path + "'");
-        return;
+    if (ext == "off") return off_text(mesh);
+    if (ext == "obj") return obj_text(mesh);
+    if (ext == "ply") return ply_text(mesh);
+    try {
+        return stl_bytes(mesh);
+    } catch (const InvalidInputError& e) {
+        throw InvalidInputError("cannot write '" + path + "': " + e.what());
     }
-    OpenMesh::IO::Options options;
-    if (!OpenMesh::IO::write_mesh(mesh, path, options, 17))
-        throw RemeshError("cannot write '" + path + "'");
+}
+
+void write_mesh(const TriMesh& mesh, const std::string& path)
+{
+    write_files_atomically({{path, mesh_file_bytes(mesh, path)}});
 }
 
 }  // namespace esr

@@ -39,13 +39,22 @@ struct InputMesh {
 InputMesh build_mesh(const TriangleSoup& soup, const std::vector<std::int64_t>& source_face_of = {},
                      Progress* progress = nullptr);
 
-/// Reads OFF, OBJ, PLY (ours, in double precision: mesh_formats.h) or STL (OpenMesh's reader),
-/// triangulates polygons and builds the mesh as build_mesh does. Throws InvalidInputError for a missing or unreadable file, an
-/// unsupported extension or bad contents.
+/// Reads OFF, OBJ, PLY (in double precision: mesh_formats.h) or STL (stl_format.h),
+/// triangulates polygons and builds the mesh as build_mesh does. Throws InvalidInputError for a
+/// missing or unreadable file, a folder, an unsupported extension or bad contents.
 InputMesh read_mesh(const std::string& path);
 
-/// Writes `mesh` in the format given by the extension of `path`: OFF, OBJ and PLY (ASCII) in
-/// full double precision, STL by OpenMesh (binary STL stores float). Throws RemeshError when the file cannot be written.
+/// Throws InvalidInputError naming `role` ("OUTPUT") unless `path` ends in an extension
+/// read_mesh and write_mesh know (OFF, OBJ, PLY, STL, in any case).
+void check_mesh_file_type(const std::string& path, const std::string& role);
+
+/// The contents of a file holding `mesh` in the format of `path`'s extension: OFF, OBJ and PLY
+/// (ASCII) in full double precision, STL binary (float32). Throws InvalidInputError for an
+/// unsupported extension, or a mesh STL cannot hold (stl_bytes).
+std::string mesh_file_bytes(const TriMesh& mesh, const std::string& path);
+
+/// Writes mesh_file_bytes(mesh, path) to `path` all or nothing (write_files_atomically):
+/// RemeshError when it cannot be written, and no file then.
 void write_mesh(const TriMesh& mesh, const std::string& path);
 
 }  // namespace esr

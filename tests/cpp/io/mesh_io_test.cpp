@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 
 using namespace esr;
@@ -411,4 +412,8 @@ TEST(MeshIO, BadPathsAreInvalidInput)
     EXPECT_NE(error_of([] { read_mesh("/nonexistent/x.off"); }).find("does not exist"), std::string::npos);
     EXPECT_NE(error_of([] { read_mesh("/tmp/x.blend"); }).find("unsupported file type 'blend'"), std::string::npos);
     EXPECT_NE(error_of([] { read_mesh("/tmp/noextension"); }).find("unsupported"), std::string::npos);
+    // a folder named like a mesh (it once failed inside std::string with "basic_string::_M_create")
+    const std::string folder = scratch_dir("folder_input") + "/meshes.off";
+    std::filesystem::create_directory(folder);
+    EXPECT_EQ(error_of([&] { read_mesh(folder); }), "cannot read: '" + folder + "' is a folder, not a file");
 }
