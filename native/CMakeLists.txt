@@ -40,7 +40,7 @@ target_link_libraries(esr_core PUBLIC OpenMeshCore Eigen3::Eigen Threads::Thread
 target_compile_definitions(esr_core PUBLIC NDEBUG _USE_MATH_DEFINES)
 target_compile_options(esr_core PRIVATE -Wall -Wextra)
 
-add_executable(esr-remesh cli/esr_remesh.cpp)
+add_executable(esr-remesh cli/esr_remesh.cpp cli/terminal_progress.cpp)
 target_link_libraries(esr-remesh PRIVATE esr_core)
 target_compile_definitions(esr-remesh PRIVATE ESR_VERSION="${PROJECT_VERSION}")
 target_compile_options(esr-remesh PRIVATE -Wall -Wextra)

@@ -4,17 +4,25 @@
 //   esr-remesh --stats ORIGINAL [OTHER]   quality of one mesh, or of OTHER against ORIGINAL,
 //                                         as one JSON object on stdout
 //
-// Exit status: 0 success, 2 bad input or usage (message on stderr), 1 internal error.
+// Exit status: 0 success, 2 bad input or usage (message on stderr), 1 remeshing failed. Every
+// path is checked before the work starts, and the outputs are written all or nothing.
 #include "esr/core/errors.h"
+#include "esr/io/files.h"
 #include "esr/io/mesh_io.h"
 #include "esr/pipeline/remesh.h"
 #include "esr/metrics/stats_report.h"
+#include "terminal_progress.h"
+
+#include <unistd.h>
 
 #include <cmath>
 #include <type_traits>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,7 +35,7 @@ constexpr int kExitBadInput = 2;
 const char* kUsage =
     "usage: esr-remesh INPUT OUTPUT --target-vertices N [--feature-angle DEG] [--contrast G]\n"
     "                  [--density-weights FILE] [--stats-json FILE] [--seed S] [--no-regularize]\n"
-    "                  [--features-out FILE.obj]\n"
+    "                  [--features-out FILE.obj] [--progress]\n"
     "       esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
     "\n"
     "  INPUT OUTPUT              remesh INPUT into OUTPUT (format from the extension)\n"
@@ -43,16 +51,19 @@ const char* kUsage =
     "                            points over its vertices; Blender imports it) to check them\n"
     "  --set NAME=VALUE          any field of RemeshOptions (angles in radians), e.g.\n"
     "                            --set angle_iterations=10\n"
+    "  --progress                show the stage and time on stderr (on by itself on a terminal)\n"
     "\n"
     "  --stats ORIGINAL [OTHER]  print the quality of ORIGINAL, or of OTHER against ORIGINAL\n"
     "                            (with Hausdorff and RMS distances over ORIGINAL's bbox diagonal)\n"
     "                            as one JSON object on stdout\n"
-    "  --samples N               at least N area samples per direction for distances (200000)\n"
+    "  --samples N               at least N area samples per direction for distances,\n"
+    "                            at most 100000000 (200000)\n"
     "  --seed S                  seed of the distance sampling (1)\n"
     "  --compact                 JSON on one line\n"
     "  --help, --version\n"
     "\n"
-    "Files: OFF, OBJ, PLY, STL. Exit status: 0 ok, 2 bad input or usage, 1 internal error.\n";
+    "Files: OFF, OBJ, PLY, STL (binary, float32). Exit status: 0 ok, 2 bad input or usage,\n"
+    "1 remeshing failed; the output files are written all together or not at all.\n";
 
 struct UsageError : std::invalid_argument {
     using std::invalid_argument::invalid_argument;
@@ -131,11 +142,10 @@ void set_option(esr::RemeshOptions& options, const std::string& assignment)
 
 // The features remesh() will keep, for the eye: every vertex of the input as read, each feature
 // edge as an OBJ line, each corner as an OBJ point.
-void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options, const std::string& path)
+std::string features_text(const esr::TriMesh& mesh, const esr::RemeshOptions& options)
 {
     const esr::Features features = esr::detect_features(mesh, esr::feature_options(options, mesh));
-    std::ofstream out(path);
-    if (!out) throw esr::RemeshError("cannot write '" + path + "'");
+    std::ostringstream out;
     out << "# esr-remesh features: " << features.feature_edge_count << " feature edges, " << features.corner_count
         << " corners, " << features.curves.size() << " curves\n";
     out.precision(17);
@@ -150,18 +160,44 @@ void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options,
     }
     for (auto v : mesh.vertices())
         if (features.type(v) == esr::VertexType::Corner) out << "p " << v.idx() + 1 << "\n";
-    if (!out) throw esr::RemeshError("cannot write '" + path + "'");
+    return out.str();
+}
+
+// Every file the run reads or writes, checked before any work: a bad path is found in a
+// second, not after minutes of remeshing, and no output is written beside another's failure.
+// `outputs`: (role, path) of each file to write.
+void check_paths(const std::vector<std::pair<std::string, std::string>>& inputs,
+                 const std::vector<std::pair<std::string, std::string>>& outputs)
+{
+    for (const auto& [role, path] : inputs) esr::check_readable_file(path, role);
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+        const auto& [role, path] = outputs[i];
+        esr::check_writable_file(path, role);
+        std::error_code ec;
+        const auto here = std::filesystem::weakly_canonical(path, ec);
+        for (std::size_t j = 0; j < i; ++j)
+            if (!ec && here == std::filesystem::weakly_canonical(outputs[j].second, ec))
+                throw esr::InvalidInputError(outputs[j].first + " and " + role + " name the same file '" + path + "'");
+    }
 }
 
 int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options, bool target_given,
-               const std::string& weights_path, const std::string& stats_path, const std::string& features_path)
+               const std::string& weights_path, const std::string& stats_path, const std::string& features_path,
+               esr::Progress* progress)
 {
     if (files.size() != 2) throw UsageError("remeshing takes INPUT and OUTPUT");
     if (!target_given) throw UsageError("give --target-vertices N");
     if (options.target_vertex_count <= 0)
         throw esr::InvalidInputError("--target-vertices must be > 0, got " + std::to_string(options.target_vertex_count));
+    esr::validate(options);
+    std::vector<std::pair<std::string, std::string>> inputs{{"INPUT", files[0]}}, outputs{{"OUTPUT", files[1]}};
+    if (!weights_path.empty()) inputs.emplace_back("--density-weights", weights_path);
+    if (!stats_path.empty()) outputs.emplace_back("--stats-json", stats_path);
+    if (!features_path.empty()) outputs.emplace_back("--features-out", features_path);
+    check_paths(inputs, outputs);
+    esr::check_mesh_file_type(files[1], "OUTPUT");
+
     const esr::InputMesh input = esr::read_mesh(files[0]);
-    if (!features_path.empty()) write_features(input.mesh, options, features_path);
     std::vector<double> weights;
     if (!weights_path.empty()) {
         const std::vector<double> given = read_weights(weights_path);
@@ -171,14 +207,12 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
                                          " input vertices");
         for (auto i : input.input_vertex_of) weights.push_back(given[static_cast<std::size_t>(i)]);
     }
-    const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights);
-    esr::write_mesh(result.mesh, files[1]);
-    const esr::Record record = esr::remesh_stats_record(result.stats);
-    if (!stats_path.empty()) {
-        std::ofstream out(stats_path);
-        if (!out) throw esr::RemeshError("cannot write '" + stats_path + "'");
-        out << record.to_json(2) << "\n";
-    }
+    std::vector<std::pair<std::string, std::string>> contents;  // every output, complete, before any is written
+    if (!features_path.empty()) contents.emplace_back(features_path, features_text(input.mesh, options));
+    const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights, progress);
+    contents.emplace_back(files[1], esr::mesh_file_bytes(result.mesh, files[1]));
+    if (!stats_path.empty()) contents.emplace_back(stats_path, esr::remesh_stats_record(result.stats).to_json(2) + "\n");
+    esr::write_files_atomically(contents);
     const auto& q = result.stats.quality_after;
     std::cout << "esr-remesh: " << files[1] << ": " << q.vertex_count << " vertices, " << q.irregular_vertex_percent
               << " % irregular, min angle " << q.min_angle_deg << ", mean min angle " << q.mean_min_angle_deg
@@ -189,7 +223,7 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
 int run(const std::vector<std::string>& args)
 {
     std::vector<std::string> files;
-    bool stats = false, compact = false, target_given = false;
+    bool stats = false, compact = false, target_given = false, show_progress = false;
     esr::DistanceOptions distance;
     esr::RemeshOptions options;
     std::string weights_path, stats_path, features_path;
@@ -237,14 +271,24 @@ int run(const std::vector<std::string>& args)
             set_option(options, value());
         } else if (a == "--compact") {
             compact = true;
+        } else if (a == "--progress") {
+            show_progress = true;
         } else if (!a.empty() && a[0] == '-') {
             throw UsageError("unknown option '" + a + "'");
         } else {
             files.push_back(a);
         }
     }
-    if (!stats) return run_remesh(files, options, target_given, weights_path, stats_path, features_path);
+    if (!stats) {
+        // progress on a terminal, or when asked for (a log)
+        std::optional<esr::cli::TerminalProgress> progress;
+        if (show_progress || ::isatty(STDERR_FILENO)) progress.emplace(stderr, ::isatty(STDERR_FILENO) != 0);
+        return run_remesh(files, options, target_given, weights_path, stats_path, features_path,
+                          progress ? &*progress : nullptr);
+    }
     if (files.empty() || files.size() > 2) throw UsageError("--stats takes one or two mesh files");
+    esr::validate(distance);
+    for (std::size_t i = 0; i < files.size(); ++i) esr::check_readable_file(files[i], i == 0 ? "ORIGINAL" : "OTHER");
 
     const esr::InputMesh original = esr::read_mesh(files[0]);
     esr::Record report;

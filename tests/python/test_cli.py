@@ -1,5 +1,8 @@
-"""esr-remesh --stats: JSON on stdout, exit 2 with a message naming the place on bad input."""
+"""esr-remesh: --stats JSON on stdout; exit 2 with a message naming the place on bad input or a
+bad path, before any work; outputs written all or nothing; STL refused where it would change the
+surface; progress on a terminal."""
 import json
+import pathlib
 import subprocess
 
 import pytest
@@ -90,3 +93,208 @@ def test_a_result_that_breaks_a_promise_is_not_written(cli, tmp_path):
     r = run(cli, write(tmp_path, "tet.off", "OFF\n4 4 0\n" + TETRA + TETRA_FACES), out, "--target-vertices", 3)
     assert r.returncode in (1, 2), (r.stdout, r.stderr)
     assert "3" in r.stderr and not out.exists()
+
+
+# -- paths: checked before any work, exit 2 naming the path, and no file written -------------
+
+def files_in(folder):
+    return sorted(p.name for p in folder.iterdir())
+
+
+def remesh_args(tmp_path, *extra, output="out.off"):
+    mesh = write(tmp_path, "tet.off", "OFF\n4 4 0\n" + TETRA + TETRA_FACES)
+    return [mesh, tmp_path / output, "--target-vertices", 20, *extra]
+
+
+def test_a_folder_as_input_exits_2_naming_it(cli, tmp_path):
+    (tmp_path / "meshes.off").mkdir()
+    r = run(cli, tmp_path / "meshes.off", tmp_path / "out.off", "--target-vertices", 20)
+    assert r.returncode == 2, r.stderr
+    assert "INPUT '%s' is a folder, not a file" % (tmp_path / "meshes.off") in r.stderr
+    assert files_in(tmp_path) == ["meshes.off"]
+    r = run(cli, "--stats", tmp_path / "meshes.off")
+    assert r.returncode == 2 and "is a folder" in r.stderr and r.stdout == ""
+
+
+@pytest.mark.parametrize("flag, role", [(None, "OUTPUT"), ("--stats-json", "--stats-json"),
+                                        ("--features-out", "--features-out")])
+def test_an_output_in_a_missing_folder_exits_2_before_any_work(cli, tmp_path, flag, role):
+    missing = tmp_path / "missing" / ("x.json" if flag else "out.off")
+    args = remesh_args(tmp_path, *([flag, missing] if flag else []))
+    if not flag:
+        args[1] = missing
+    r = run(cli, *args)
+    assert r.returncode == 2, r.stderr
+    assert "%s '%s': the folder '%s' does not exist" % (role, missing, missing.parent) in r.stderr
+    assert r.stdout == ""  # no remeshing summary: nothing ran
+    assert files_in(tmp_path) == ["tet.off"]  # in particular not the mesh output
+
+
+def test_a_folder_as_output_and_two_outputs_on_one_file_exit_2(cli, tmp_path):
+    (tmp_path / "sub").mkdir()
+    r = run(cli, *remesh_args(tmp_path, output="sub"))
+    assert r.returncode == 2 and "OUTPUT '%s' is a folder; give a file name" % (tmp_path / "sub") in r.stderr
+    r = run(cli, *remesh_args(tmp_path, "--stats-json", tmp_path / "out.off"))
+    assert r.returncode == 2 and "OUTPUT and --stats-json name the same file" in r.stderr
+    r = run(cli, *remesh_args(tmp_path, output="out.xyz"))
+    assert r.returncode == 2 and "unsupported file type 'xyz'" in r.stderr
+    r = run(cli, *remesh_args(tmp_path, "--density-weights", tmp_path / "sub"))
+    assert r.returncode == 2 and "--density-weights '%s' is a folder" % (tmp_path / "sub") in r.stderr
+    assert files_in(tmp_path) == ["sub", "tet.off"]
+
+
+def test_a_folder_that_is_not_writable_exits_2(cli, tmp_path):
+    # root may write anywhere: the check then runs as nobody (setpriv), in a folder nobody may enter
+    import os
+    import shutil
+    import tempfile
+    root = pathlib.Path(tempfile.mkdtemp(prefix="esr_readonly_"))
+    try:
+        root.chmod(0o755)
+        mesh = write(root, "tet.off", "OFF\n4 4 0\n" + TETRA + TETRA_FACES)
+        mesh.chmod(0o644)
+        locked = root / "locked"
+        locked.mkdir(mode=0o555)
+        command = [cli, str(mesh), str(locked / "out.off"), "--target-vertices", "20"]
+        if os.geteuid() == 0:
+            if not shutil.which("setpriv") or not os.access(cli, os.X_OK):
+                pytest.skip("running as root without setpriv")
+            command = ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", *command]
+        r = subprocess.run(command, capture_output=True, text=True, timeout=60)
+        if "Permission denied" in r.stderr and "esr-remesh" not in r.stderr:
+            pytest.skip("nobody cannot run the build: " + r.stderr)
+        assert r.returncode == 2, r.stderr
+        assert "the folder '%s' is not writable" % locked in r.stderr
+        assert list(locked.iterdir()) == []
+    finally:
+        shutil.rmtree(root)
+
+
+def test_every_output_is_written_together_with_no_temporary_left(cli, tmp_path):
+    r = run(cli, *remesh_args(tmp_path, "--stats-json", tmp_path / "s.json",
+                              "--features-out", tmp_path / "f.obj"))
+    assert r.returncode == 0, r.stderr
+    assert files_in(tmp_path) == ["f.obj", "out.off", "s.json", "tet.off"]
+    assert json.loads((tmp_path / "s.json").read_text())["quality_after"]["vertices"] == 20
+
+
+def test_samples_beyond_the_bound_exit_2_before_reading(cli, tmp_path):
+    r = run(cli, "--stats", tmp_path / "missing.off", "--samples", 10**12)
+    assert r.returncode == 2
+    assert "samples must be in [0, 100000000], got 1000000000000" in r.stderr
+
+
+# -- STL both ways ----------------------------------------------------------------------------
+
+def ascii_stl(facets):
+    text = "solid part\n"
+    for facet in facets:
+        text += " facet normal 0 0 0\n  outer loop\n"
+        text += "".join("   vertex %r %r %r\n" % tuple(p) for p in facet)
+        text += "  endloop\n endfacet\n"
+    return text + "endsolid part\n"
+
+
+def binary_stl(facets):
+    import struct
+    data = b"binary STL of a test".ljust(80) + struct.pack("<I", len(facets))
+    for facet in facets:
+        data += struct.pack("<12fH", 0, 0, 0, *[x for p in facet for x in p], 0)
+    return data
+
+
+TETRA_POINTS = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
+TETRA_FACETS = [[TETRA_POINTS[i] for i in map(int, f.split()[1:])] for f in TETRA_FACES.splitlines()]
+
+
+@pytest.mark.parametrize("encoding", ["ascii", "binary"])
+@pytest.mark.parametrize("case", ["extra", "mangled"])
+def test_a_degenerate_stl_facet_exits_2_naming_it(cli, tmp_path, encoding, case):
+    facets = [list(f) for f in TETRA_FACETS]
+    if case == "extra":  # an added facet with two equal corners
+        facets.append([(0, 0, 0), (0, 0, 0), (1, 0, 0)])
+        where = "facet 4 has corners 0 and 1 at (0, 0, 0)"
+    else:  # a facet of the closed tetrahedron whose corner was mangled: dropped, it left a hole
+        facets[2][1] = facets[2][2]
+        where = "facet 2 has corners 1 and 2 at (0, 0, 1)"
+    path = tmp_path / "tet.stl"
+    if encoding == "ascii":
+        path.write_text(ascii_stl(facets))
+    else:
+        path.write_bytes(binary_stl(facets))
+    r = run(cli, path, tmp_path / "out.off", "--target-vertices", 20)
+    assert r.returncode == 2, r.stderr
+    assert "1 facets are degenerate" in r.stderr and where in r.stderr
+    assert files_in(tmp_path) == ["tet.stl"]
+
+
+def test_stl_reads_back_what_it_wrote(cli, tmp_path):
+    path = tmp_path / "tet.stl"
+    path.write_bytes(binary_stl(TETRA_FACETS))
+    r = run(cli, path, tmp_path / "out.stl", "--target-vertices", 30)
+    assert r.returncode == 0, r.stderr
+    s = json.loads(run(cli, "--stats", tmp_path / "out.stl").stdout)
+    assert s["vertices"] == 30 and s["topology"]["genus"] == 0 and s["topology"]["boundary_loops"] == 0
+    assert (tmp_path / "out.stl").stat().st_size == 84 + 50 * s["faces"]
+
+
+def test_stl_output_beyond_float32_exits_2_and_writes_nothing(cli, tmp_path):
+    big = "".join("%r %r %r\n" % tuple(1e39 * x for x in p) for p in TETRA_POINTS)
+    mesh = write(tmp_path, "big.off", "OFF\n4 4 0\n" + big + TETRA_FACES)
+    r = run(cli, mesh, tmp_path / "out.stl", "--target-vertices", 20, "--stats-json", tmp_path / "s.json")
+    assert r.returncode == 2, r.stderr
+    assert "beyond float32's range" in r.stderr and "vertex 1 at (1e+39, 0, 0)" in r.stderr
+    assert "write OFF, OBJ or PLY" in r.stderr
+    assert files_in(tmp_path) == ["big.off"]
+    assert run(cli, mesh, tmp_path / "out.ply", "--target-vertices", 20).returncode == 0  # doubles hold it
+
+
+def test_stl_output_of_distinct_vertices_at_one_position_exits_2(cli, tmp_path):
+    # two open squares that meet along an edge by position only: their corners there coincide
+    v = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n1 0 0\n2 0 0\n2 1 0\n1 1 0\n"
+    mesh = write(tmp_path, "cut.off", "OFF\n8 4 0\n" + v + "3 0 1 2\n3 0 2 3\n3 4 5 6\n3 4 6 7\n")
+    r = run(cli, mesh, tmp_path / "out.stl", "--target-vertices", 8)
+    assert r.returncode == 2, r.stderr
+    assert "pairs of distinct vertices share one float32 position" in r.stderr
+    assert "write OFF, OBJ or PLY, which keep them apart" in r.stderr
+    assert files_in(tmp_path) == ["cut.off"]
+
+
+# -- progress ---------------------------------------------------------------------------------
+
+def test_progress_only_when_asked_or_on_a_terminal(cli, tmp_path):
+    quiet = run(cli, *remesh_args(tmp_path))
+    assert quiet.returncode == 0 and quiet.stderr == ""
+    shown = run(cli, *remesh_args(tmp_path, "--progress"))
+    assert shown.returncode == 0
+    stages = [line.split(",")[0] for line in shown.stderr.splitlines()]
+    assert stages[0] == "esr-remesh: preparation" and "esr-remesh: area remeshing" in stages
+    assert all(line.endswith(" s") for line in shown.stderr.splitlines())
+
+
+def test_progress_is_one_line_redrawn_on_a_terminal(cli, tmp_path):
+    import os
+    import pty
+    main, secondary = pty.openpty()
+    try:
+        r = subprocess.run([str(a) for a in [cli, *remesh_args(tmp_path)]], stdout=subprocess.PIPE,
+                           stderr=secondary, timeout=120)
+        os.close(secondary)
+        secondary = None
+        shown = b""
+        while True:
+            try:
+                chunk = os.read(main, 65536)
+            except OSError:
+                break
+            if not chunk:
+                break
+            shown += chunk
+    finally:
+        if secondary is not None:
+            os.close(secondary)
+        os.close(main)
+    assert r.returncode == 0
+    text = shown.decode()
+    assert "\resr-remesh: preparation" in text and "\n" not in text.replace("\r\n", "")
+    assert text.endswith("\r")  # cleared at the end, so the summary starts on a clean line

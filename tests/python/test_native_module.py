@@ -169,3 +169,9 @@ def test_a_result_that_breaks_a_promise_is_not_returned(native):
     options.target_vertex_count = 3
     with pytest.raises((native.RemeshError, ValueError), match="3"):
         native.remesh(*tetrahedron(), options=options)
+
+
+def test_distance_samples_have_a_bound(native):
+    v, f = tetrahedron()
+    with pytest.raises(ValueError, match=r"samples must be in \[0, 100000000\], got 1000000000"):
+        native.mesh_stats(v, f, v, f, samples=10**9)

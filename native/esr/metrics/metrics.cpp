@@ -221,9 +221,20 @@ MeshQuality measure_quality(const TriMesh& mesh, Progress* progress)
     return q;
 }
 
+void validate(const DistanceOptions& options)
+{
+    if (options.min_area_samples > kMaxAreaSamples)
+        throw InvalidInputError("samples must be in [0, " + std::to_string(kMaxAreaSamples) + "], got " +
+                                std::to_string(options.min_area_samples));
+    if (options.area_samples_per_face > kMaxAreaSamplesPerFace)
+        throw InvalidInputError("area_samples_per_face must be in [0, " + std::to_string(kMaxAreaSamplesPerFace) +
+                                "], got " + std::to_string(options.area_samples_per_face));
+}
+
 SurfaceDistance surface_distance(const TriMesh& reference, const TriMesh& other,
                                  const DistanceOptions& options)
 {
+    validate(options);
     if (reference.n_faces() == 0 || other.n_faces() == 0)
         throw InvalidInputError("surface_distance needs two meshes with faces");
     // The two directions are independent: run the backward one on a second thread.

@@ -58,6 +58,16 @@ struct DistanceOptions {
     std::uint64_t random_seed = 1;
 };
 
+/// The largest min_area_samples: memory does not grow with the samples, time does, linearly
+/// (2 million took 2.3 s of CPU on the cow against itself), so this keeps a run to minutes.
+constexpr std::size_t kMaxAreaSamples = 100000000;
+/// The largest area_samples_per_face (a million faces at this many is kMaxAreaSamples).
+constexpr std::size_t kMaxAreaSamplesPerFace = 100;
+
+/// Throws InvalidInputError naming the field out of range, e.g. "samples must be in
+/// [0, 100000000], got 1000000000000".
+void validate(const DistanceOptions& options);
+
 /// Two-sided distance between surfaces A (the reference) and B, all values divided by A's
 /// bounding-box diagonal, as Metro reports them. forward = from samples of A to B, backward =
 /// from samples of B to A; the two-sided values are the larger of the two directions.
@@ -74,7 +84,7 @@ struct SurfaceDistance {
     double reference_bbox_diagonal = 0.0;
 };
 
-/// Throws InvalidInputError when either mesh has no faces.
+/// Throws InvalidInputError when either mesh has no faces or `options` are out of range.
 SurfaceDistance surface_distance(const TriMesh& reference, const TriMesh& other,
                                  const DistanceOptions& options = {});
 
