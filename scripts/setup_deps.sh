@@ -4,6 +4,7 @@
 set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build
+  clang libclang-rt-dev
   libopenmesh-dev libeigen3-dev pybind11-dev
   python3-dev python3-numpy python3-pytest
   googletest libgtest-dev

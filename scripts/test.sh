@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The one test command: installs what is missing, builds, and runs every test suite
 # (C++ unit and regression tests under CTest, the module and CLI tests under Blender's
-# Python, and the tests inside `blender -b`). Exits non-zero when any suite fails or is empty.
+# Python, the tests inside `blender -b`, and the unit tests and fuzz corpus under ASan and
+# UBSan). Exits non-zero when any suite fails or is empty.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
@@ -19,5 +20,8 @@ echo "== Blender headless tests"
 # The add-on zip that tests/blender/test_addon_package.py installs into a fresh profile.
 "$PYTHON" build_addon.py
 blender -b --factory-startup -noaudio -P tests/blender/run.py -- tests/blender -q
+
+echo "== Sanitizers: unit tests and fuzz corpus under ASan and UBSan (build-asan/)"
+bash scripts/sanitize.sh
 
 echo "test.sh: all suites passed in $(( $(date +%s) - start )) s"

@@ -34,3 +34,8 @@ target_link_libraries(esr_regression_tests PRIVATE esr_test_fixtures GTest::gtes
 target_compile_definitions(esr_regression_tests PRIVATE ESR_MODELS_DIR="${ESR_MODELS_DIR}")
 target_compile_options(esr_regression_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(esr_regression_tests PROPERTIES LABELS regression DISCOVERY_TIMEOUT 60)
+
+# Fuzz targets (label fuzz): a fixed-seed run of the readers and the remesher.
+if(ESR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
