@@ -1,7 +1,8 @@
 // Fuzz target of the remesher, as a hostile user would drive it: one of a few shapes (closed,
 // open, of genus one, an n-gon-capped cylinder like Blender's primitives), its vertices moved,
 // piled onto one another or scaled from 1e-150 to 1e150, then remeshed with options taken
-// anywhere in their ranges, painted weights and marked edges. remesh() either refuses
+// anywhere in their ranges, painted weights and marked edges (now and then a vertex pair that
+// is no edge). remesh() either refuses
 // (InvalidInputError), gives up or finds its result broke a promise (RemeshError), or returns
 // a result that keeps every promise (result_check.h) and is the same when run again with the
 // same seed. Anything else (another exception, a sanitizer report, a hang) is a bug.
@@ -12,6 +13,7 @@
 #include "fixtures.h"
 #include "fuzz_bytes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -25,6 +27,14 @@ constexpr std::int64_t kMaxTarget = 60;  // vertices: a run takes a few millisec
 {
     std::fprintf(stderr, "fuzz_remesh: %s\n", what.c_str());
     std::abort();
+}
+
+// With ESR_FUZZ_VERBOSE set, one line per input saying how it ended (to see what a corpus
+// exercises: a corpus refused at the door tests little).
+void outcome(const char* how, const std::string& detail = "")
+{
+    static const bool verbose = std::getenv("ESR_FUZZ_VERBOSE") != nullptr;
+    if (verbose) std::fprintf(stderr, "fuzz_remesh: %s%s%s\n", how, detail.empty() ? "" : ": ", detail.c_str());
 }
 
 // A closed cylinder of `n` segments, quads split on the sides, each cap fanned from one of its
@@ -85,11 +95,13 @@ void disturb(esr::TriangleSoup& soup, esr::fuzz::Bytes& in)
         for (double& x : p) x *= scale;
 }
 
-esr::RemeshOptions options_from(esr::fuzz::Bytes& in, std::size_t input_vertices)
+// The options come first in the input, so that every input sets all of them (the shape and
+// its disturbances take as many bytes as they need after them). Target 0 keeps the input's
+// count.
+esr::RemeshOptions options_from(esr::fuzz::Bytes& in)
 {
     esr::RemeshOptions o;
-    o.target_vertex_count = in.flag() ? 0 : 1 + static_cast<std::int64_t>(in.below(kMaxTarget));
-    if (o.target_vertex_count == 0 && static_cast<std::int64_t>(input_vertices) > kMaxTarget) o.target_vertex_count = kMaxTarget;
+    o.target_vertex_count = static_cast<std::int64_t>(in.below(kMaxTarget + 1));
     o.feature_angle_rad = in.between(1e-3, kPi);
     o.keep_boundaries = in.flag();
     o.smoothness_angle_rad = in.between(1e-3, kPi - 1e-3);
@@ -113,29 +125,37 @@ esr::RemeshOptions options_from(esr::fuzz::Bytes& in, std::size_t input_vertices
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
     esr::fuzz::Bytes in(data, size);
+    esr::RemeshOptions options = options_from(in);
     esr::TriangleSoup soup = shape(in);
     disturb(soup, in);
     esr::InputMesh input;
     try {
         input = esr::build_mesh(soup);
-    } catch (const esr::InvalidInputError&) {
+    } catch (const esr::InvalidInputError& e) {
+        outcome("input refused", e.what());
         return 0;
     }
-    const esr::RemeshOptions options = options_from(in, input.mesh.n_vertices());
+    if (options.target_vertex_count == 0) options.target_vertex_count = std::min<std::int64_t>(kMaxTarget, input.mesh.n_vertices());
     std::vector<double> weights;
     if (in.flag())
         for (std::size_t i = 0; i < input.mesh.n_vertices(); ++i) weights.push_back(in.unit());
-    std::vector<std::pair<int, int>> marked;  // vertex pairs, edges of the mesh or not
-    for (std::size_t i = in.below(4); i > 0; --i)
+    std::vector<std::pair<int, int>> marked;  // edges of the mesh, and at times a pair that is not one
+    for (std::size_t i = in.below(6); i > 0; --i) {
+        const auto h = input.mesh.halfedge_handle(esr::TriMesh::EdgeHandle(static_cast<int>(in.below(input.mesh.n_edges()))), 0);
+        marked.emplace_back(input.mesh.from_vertex_handle(h).idx(), input.mesh.to_vertex_handle(h).idx());
+    }
+    if (in.below(16) == 15)
         marked.emplace_back(static_cast<int>(in.below(input.mesh.n_vertices())), static_cast<int>(in.below(input.mesh.n_vertices())));
     const bool rerun = in.flag();
 
     esr::RemeshResult result;
     try {
         result = esr::remesh(input.mesh, options, marked, weights);
-    } catch (const esr::InvalidInputError&) {
+    } catch (const esr::InvalidInputError& e) {
+        outcome("options refused", e.what());
         return 0;
-    } catch (const esr::RemeshError&) {
+    } catch (const esr::RemeshError& e) {
+        outcome("remesh failed", e.what());
         return 0;
     }
     // remesh() checked its result; check it again from outside, and its determinism
@@ -148,5 +168,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         for (auto v : result.mesh.vertices())
             if (again.mesh.point(v) != result.mesh.point(v)) bug("two runs with one seed gave different positions");
     }
+    outcome("remeshed", std::to_string(result.mesh.n_vertices()) + " vertices for " +
+                            std::to_string(result.stats.target_vertex_count));
     return 0;
 }

@@ -83,8 +83,9 @@ def remesh():
     folder = HERE / "corpus" / "fuzz_remesh"
     folder.mkdir(parents=True, exist_ok=True)
     rng = random.Random(1)
-    for shape in range(8):  # the first four bytes pick the shape
-        (folder / ("shape_%d" % shape)).write_bytes(struct.pack(">I", shape) + rng.randbytes(120))
+    for shape in range(8):  # the options take the first 64 bytes, the next four pick the shape
+        options = rng.randbytes(64)
+        (folder / ("shape_%d" % shape)).write_bytes(options + struct.pack(">I", shape) + rng.randbytes(200))
 
 
 if __name__ == "__main__":
