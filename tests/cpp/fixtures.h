@@ -2,6 +2,7 @@
 // oriented with outward (or +z) normals.
 #pragma once
 
+#include "esr/core/errors.h"
 #include "esr/core/mesh.h"
 
 #include <string>
@@ -31,5 +32,17 @@ std::string scratch_dir(const std::string& test_name);
 
 /// Writes `text` to `path` and returns path.
 std::string write_text(const std::string& path, const std::string& text);
+
+/// The message of the InvalidInputError that `f` throws, or "" when it throws nothing.
+template <class F>
+std::string error_of(F&& f)
+{
+    try {
+        f();
+    } catch (const InvalidInputError& e) {
+        return e.what();
+    }
+    return "";
+}
 
 }  // namespace esr::test

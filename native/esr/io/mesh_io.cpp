@@ -1,6 +1,7 @@
 #include "esr/io/mesh_io.h"
 
 #include "esr/core/errors.h"
+#include "esr/core/problem_list.h"
 #include "esr/io/files.h"
 #include "esr/io/mesh_formats.h"
 #include "esr/io/stl_format.h"
@@ -17,35 +18,6 @@
 
 namespace esr {
 namespace {
-
-constexpr std::size_t kExamplesPerProblem = 5;  // a message names at most this many places
-
-// Collects the places where one kind of problem occurs and throws one message naming them.
-class ProblemList {
-public:
-    explicit ProblemList(std::string what) : what_(std::move(what)) {}
-
-    void add(const std::string& where)
-    {
-        if (examples_.size() < kExamplesPerProblem) examples_.push_back(where);
-        ++count_;
-    }
-
-    void throw_if_any() const
-    {
-        if (count_ == 0) return;
-        std::ostringstream s;
-        s << count_ << " " << what_ << ": ";
-        for (std::size_t i = 0; i < examples_.size(); ++i) s << (i ? "; " : "") << examples_[i];
-        if (count_ > examples_.size()) s << "; and " << count_ - examples_.size() << " more";
-        throw InvalidInputError(s.str());
-    }
-
-private:
-    std::string what_;
-    std::vector<std::string> examples_;
-    std::size_t count_ = 0;
-};
 
 std::string describe_face(std::int64_t face, const std::array<std::int64_t, 3>& t)
 {

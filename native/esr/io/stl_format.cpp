@@ -1,6 +1,7 @@
 #include "esr/io/stl_format.h"
 
 #include "esr/core/errors.h"
+#include "esr/core/problem_list.h"
 #include "esr/io/text_tokens.h"
 
 #include <algorithm>
@@ -19,7 +20,6 @@ namespace {
 
 constexpr std::size_t kHeaderBytes = 80;     // binary STL: free text, then the facet count
 constexpr std::size_t kFacetBytes = 50;      // normal, three corners (12 float32), 2 spare bytes
-constexpr std::size_t kExamples = 5;         // places a message names
 
 using Position = std::array<double, 3>;
 
@@ -58,28 +58,6 @@ std::string describe(const Position& p)
     s << "(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
     return s.str();
 }
-
-// "n <what>: example; example ..." naming at most kExamples places.
-class Examples {
-public:
-    void add(const std::string& where)
-    {
-        if (list_.size() < kExamples) list_.push_back(where);
-        ++count_;
-    }
-    std::size_t count() const { return count_; }
-    std::string text() const
-    {
-        std::string s;
-        for (std::size_t i = 0; i < list_.size(); ++i) s += (i ? "; " : "") + list_[i];
-        if (count_ > list_.size()) s += "; and " + std::to_string(count_ - list_.size()) + " more";
-        return s;
-    }
-
-private:
-    std::vector<std::string> list_;
-    std::size_t count_ = 0;
-};
 
 bool fail(std::string& error, std::string message)
 {
@@ -187,7 +165,8 @@ bool read_stl(const std::string& bytes, FileMesh& out, std::string& error)
     }
 
     // degenerate facets: refused, as a repeated index is in the other formats
-    Examples degenerate;
+    ProblemList degenerate("facets are degenerate (two corners at one position; OFF, OBJ and PLY refuse such faces "
+                           "too, and dropping them could open a hole)");
     for (std::size_t f = 0; 3 * f < n; ++f) {
         const std::int64_t* v = &vertex_of[3 * f];
         for (int a = 0; a < 3; ++a) {
@@ -199,10 +178,7 @@ bool read_stl(const std::string& bytes, FileMesh& out, std::string& error)
         }
     }
     if (degenerate.count() > 0)
-        return fail(error, std::to_string(degenerate.count()) +
-                               " facets are degenerate (two corners at one position; OFF, OBJ and PLY refuse such "
-                               "faces too, and dropping them could open a hole): " +
-                               degenerate.text() + ". Remove them first, e.g. with Blender's Merge by Distance");
+        return fail(error, degenerate.message() + ". Remove them first, e.g. with Blender's Merge by Distance");
     out.soup.triangles.reserve(n / 3);
     out.source_face_of.reserve(n / 3);
     for (std::size_t f = 0; 3 * f < n; ++f) {
@@ -218,7 +194,7 @@ std::string stl_bytes(const TriMesh& mesh)
     constexpr double kFloatMax = std::numeric_limits<float>::max();
     std::vector<std::array<float, 3>> stored(mesh.n_vertices());
     std::vector<int> live;
-    Examples beyond;
+    ProblemList beyond("vertices have a coordinate beyond float32's range (3.4e38), which STL stores");
     for (auto v : mesh.vertices()) {
         const Vec3& p = mesh.point(v);
         if (!(std::abs(p[0]) <= kFloatMax && std::abs(p[1]) <= kFloatMax && std::abs(p[2]) <= kFloatMax)) {
@@ -228,15 +204,12 @@ std::string stl_bytes(const TriMesh& mesh)
         stored[v.idx()] = {static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])};
         live.push_back(v.idx());
     }
-    if (beyond.count() > 0)
-        throw InvalidInputError(std::to_string(beyond.count()) +
-                                " vertices have a coordinate beyond float32's range (3.4e38), which STL stores: " +
-                                beyond.text() + "; write OFF, OBJ or PLY, which keep doubles");
+    if (beyond.count() > 0) throw InvalidInputError(beyond.message() + "; write OFF, OBJ or PLY, which keep doubles");
 
     // distinct vertices at one float32 position would be one vertex to any reader
     std::sort(live.begin(), live.end(),
               [&](int a, int b) { return stored[a] < stored[b] || (stored[a] == stored[b] && a < b); });
-    Examples shared;
+    ProblemList shared("pairs of distinct vertices share one float32 position");
     for (std::size_t i = 1; i < live.size(); ++i)
         if (stored[live[i]] == stored[live[i - 1]]) {
             const auto& p = stored[live[i]];
@@ -244,10 +217,9 @@ std::string stl_bytes(const TriMesh& mesh)
                        describe({p[0], p[1], p[2]}));
         }
     if (shared.count() > 0)
-        throw InvalidInputError(std::to_string(shared.count()) +
-                                " pairs of distinct vertices share one float32 position, and STL stores positions, "
-                                "not vertices: any reader would merge them, and the surface would no longer be "
-                                "manifold (" + shared.text() + "); write OFF, OBJ or PLY, which keep them apart");
+        throw InvalidInputError(shared.message() +
+                                ". STL stores positions, not vertices: any reader would merge them, and the surface "
+                                "would no longer be manifold; write OFF, OBJ or PLY, which keep them apart");
 
     std::size_t face_count = 0;
     for (auto f : mesh.faces()) {

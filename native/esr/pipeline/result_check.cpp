@@ -1,6 +1,7 @@
 #include "esr/pipeline/result_check.h"
 
 #include "esr/core/errors.h"
+#include "esr/core/problem_list.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,32 +12,10 @@
 namespace esr {
 namespace {
 
-constexpr std::size_t kExamples = 3;  // places named per broken promise
-
-// "n <what>: example; example; ..." for the places where one promise breaks.
-class Failures {
-public:
-    explicit Failures(std::string what) : what_(std::move(what)) {}
-    void add(const std::string& where)
-    {
-        if (examples_.size() < kExamples) examples_.push_back(where);
-        ++count_;
-    }
-    void report(std::vector<std::string>& out) const
-    {
-        if (count_ == 0) return;
-        std::ostringstream s;
-        s << count_ << " " << what_ << ": ";
-        for (std::size_t i = 0; i < examples_.size(); ++i) s << (i ? ", " : "") << examples_[i];
-        if (count_ > examples_.size()) s << " and " << count_ - examples_.size() << " more";
-        out.push_back(s.str());
-    }
-
-private:
-    std::string what_;
-    std::vector<std::string> examples_;
-    std::size_t count_ = 0;
-};
+void report(const ProblemList& problems, std::vector<std::string>& out)
+{
+    if (problems.count() > 0) out.push_back(problems.message());
+}
 
 template <class T>
 void compare(std::vector<std::string>& out, const char* what, T result, T input)
@@ -54,7 +33,7 @@ std::vector<std::string> broken_promises(const TriMesh& result, const ResultProm
     std::vector<std::string> broken;
 
     // geometry: a NaN or an infinity would reach the caller's scene or file
-    Failures non_finite("vertices have a non-finite coordinate");
+    ProblemList non_finite("vertices have a non-finite coordinate");
     for (auto v : result.vertices()) {
         const Vec3& p = result.point(v);
         if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) continue;
@@ -62,7 +41,7 @@ std::vector<std::string> broken_promises(const TriMesh& result, const ResultProm
         s << "vertex " << v.idx() << " = (" << p[0] << ", " << p[1] << ", " << p[2] << ")";
         non_finite.add(s.str());
     }
-    non_finite.report(broken);
+    report(non_finite, broken);
 
     // manifold: every vertex in one fan of faces. A vertex's outgoing halfedges that its
     // circulation does not reach, or more than one boundary gap, mean several fans.
@@ -72,14 +51,14 @@ std::vector<std::string> broken_promises(const TriMesh& result, const ResultProm
         ++outgoing[from];
         if (result.is_boundary(h)) ++gaps[from];
     }
-    Failures isolated("vertices belong to no face"), several_fans("vertices are non-manifold (their faces form several fans)");
+    ProblemList isolated("vertices belong to no face"), several_fans("vertices are non-manifold (their faces form several fans)");
     for (auto v : result.vertices()) {
         const std::string where = "vertex " + std::to_string(v.idx());
         if (outgoing[v.idx()] == 0 || gaps[v.idx()] == outgoing[v.idx()]) isolated.add(where);
         else if (gaps[v.idx()] > 1 || valence(result, v) != outgoing[v.idx()]) several_fans.add(where);
     }
-    isolated.report(broken);
-    several_fans.report(broken);
+    report(isolated, broken);
+    report(several_fans, broken);
 
     // topology: what the paper's local operations keep (§3)
     const Topology t = measure_topology(result);

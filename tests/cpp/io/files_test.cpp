@@ -18,17 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-template <class F>
-std::string error_of(F&& f)
-{
-    try {
-        f();
-    } catch (const InvalidInputError& e) {
-        return e.what();
-    }
-    return "";
-}
-
 std::string contents(const std::string& path)
 {
     std::ifstream in(path, std::ios::binary);

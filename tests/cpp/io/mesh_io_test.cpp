@@ -16,18 +16,6 @@ using namespace esr::test;
 
 namespace {
 
-// The message of the InvalidInputError that `f` throws, or "" when it throws nothing.
-template <class F>
-std::string error_of(F&& f)
-{
-    try {
-        f();
-    } catch (const InvalidInputError& e) {
-        return e.what();
-    }
-    return "";
-}
-
 std::string build_error(const TriangleSoup& soup)
 {
     return error_of([&] { build_mesh(soup); });

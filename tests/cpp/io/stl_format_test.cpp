@@ -57,12 +57,7 @@ std::string read_error(const std::string& bytes)
 
 std::string write_error(const TriMesh& mesh)
 {
-    try {
-        stl_bytes(mesh);
-    } catch (const InvalidInputError& e) {
-        return e.what();
-    }
-    return "";
+    return error_of([&] { stl_bytes(mesh); });
 }
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
