@@ -2,7 +2,8 @@
 # The sanitizer suite: the library, the C++ tests and the fuzz targets built by clang with
 # AddressSanitizer and UndefinedBehaviorSanitizer into build-asan/ (its own folder: build/ stays
 # the release build), then the unit tests and a fixed-seed fuzz run of the readers and the
-# remesher from the seed corpus of tests/fuzz. Any sanitizer report fails the run.
+# remesher from the seed corpus of tests/fuzz. Any sanitizer report fails the run
+# (docs/DESIGN.md#fuzzing).
 # Usage: scripts/sanitize.sh [extra cmake -D options]; for a long fuzz run: scripts/fuzz.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."

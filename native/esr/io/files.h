@@ -1,7 +1,8 @@
 // esr/io/files.h: paths checked before any work starts, and files written all or nothing.
 // A run that fails (bad input, a broken promise, a full disk, Ctrl-C) leaves no file behind
 // and no half-written one: every output goes to a temporary file beside its path first, and
-// the temporaries are renamed over their paths only once all of them are complete.
+// the temporaries are renamed over their paths only once all of them are complete
+// (docs/DESIGN.md#files).
 #pragma once
 
 #include <string>

@@ -12,7 +12,7 @@
 //   refused, with the advice to write OFF, OBJ or PLY, which keep every vertex apart and every
 //   digit. Moving such vertices apart instead would change the surface by an amount no reader
 //   agrees on (readers merge with tolerances of their own).
-// Used by mesh_io.cpp, which names the file in every message.
+// Used by mesh_io.cpp, which names the file in every message (docs/DESIGN.md#stl).
 #pragma once
 
 #include "esr/core/mesh.h"

@@ -59,7 +59,8 @@ struct DistanceOptions {
 };
 
 /// The largest min_area_samples: memory does not grow with the samples, time does, linearly
-/// (2 million took 2.3 s of CPU on the cow against itself), so this keeps a run to minutes.
+/// (2 million took 2.3 s of CPU on the cow against itself), so this keeps a run to minutes
+/// (docs/DESIGN.md#bounds).
 constexpr std::size_t kMaxAreaSamples = 100000000;
 /// The largest area_samples_per_face (a million faces at this many is kMaxAreaSamples).
 constexpr std::size_t kMaxAreaSamplesPerFace = 100;

@@ -1,6 +1,6 @@
 // esr/pipeline/result_check.h: the result checks itself before anyone sees it. remesh() calls
 // check_result() once, on the mesh it is about to return; a result that fails is an error
-// naming what broke, never a file written or an object shown.
+// naming what broke, never a file written or an object shown (docs/DESIGN.md#result-check).
 #pragma once
 
 #include "esr/core/mesh.h"
