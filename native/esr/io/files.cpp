@@ -89,16 +89,19 @@ private:
     bool committed_ = false;
 };
 
-// A new file beside `path`, ".NAME.tmp-PID-K", opened for writing; its name in `temporary`.
+// A new file beside `path`, ".NAME.tmp-PID-K", opened for writing, and its name in `temporary`
+// (left empty when none could be made: a name another process holds is never ours to remove).
 int create_beside(const std::string& path, std::string& temporary)
 {
     static std::atomic<unsigned> counter{0};
     const fs::path p(path);
+    temporary.clear();
     for (int attempt = 0; attempt < kTemporaryNameAttempts; ++attempt) {
-        temporary = (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                                        std::to_string(counter++)))
-                        .string();
-        const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        const std::string name = (p.parent_path() / ("." + p.filename().string() + ".tmp-" +
+                                                     std::to_string(::getpid()) + "-" + std::to_string(counter++)))
+                                     .string();
+        const int fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd >= 0) temporary = name;
         if (fd >= 0 || errno != EEXIST) return fd;
     }
     errno = EEXIST;
