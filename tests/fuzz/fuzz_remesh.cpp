@@ -17,10 +17,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
+#include <type_traits>
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = 3.14159265358979323846;  // the cylinder's segments
 constexpr std::int64_t kMaxTarget = 60;  // vertices: a run takes a few milliseconds (a second under ASan)
 
 [[noreturn]] void bug(const std::string& what)
@@ -96,27 +98,31 @@ void disturb(esr::TriangleSoup& soup, esr::fuzz::Bytes& in)
 }
 
 // The options come first in the input, so that every input sets all of them (the shape and
-// its disturbances take as many bytes as they need after them). Target 0 keeps the input's
-// count.
+// its disturbances take as many bytes as they need after them). Each is taken anywhere in its
+// range as the option's own definition gives it (options.h), the counts of passes and rounds
+// in the first few of their usual range (a run stays in milliseconds). Target 0 keeps the
+// input's count.
 esr::RemeshOptions options_from(esr::fuzz::Bytes& in)
 {
+    constexpr std::int64_t kMaxPasses = 6;  // above the usual range's start, for the counts
     esr::RemeshOptions o;
-    o.target_vertex_count = static_cast<std::int64_t>(in.below(kMaxTarget + 1));
-    o.feature_angle_rad = in.between(1e-3, kPi);
-    o.keep_boundaries = in.flag();
-    o.smoothness_angle_rad = in.between(1e-3, kPi - 1e-3);
-    o.distance_angle_rad = in.between(1e-3, kPi - 1e-3);
-    o.curvature_alpha = in.unit();
-    o.density_contrast = in.flag() ? 0.0 : in.between(0.0, 4.0);
-    o.painted_density_ratio = in.between(1.0, 100.0);
-    o.density_smoothing_iterations = static_cast<int>(in.below(8));
-    o.area_steps = 1 + static_cast<int>(in.below(6));
-    o.area_iterations_per_step = 1 + static_cast<int>(in.below(3));
-    o.regularize = !in.flag();
-    o.angle_iterations = static_cast<int>(in.below(7));
-    o.regularization_rounds = 1 + static_cast<int>(in.below(3));
-    o.patch_lifetime_factor = in.between(0.01, 10.0);
-    o.random_seed = in.below(1u << 30);
+    esr::for_each_option([&](const auto& spec) {
+        using T = std::remove_reference_t<decltype(o.*spec.member)>;
+        T& value = o.*spec.member;
+        if constexpr (std::is_same_v<T, bool>) {
+            value = in.flag();
+        } else if constexpr (std::is_floating_point_v<T>) {
+            value = in.between(spec.min, spec.max);
+        } else if (std::string_view(spec.name) == "target_vertex_count") {
+            value = static_cast<T>(in.below(kMaxTarget + 1));
+        } else if (std::string_view(spec.name) == "random_seed") {
+            value = static_cast<T>(in.below(1u << 30));
+        } else {
+            const auto lo = static_cast<std::int64_t>(spec.soft_min);
+            const auto hi = std::min<std::int64_t>(static_cast<std::int64_t>(spec.soft_max), lo + kMaxPasses);
+            value = static_cast<T>(lo + static_cast<std::int64_t>(in.below(static_cast<std::size_t>(hi - lo + 1))));
+        }
+    });
     return o;
 }
 
