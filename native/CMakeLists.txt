@@ -8,6 +8,8 @@ add_library(esr_core STATIC
   # io: reading, validating and writing meshes
   esr/io/mesh_io.cpp
   esr/io/mesh_formats.cpp
+  esr/io/stl_format.cpp
+  esr/io/files.cpp
   # metrics: Table 1's quality, distances
   esr/metrics/triangle_tree.cpp
   esr/metrics/metrics.cpp
@@ -34,6 +36,7 @@ add_library(esr_core STATIC
   esr/pipeline/angle_smoothing.cpp
   esr/pipeline/final_repair.cpp
   esr/pipeline/memory_guard.cpp
+  esr/pipeline/result_check.cpp
   esr/pipeline/remesh_stats.cpp
   esr/pipeline/remesh.cpp
 )
@@ -45,7 +48,7 @@ target_link_libraries(esr_core PUBLIC OpenMeshCore Eigen3::Eigen Threads::Thread
 target_compile_definitions(esr_core PUBLIC NDEBUG _USE_MATH_DEFINES)
 target_compile_options(esr_core PRIVATE -Wall -Wextra)
 
-add_executable(esr-remesh cli/esr_remesh.cpp)
+add_executable(esr-remesh cli/esr_remesh.cpp cli/terminal_progress.cpp)
 target_link_libraries(esr-remesh PRIVATE esr_core)
 target_compile_definitions(esr-remesh PRIVATE ESR_VERSION="${PROJECT_VERSION}")
 target_compile_options(esr-remesh PRIVATE -Wall -Wextra)

@@ -3,6 +3,7 @@
 # Idempotent: it does nothing when all packages are already there.
 #
 #   setup_deps.sh          the host: everything, with the C++ test and benchmark libraries
+#                          and clang's sanitizers and libFuzzer
 #   setup_deps.sh --root   the other Debian release's root (setup_root.sh): what builds and
 #                          tests the module and the add-on there (its Blender, compiler,
 #                          OpenMesh, pybind11, Python), without GoogleTest and CGAL
@@ -23,7 +24,7 @@ case "$HOST_CODENAME" in  # the 64-bit time_t transition renamed some libraries 
   trixie) PACKAGES+=(libxt6t64) ;;
 esac
 case "${1:-}" in
-  "") PACKAGES+=(googletest libgtest-dev libcgal-dev) ;;
+  "") PACKAGES+=(googletest libgtest-dev libcgal-dev clang libclang-rt-dev) ;;  # clang: scripts/sanitize.sh
   --root) ;;
   *) matrix_fail "usage: setup_deps.sh [--root]" ;;
 esac

@@ -12,6 +12,8 @@ add_executable(esr_unit_tests
   cpp/core/stats_fields_test.cpp
   cpp/core/record_test.cpp
   cpp/io/mesh_io_test.cpp
+  cpp/io/stl_format_test.cpp
+  cpp/io/files_test.cpp
   cpp/metrics/metrics_test.cpp
   cpp/surface/features_test.cpp
   cpp/surface/pn_triangles_test.cpp
@@ -31,6 +33,7 @@ add_executable(esr_unit_tests
   cpp/pipeline/memory_guard_test.cpp
   cpp/pipeline/remesh_stats_test.cpp
   cpp/pipeline/remesh_test.cpp
+  cpp/pipeline/result_check_test.cpp
 )
 target_compile_definitions(esr_unit_tests PRIVATE ESR_MODELS_DIR="${ESR_MODELS_DIR}")
 target_link_libraries(esr_unit_tests PRIVATE esr_test_fixtures GTest::gtest_main)
@@ -43,3 +46,8 @@ target_link_libraries(esr_regression_tests PRIVATE esr_test_fixtures GTest::gtes
 target_compile_definitions(esr_regression_tests PRIVATE ESR_MODELS_DIR="${ESR_MODELS_DIR}")
 target_compile_options(esr_regression_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(esr_regression_tests PROPERTIES LABELS regression DISCOVERY_TIMEOUT 60)
+
+# Fuzz targets (label fuzz): a fixed-seed run of the readers and the remesher.
+if(ESR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -1,8 +1,8 @@
 """The folder of 20 meshes that esr-batch is tested and measured on (tests/python/test_batch.py,
 bench/batch_throughput.py): eleven models of ../shared/models as they are, five scaled copies
 in the other formats (OBJ, PLY, binary STL, OFF), three bad files, and one input large enough
-to exceed TIME_LIMIT_S at TARGET (the feline subdivided once: 399k faces, 33 s of CPU on the
-machine it was chosen on, while the largest good file takes 1.4 s)."""
+to exceed TIME_LIMIT_S at TARGET (the feline subdivided once: 399k faces, 33 s of CPU at 200
+vertices on the machine it was chosen on, while the largest good file took 1.4 s)."""
 import pathlib
 import struct
 import sys
@@ -12,7 +12,10 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "bench"))
 import subdivide_off as subdivide  # noqa: E402  (its OFF reader and midpoint subdivision)
-TARGET = 200
+# Every good file must keep the count promise at TARGET (esr-remesh refuses a result that does
+# not, docs/DESIGN.md#result-check): at 200 the cow, elephant, triceratops and
+# elephant-with-holes could not be decimated that far, at 1000 anchor and elephant-with-holes.
+TARGET = 1500
 TIME_LIMIT_S = 20.0
 MODELS = ("anchor", "blobby_3cc", "cow", "elephant", "elephant-with-holes", "fandisk", "helmet",
           "knot1", "mushroom", "rotor", "triceratops")
@@ -25,7 +28,7 @@ BAD = {
                         "3 0 1 2\n3 1 0 3\n3 0 1 4\n", "edge (0, 1) in faces 0 1 2"),
     "truncated.off": ("OFF\n100 50 0\n0 0 0\n1 0 0\n", "more than the file holds"),
     "garbage.stl": ("solid junk\n  facet normal 0 0 1\n    outer loop\n      vertex 0 0 zero\n",
-                    "the mesh has no faces"),
+                    "facet 0 has an unreadable vertex coordinate 'zero'"),
 }
 SLOW = "slow/feline_subdivided.off"
 

@@ -217,3 +217,18 @@ def test_memory_estimate_grows_with_faces_and_target(native):
     assert native.memory_estimate(2000, 500) > native.memory_estimate(1000, 500)
     with pytest.raises(TypeError):
         native.memory_estimate(-1, 10)
+
+
+def test_a_result_that_breaks_a_promise_is_not_returned(native):
+    # a tetrahedron has no fewer than four vertices: the result's check (or a refusal before
+    # the work) raises, naming the target
+    options = native.RemeshOptions()
+    options.target_vertex_count = 3
+    with pytest.raises((native.RemeshError, ValueError), match="3"):
+        native.remesh(*tetrahedron(), options=options)
+
+
+def test_distance_samples_have_a_bound(native):
+    v, f = tetrahedron()
+    with pytest.raises(ValueError, match=r"samples must be in \[0, 100000000\], got 1000000000"):
+        native.mesh_stats(v, f, v, f, samples=10**9)

@@ -142,6 +142,13 @@ struct Tuning {
     /// A sliver move refused for fidelity gets a second try if the star's gap to M_O stays under
     /// this fraction of its mean radius. docs/DESIGN.md#frozen-stars
     double sliver_gap_fraction = 0.1;
+
+    // --- the result check, docs/DESIGN.md#result-check
+    /// The count promise: the result has the target's vertex count within this fraction of it,
+    /// or within one vertex where that is more (targets under 100: the last repairs may take one
+    /// away or put one back on a small mesh). A result farther off is refused, not returned.
+    /// docs/DESIGN.md#result-check
+    double vertex_count_tolerance = 0.01;
 };
 
 /// Calls `visit(name, member_pointer)` for every field, in declaration order (esr-remesh's
@@ -189,6 +196,7 @@ void for_each_tuning(Visitor&& visit)
     visit("sliver_worsening_tolerance", &T::sliver_worsening_tolerance);
     visit("sliver_error_budget", &T::sliver_error_budget);
     visit("sliver_gap_fraction", &T::sliver_gap_fraction);
+    visit("vertex_count_tolerance", &T::vertex_count_tolerance);
 }
 
 /// Throws InvalidInputError naming the first value out of range: every value finite and not

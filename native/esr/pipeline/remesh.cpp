@@ -5,6 +5,7 @@
 #include "esr/pipeline/area_remeshing.h"
 #include "esr/pipeline/final_repair.h"
 #include "esr/pipeline/memory_guard.h"
+#include "esr/pipeline/result_check.h"
 #include "esr/surface/density.h"
 #include "esr/surface/pn_triangles.h"
 
@@ -269,6 +270,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
 
     begin(Stage::Output, clock, ctx);
     result.mesh = extract(tracking.work.mesh);
+    check_result(result.mesh, {stats.quality_before.topology, target, tuning.vertex_count_tolerance});
     stats.quality_after = measure_quality(result.mesh);
     count_work(tracking, ctx, stats);
     clock.stop();
