@@ -213,17 +213,70 @@ void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio
     }
 }
 
+std::size_t count_round(StageContext& ctx, const SizeField& size, std::int64_t delta,
+                        std::vector<TriMesh::VertexHandle>& touched, VertexCountStats& stats)
+{
+    TriMesh& m = ctx.work.mesh;
+    // candidates by length relative to the size field: longest first for splits,
+    // shortest first for collapses
+    std::vector<std::pair<double, TriMesh::EdgeHandle>> candidates;
+    for (auto e : m.edges()) {
+        const double ratio = size.length_ratio(ctx.work, e);
+        candidates.emplace_back(delta > 0 ? -ratio : ratio, e);
+    }
+    std::sort(candidates.begin(), candidates.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first || (x.first == y.first && x.second < y.second); });
+    std::vector<char> lock(m.n_vertices(), 0);
+    auto locked = [&](TriMesh::VertexHandle v) { return lock[v.idx()] != 0; };
+    const std::size_t wanted = static_cast<std::size_t>(std::llabs(delta));
+    std::size_t applied = 0;
+    for (const auto& [key, e] : candidates) {
+        if (applied >= wanted) break;
+        if (m.status(e).deleted()) continue;
+        const auto h = m.halfedge_handle(e, 0);
+        const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+        if (delta > 0) {
+            // split lock set: the vertices of the two faces of e
+            std::vector<TriMesh::VertexHandle> ring{a, b};
+            for (auto g : {h, m.halfedge_handle(e, 1)})
+                if (m.face_handle(g).is_valid()) ring.push_back(m.to_vertex_handle(m.next_halfedge_handle(g)));
+            if (std::any_of(ring.begin(), ring.end(), locked)) continue;
+            TriMesh::VertexHandle created;
+            if (ctx.ops.split(e, &created) != OpRefusal::None) continue;
+            for (auto v : ring) lock[v.idx()] = 1;
+            if (lock.size() < m.n_vertices()) lock.resize(m.n_vertices(), 0);
+            lock[created.idx()] = 1;
+            touched.insert(touched.end(), ring.begin(), ring.end());
+            touched.push_back(created);
+            ++stats.splits;
+        } else {
+            // collapse lock set: the closed 1-rings of both ends
+            bool busy = locked(a) || locked(b);
+            for (auto v : {a, b})
+                for (auto w : m.vv_range(v)) busy = busy || locked(w);
+            if (busy) continue;
+            std::vector<TriMesh::VertexHandle> ring;
+            for (auto v : {a, b}) {
+                ring.push_back(v);
+                for (auto w : m.vv_range(v)) ring.push_back(w);
+            }
+            if (ctx.ops.collapse_edge(e) != OpRefusal::None) continue;
+            for (auto v : ring) lock[v.idx()] = 1;
+            touched.insert(touched.end(), ring.begin(), ring.end());
+            ++stats.collapses;
+        }
+        ++applied;
+    }
+    return applied;
+}
+
 void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
 {
     if (static_cast<std::int64_t>(ctx.work.live_vertex_count()) > target) {
         decimate(ctx, size, target, stats);
         delaunay_flip_pass(ctx);
     }
-    TriMesh& m = ctx.work.mesh;
     constexpr int kMaxRounds = 200;
-    std::vector<std::pair<double, TriMesh::EdgeHandle>> candidates;
-    std::vector<std::uint32_t> lock(m.n_vertices(), 0);
-    std::uint32_t stamp = 0;
     // The area step before each round relaxes the whole mesh the first time, and afterwards
     // the neighbourhoods of the last round's operations: elsewhere nothing changed.
     std::vector<TriMesh::VertexHandle> touched;
@@ -246,59 +299,8 @@ void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t 
         }
         touched.clear();
         ++stats.rounds;
-
-        // candidates by length relative to the size field: longest first for splits,
-        // shortest first for collapses
-        candidates.clear();
-        for (auto e : m.edges()) {
-            const double ratio = size.length_ratio(ctx.work, e);
-            candidates.emplace_back(delta > 0 ? -ratio : ratio, e);
-        }
-        std::sort(candidates.begin(), candidates.end(),
-                  [](const auto& x, const auto& y) { return x.first < y.first || (x.first == y.first && x.second < y.second); });
-        if (lock.size() < m.n_vertices()) lock.resize(m.n_vertices(), 0);
-        ++stamp;
-        auto locked = [&](TriMesh::VertexHandle v) { return lock[v.idx()] == stamp; };
-        const std::size_t wanted = static_cast<std::size_t>(std::llabs(delta));
-        std::size_t applied = 0;
-        for (const auto& [key, e] : candidates) {
-            if (applied >= wanted) break;
-            if (m.status(e).deleted()) continue;
-            const auto h = m.halfedge_handle(e, 0);
-            const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
-            if (delta > 0) {
-                // split lock set: the vertices of the two faces of e
-                std::vector<TriMesh::VertexHandle> ring{a, b};
-                for (auto g : {h, m.halfedge_handle(e, 1)})
-                    if (m.face_handle(g).is_valid()) ring.push_back(m.to_vertex_handle(m.next_halfedge_handle(g)));
-                if (std::any_of(ring.begin(), ring.end(), locked)) continue;
-                TriMesh::VertexHandle created;
-                if (ctx.ops.split(e, &created) != OpRefusal::None) continue;
-                for (auto v : ring) lock[v.idx()] = stamp;
-                if (lock.size() < m.n_vertices()) lock.resize(m.n_vertices(), 0);
-                lock[created.idx()] = stamp;
-                touched.insert(touched.end(), ring.begin(), ring.end());
-                touched.push_back(created);
-                ++stats.splits;
-            } else {
-                // collapse lock set: the closed 1-rings of both ends
-                bool busy = locked(a) || locked(b);
-                for (auto v : {a, b})
-                    for (auto w : m.vv_range(v)) busy = busy || locked(w);
-                if (busy) continue;
-                std::vector<TriMesh::VertexHandle> ring;
-                for (auto v : {a, b}) {
-                    ring.push_back(v);
-                    for (auto w : m.vv_range(v)) ring.push_back(w);
-                }
-                if (ctx.ops.collapse_edge(e) != OpRefusal::None) continue;
-                for (auto v : ring) lock[v.idx()] = stamp;
-                touched.insert(touched.end(), ring.begin(), ring.end());
-                ++stats.collapses;
-            }
-            ++applied;
-        }
-        if (applied == 0) break;  // the target is not reachable under the fidelity constraints
+        // the target is not reachable under the fidelity constraints
+        if (count_round(ctx, size, delta, touched, stats) == 0) break;
     }
     stats.reached = static_cast<std::int64_t>(ctx.work.live_vertex_count()) == target;
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace esr {
 
@@ -47,6 +48,13 @@ void refine_violating_regions(StageContext& ctx, VertexCountStats& stats);
 /// the vertex count: where the input has more vertices than the target, decimation alone would
 /// keep its long edges.
 void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats);
+
+/// One round of adjust_vertex_count: up to |delta| splits (delta > 0) of the longest edges
+/// relative to the size field, or collapses of the shortest, on an independent set of edges
+/// (paper §3.4; no two share a face or its neighbours). Appends the vertices around each
+/// operation to `touched`; returns the number of operations.
+std::size_t count_round(StageContext& ctx, const SizeField& size, std::int64_t delta,
+                        std::vector<TriMesh::VertexHandle>& touched, VertexCountStats& stats);
 
 /// Splits or collapses until |V| = target (or no operation is possible); longest edges
 /// relative to the size field are split first, shortest collapsed first.
