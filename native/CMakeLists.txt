@@ -26,6 +26,8 @@ add_library(esr_core STATIC
   esr/pipeline/relocation.cpp
   esr/pipeline/area_remeshing.cpp
   esr/pipeline/vertex_count.cpp
+  esr/pipeline/redistribution.cpp
+  esr/pipeline/count_tolerance.cpp
   esr/pipeline/regularization.cpp
   esr/pipeline/remesh.cpp
 )

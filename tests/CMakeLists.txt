@@ -19,6 +19,8 @@ add_executable(esr_unit_tests
   cpp/pipeline/relocation_test.cpp
   cpp/pipeline/local_ops_test.cpp
   cpp/pipeline/remesh_test.cpp
+  cpp/pipeline/redistribution_test.cpp
+  cpp/pipeline/count_tolerance_test.cpp
 )
 target_compile_definitions(esr_unit_tests PRIVATE ESR_MODELS_DIR="${ESR_MODELS_DIR}")
 target_link_libraries(esr_unit_tests PRIVATE esr_test_fixtures GTest::gtest_main)

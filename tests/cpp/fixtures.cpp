@@ -157,6 +157,26 @@ TriangleSoup fan(int valence)
     return s;
 }
 
+TriangleSoup ngon_cylinder(int segments)
+{
+    TriangleSoup s;
+    const int n = segments;
+    for (double z : {-1.0, 1.0})
+        for (int k = 0; k < n; ++k) s.vertices.push_back({std::cos(2 * kPi * k / n), std::sin(2 * kPi * k / n), z});
+    auto bottom = [&](int k) { return static_cast<std::int64_t>(k % n); };
+    auto top = [&](int k) { return static_cast<std::int64_t>(n + k % n); };
+    for (int k = 0; k < n; ++k) {
+        s.triangles.push_back({bottom(k), bottom(k + 1), top(k + 1)});
+        s.triangles.push_back({bottom(k), top(k + 1), top(k)});
+    }
+    // each cap a fan from its first vertex, as an n-gon's loop triangulation is
+    for (int k = 1; k + 1 < n; ++k) {
+        s.triangles.push_back({bottom(0), bottom(k + 1), bottom(k)});
+        s.triangles.push_back({top(0), top(k), top(k + 1)});
+    }
+    return s;
+}
+
 TriMesh mesh_of(const TriangleSoup& soup) { return build_mesh(soup).mesh; }
 
 std::string scratch_dir(const std::string& test_name)

@@ -23,6 +23,11 @@ TriangleSoup cube_grid(int n);
 /// Centre vertex 0 at the origin and `valence` rim vertices on the unit circle: an open fan.
 TriangleSoup fan(int valence);
 
+/// A closed cylinder of radius 1 from z = -1 to 1 as Blender's primitive and CAD exports make it:
+/// `segments` quads around the side (each split by a diagonal) and one n-gon per cap, fanned
+/// from its first vertex. All 2 n vertices lie on the two rims, which are creases.
+TriangleSoup ngon_cylinder(int segments);
+
 /// build_mesh(soup).mesh
 TriMesh mesh_of(const TriangleSoup& soup);
 

@@ -5,7 +5,9 @@
 #include "esr/io/mesh_io.h"
 #include "esr/surface/features.h"
 #include "esr/metrics/metrics.h"
+#include "esr/pipeline/count_tolerance.h"
 #include "esr/pipeline/remesh.h"
+#include "fixtures.h"
 
 #include <gtest/gtest.h>
 
@@ -331,4 +333,36 @@ TEST(RemeshModels, RegularizationOfTheHelmetEndsBeforeItsBudget)
     EXPECT_LT(r.stats.regularization.long_splits, 1000u);
     EXPECT_LT(r.stats.regularization.short_collapses, 1000u);
     EXPECT_LE(measure_quality(r.mesh).irregular_vertex_percent, 10.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The count promise on a 1000-gon-capped cylinder, built in code (each run takes seconds, so it
+// runs with the models). Before redistribution it came out with 10 vertices at its own count of
+// 2,000 after 85 s; without the repair flips around the splits in the caps' fans, seed 1 kept
+// faces of 1e-9 deg (1,000 vertices) and 4e-8 deg (2,000). Bounds: the worst of seeds 1-8 and
+// 42 with a margin (docs/DESIGN.md).
+
+TEST(RemeshCylinder, ThousandGonKeepsTheCountPromise)
+{
+    struct Case {
+        std::int64_t target;
+        double max_irregular_percent, min_angle_deg, min_mean_min_angle_deg;
+    };
+    const Case cases[] = {{1000, 22.0, 15.0, 45.0}, {2000, 15.0, 14.0, 47.0}, {4000, 12.0, 14.0, 48.0}};
+    const TriMesh cylinder = test::mesh_of(test::ngon_cylinder(1000));
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.target);
+        RemeshOptions options;
+        options.target_vertex_count = c.target;
+        options.random_seed = 1;
+        const RemeshResult r = remesh(cylinder, options);
+        const auto count = static_cast<std::int64_t>(r.mesh.n_vertices());
+        EXPECT_LE(std::llabs(count - c.target), vertex_count_tolerance(c.target)) << count << " vertices";
+        EXPECT_EQ(measure_topology(r.mesh).genus, 0);
+        EXPECT_EQ(measure_topology(r.mesh).components, 1u);
+        const MeshQuality q = measure_quality(r.mesh);
+        EXPECT_LE(q.irregular_vertex_percent, c.max_irregular_percent);
+        EXPECT_GE(q.min_angle_deg, c.min_angle_deg);
+        EXPECT_GE(q.mean_min_angle_deg, c.min_mean_min_angle_deg);
+    }
 }

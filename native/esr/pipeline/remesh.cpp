@@ -1,6 +1,8 @@
 #include "esr/pipeline/remesh.h"
 
 #include "esr/pipeline/area_remeshing.h"
+#include "esr/pipeline/count_tolerance.h"
+#include "esr/pipeline/redistribution.h"
 #include "esr/surface/density.h"
 #include "esr/core/errors.h"
 #include "esr/surface/features.h"
@@ -216,6 +218,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     stats.feature_edges = features.feature_edge_count;
     stats.corners = features.corner_count;
     stats.curves = features.curves.size();
+    check_target_reachable(original, features, target);
     const PnSurface pn(original, features, {}, &progress);
     DensityOptions density_options;
     density_options.curvature_alpha = options.curvature_alpha;
@@ -255,8 +258,15 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     // mean min angle, camel 7.4 -> 6.9 % and +0.6 deg, horse 7.0 -> 6.7 %, elephant 10.5 ->
     // 9.5 %; Hausdorff errors +0.3-0.75e-3 (still under the paper's and CGAL's). When refining,
     // the splits are the count's own, longest first; forcing them beyond the target made the
-    // cow's dense, curved regions give up vertices (error 5.7 -> 7.2e-3).
-    if (static_cast<std::int64_t>(work.live_vertex_count()) > target)
+    // cow's dense, curved regions give up vertices (error 5.7 -> 7.2e-3). Where a region between
+    // creases holds far fewer free vertices than the size field asks for (a cylinder with n-gon
+    // caps has them all on its rims), no area step can fill it, so the input is redistributed
+    // whatever its count (redistribute; docs/DESIGN.md, "The vertex count on unevenly sampled
+    // input"). The paper models, evenly sampled for this test, run as before.
+    const auto live = static_cast<std::int64_t>(work.live_vertex_count());
+    if (regions_undersampled(work, SizeField(original, density, live)))
+        redistribute(ctx, size, kLongEdgeRatio, stats.vertex_count);
+    else if (live > target)
         split_long_edges(ctx, size, kLongEdgeRatio, stats.vertex_count);
     adjust_vertex_count(ctx, size, target, stats.vertex_count);
     work.mesh.garbage_collection();
@@ -292,7 +302,10 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     // valence-3 vertices that fidelity kept through regularization (3 seeds: feline min angle
     // 5.2 -> 5.9 deg, the rest unchanged)
     const std::size_t threes = remove_valence_three(ctx);
-    if (remove_slivers(ctx, kSliverAngleRad) + threes > 0) {
+    const std::size_t slivers = remove_slivers(ctx, kSliverAngleRad);
+    // the repairs collapse: if they took the count out of tolerance, it is brought back
+    const std::size_t restored = restore_vertex_count(ctx, size, target, stats.vertex_count);
+    if (slivers + threes + restored > 0) {
         work.mesh.garbage_collection();
         angle_based_smoothing(ctx, 2, true, kFinalRepairAngleRad);
     } else {
@@ -360,6 +373,9 @@ Record remesh_stats_record(const RemeshStats& s)
     vc.set("inadmissible_faces_before", s.vertex_count.inadmissible_faces_before);
     vc.set("inadmissible_faces_after", s.vertex_count.inadmissible_faces_after);
     vc.set("reached", s.vertex_count.reached);
+    vc.set("redistributed", s.vertex_count.redistributed);
+    vc.set("restore_splits", s.vertex_count.restore_splits);
+    vc.set("restore_collapses", s.vertex_count.restore_collapses);
     r.set("vertex_count", std::move(vc));
     Record rg = Record::object();
     rg.set("easy_flips", s.regularization.easy_flips);

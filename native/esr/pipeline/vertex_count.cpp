@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <queue>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace esr {
@@ -30,16 +31,26 @@ double order_jitter(std::uint64_t seed, int element)
     return 1.0 + kOrderJitter * (unit_hash(seed, static_cast<std::uint64_t>(element) + 0x51ED27ull) - 0.5);
 }
 
+// flip_around flips only to repair a face whose smallest angle is below this, and only if the
+// flip raises it by kFlipMinGainRad (as delaunay_flip_pass does). A 1000-gon cylinder at 2,000
+// vertices, seeds 1-8: 8.5 % irregular with these repairs, 13.7 % with every flip that raises
+// the smallest angle (they undo the regular pattern of the splits), 13.4 % and faces of 1e-8
+// deg with none (docs/DESIGN.md).
+constexpr double kRepairAngleRad = 1.0 * M_PI / 180.0;
+constexpr double kFlipMinGainRad = 1e-3;
+// flip_around stops after this many flips: each one adds an edge to the new vertex.
+constexpr int kMaxFlipsAroundSplit = 64;
+
 }  // namespace
 
 SizeField::SizeField(const TriMesh& original, const Density& density, std::int64_t target)
-    : original_(original), density_(density)
+    : original_(original), density_(density), target_(static_cast<std::size_t>(std::max<std::int64_t>(target, 1)))
 {
     // sum over faces of area / Psi = number of target triangles x s
     double weighted_area = 0.0;
     const Bary centre{1.0 / 3, 1.0 / 3, 1.0 / 3};
     for (auto f : original.faces()) weighted_area += original.calc_face_area(f) / density.at(original, f, centre);
-    const double faces = 2.0 * static_cast<double>(std::max<std::int64_t>(target, 1));
+    const double faces = 2.0 * static_cast<double>(target_);
     scale_ = weighted_area / faces;
 }
 
@@ -121,8 +132,9 @@ namespace {
 // the edges of its link only if they were refused before (a link edge still queued keeps its
 // length, so its entry stays right). Every edge has one live entry: the others are stale by
 // their stamp. Half-edge collapses keep every vertex where it is on M_O, so no lift is needed;
-// stage 2 then redistributes the vertices.
-void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
+// stage 2 then redistributes the vertices. Stops at `target` vertices, or when the shortest
+// edge left is at least `stop_ratio` x its target length.
+void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, double stop_ratio, VertexCountStats& stats)
 {
     TriMesh& m = ctx.work.mesh;
     struct Entry {
@@ -158,6 +170,7 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
     for (std::size_t pops = 0; live > target && !queue.empty() && pops < max_pops; ++pops) {
         if ((pops & 63) == 0) ctx.progress.poll(ctx.stage);  // a collapse: up to a millisecond on a million faces
         const Entry top = queue.top();
+        if (top.key >= stop_ratio) break;
         queue.pop();
         const TriMesh::EdgeHandle e(top.edge);
         if (m.status(e).deleted() || stamp[e.idx()] != top.stamp) continue;
@@ -182,7 +195,45 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
 
 }  // namespace
 
-void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats)
+void collapse_short_edges(StageContext& ctx, const SizeField& size, double min_ratio, VertexCountStats& stats)
+{
+    decimate(ctx, size, 0, min_ratio, stats);
+}
+
+namespace {
+
+// Repair flips around the vertex v a split made, as in the incremental insertion of a point:
+// an edge of v's link whose faces hold an angle under kRepairAngleRad is flipped if that raises
+// their smallest angle, and the two link edges the flip makes are tried in turn. Splitting the
+// spokes of a fan halves its faces' angles at the apex again and again: an n-gon cap split to
+// the target length kept faces of 1e-9 deg, which no later stage could move or flip.
+void flip_around(StageContext& ctx, TriMesh::VertexHandle v)
+{
+    TriMesh& m = ctx.work.mesh;
+    const double repair_tan = min_angle_tan_bound(kRepairAngleRad);
+    std::vector<TriMesh::EdgeHandle> link;
+    auto push_link = [&](TriMesh::FaceHandle f) {
+        for (auto h : m.fh_range(f))
+            if (m.from_vertex_handle(h) != v && m.to_vertex_handle(h) != v) link.push_back(m.edge_handle(h));
+    };
+    for (auto f : m.vf_range(v)) push_link(f);
+    for (int flips = 0; !link.empty() && flips < kMaxFlipsAroundSplit;) {
+        const auto e = link.back();
+        link.pop_back();
+        if (m.status(e).deleted() || m.is_boundary(e) || !flip_ok(m, e)) continue;
+        double before_tan = 0.0;
+        if (!flip_raises_min_angle(m, e, kFlipMinGainRad, &before_tan) || before_tan >= repair_tan) continue;
+        if (ctx.ops.flip(e, true, kFlipMinGainRad) != OpRefusal::None) continue;
+        ++flips;
+        // e now joins v to the vertex that was across it
+        for (int i = 0; i < 2; ++i) push_link(m.face_handle(m.halfedge_handle(e, i)));
+    }
+}
+
+}  // namespace
+
+void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats,
+                      bool flip_after_split)
 {
     TriMesh& m = ctx.work.mesh;
     auto ratio = [&](TriMesh::EdgeHandle e) { return size.length_ratio(ctx.work, e); };
@@ -193,7 +244,8 @@ void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio
         const double r = ratio(e);
         if (r > max_ratio) queue.push({key(e, r), e.idx()});
     }
-    const std::size_t max_splits = 4 * m.n_vertices() + 1000;
+    // an input far coarser than the target needs about as many splits as the target has vertices
+    const std::size_t max_splits = 4 * std::max<std::size_t>(m.n_vertices(), size.target_vertex_count()) + 1000;
     std::vector<TriMesh::EdgeHandle> around;
     for (std::size_t pops = 0; !queue.empty() && pops < 8 * max_splits && stats.long_splits < max_splits; ++pops) {
         if ((pops & 63) == 0) ctx.progress.poll(ctx.stage);
@@ -204,6 +256,7 @@ void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio
         TriMesh::VertexHandle created;
         if (ctx.ops.split(e, &created) != OpRefusal::None) continue;
         ++stats.long_splits;
+        if (flip_after_split) flip_around(ctx, created);
         around.clear();
         for (auto g : m.voh_range(created)) around.push_back(m.edge_handle(g));
         for (auto x : around) {
@@ -273,7 +326,7 @@ std::size_t count_round(StageContext& ctx, const SizeField& size, std::int64_t d
 void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
 {
     if (static_cast<std::int64_t>(ctx.work.live_vertex_count()) > target) {
-        decimate(ctx, size, target, stats);
+        decimate(ctx, size, target, std::numeric_limits<double>::infinity(), stats);
         delaunay_flip_pass(ctx);
     }
     constexpr int kMaxRounds = 200;

@@ -24,10 +24,13 @@ public:
     {
         return std::sqrt(work.mesh.calc_edge_sqr_length(e)) / target_length(work, e);
     }
+    /// N, the vertex count the field is made for (at least 1).
+    std::size_t target_vertex_count() const { return target_; }
 
 private:
     const TriMesh& original_;
     const Density& density_;
+    std::size_t target_;  // N
     double scale_ = 1.0;  // s
 };
 
@@ -38,16 +41,27 @@ struct VertexCountStats {
     std::size_t long_splits = 0;             // split_long_edges
     std::size_t inadmissible_faces_before = 0, inadmissible_faces_after = 0;
     bool reached = false;
+    bool redistributed = false;              // redistribute ran (the input was unevenly sampled)
+    std::size_t restore_splits = 0, restore_collapses = 0;  // restore_vertex_count, after the repairs
 };
 
 /// Up to 3 rounds: split the longest non-feature edge of every inadmissible face when that
 /// lowers the error of every face it touches; at most 0.5 |V| splits in all.
 void refine_violating_regions(StageContext& ctx, VertexCountStats& stats);
 
+/// Collapses edges shorter than min_ratio x the size field's length, shortest first, whatever
+/// the vertex count: an input's over-sampled curves give up their extra vertices before long
+/// edges are split (split_long_edges would otherwise split every spoke of an n-gon's fan down
+/// to the target length).
+void collapse_short_edges(StageContext& ctx, const SizeField& size, double min_ratio, VertexCountStats& stats);
+
 /// Splits every edge longer than max_ratio x the size field's length, longest first, whatever
 /// the vertex count: where the input has more vertices than the target, decimation alone would
 /// keep its long edges.
-void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats);
+/// `flip_after_split`: flips around each new vertex that repair its needles (flip_around in the
+/// .cpp), for inputs whose long edges are the spokes of fans.
+void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats,
+                      bool flip_after_split = false);
 
 /// One round of adjust_vertex_count: up to |delta| splits (delta > 0) of the longest edges
 /// relative to the size field, or collapses of the shortest, on an independent set of edges

@@ -1,0 +1,35 @@
+// esr/pipeline/count_tolerance.h: the result's vertex count promise. The result has the target
+// count to within 1 % (vertex_count_tolerance), or the run refuses the target at the start with
+// the reason (check_target_reachable); the repairs after the regularization, which collapse
+// needles and valence-3 vertices, are followed by restore_vertex_count when they lose more
+// (docs/DESIGN.md, "The vertex count on unevenly sampled input").
+#pragma once
+
+#include "esr/pipeline/vertex_count.h"
+#include "esr/surface/features.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace esr {
+
+/// How far the result's vertex count may be from `target`: 1 % of it, rounded down (so below
+/// 100 vertices the count is exact).
+std::int64_t vertex_count_tolerance(std::int64_t target);
+
+/// The fewest vertices a remesh of `original` can have: every connected component keeps its
+/// topology (a closed one at least a tetrahedron's 4 vertices, more for a higher genus, an open
+/// one 3 for each boundary loop) and its corners, which are never removed.
+std::int64_t fewest_vertices(const TriMesh& original, const Features& features);
+
+/// Throws InvalidInputError naming the reason when `target` is below fewest_vertices.
+void check_target_reachable(const TriMesh& original, const Features& features, std::int64_t target);
+
+/// When |V| is off `target` by more than the tolerance: rounds of count_round (splits of the
+/// longest edges, or collapses of the shortest, for the size field) until |V| = target, each
+/// operation followed by the flips around it that lower the valence energy R (paper §5).
+/// Returns the number of operations (0 when the count was within tolerance).
+std::size_t restore_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t target,
+                                 VertexCountStats& stats);
+
+}  // namespace esr
