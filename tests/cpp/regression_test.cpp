@@ -338,9 +338,9 @@ TEST(RemeshModels, RegularizationOfTheHelmetEndsBeforeItsBudget)
 // ---------------------------------------------------------------------------------------------
 // The count promise on a 1000-gon-capped cylinder, built in code (each run takes seconds, so it
 // runs with the models). Before redistribution it came out with 10 vertices at its own count of
-// 2,000 after 85 s; without the repair flips around the splits in the caps' fans, seed 1 kept
-// faces of 1e-9 deg (1,000 vertices) and 4e-8 deg (2,000). Bounds: the worst of seeds 1-8 and
-// 42 with a margin (docs/DESIGN.md).
+// 2,000; without the repair flips around the splits in the caps' fans, seed 1 kept faces of
+// 1e-9 deg (at 1,000 vertices) and 4e-8 deg (at 2,000). Bounds: the worst of seeds 1-8 and 42
+// with a margin (docs/DESIGN.md).
 
 TEST(RemeshCylinder, ThousandGonKeepsTheCountPromise)
 {
