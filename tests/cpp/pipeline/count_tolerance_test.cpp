@@ -18,13 +18,6 @@ using namespace esr::test;
 
 namespace {
 
-RemeshOptions with_target(std::int64_t n)
-{
-    RemeshOptions o;
-    o.target_vertex_count = n;
-    return o;
-}
-
 std::int64_t fewest_of(const TriangleSoup& soup)
 {
     Pipeline p(mesh_of(soup));
@@ -57,14 +50,17 @@ TEST(CountTolerance, FewestVerticesFollowComponentsTopologyAndCorners)
 
 TEST(CountTolerance, TargetBelowTheFewestIsRefusedWithTheReason)
 {
+    RemeshOptions options;
+    options.target_vertex_count = 6;
     try {
-        remesh(mesh_of(cube_grid(4)), with_target(6));
+        remesh(mesh_of(cube_grid(4)), options);
         ADD_FAILURE() << "not refused";
     } catch (const InvalidInputError& e) {
         EXPECT_NE(std::string(e.what()).find("target_vertex_count = 6 is too small"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("at least 8 vertices"), std::string::npos) << e.what();
     }
-    EXPECT_NO_THROW(remesh(mesh_of(cube_grid(4)), with_target(30)));
+    options.target_vertex_count = 30;
+    EXPECT_NO_THROW(remesh(mesh_of(cube_grid(4)), options));
 }
 
 TEST(CountTolerance, RestoreBringsBackWhatRepairsTook)
@@ -107,7 +103,9 @@ TEST(CountPromise, NgonCylindersComeOutAtTheirCountWithTheirTopologyAndGoodTrian
     for (const Case& c : cases) {
         SCOPED_TRACE(std::to_string(c.segments) + "-gon cylinder to " + std::to_string(c.target));
         const TriMesh cylinder = mesh_of(ngon_cylinder(c.segments));
-        const RemeshResult r = remesh(cylinder, with_target(c.target));
+        RemeshOptions options;
+        options.target_vertex_count = c.target;
+        const RemeshResult r = remesh(cylinder, options);
         const auto count = static_cast<std::int64_t>(r.mesh.n_vertices());
         EXPECT_LE(std::llabs(count - c.target), vertex_count_tolerance(c.target)) << count << " vertices";
         EXPECT_TRUE(r.stats.vertex_count.redistributed);
