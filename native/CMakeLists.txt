@@ -32,6 +32,8 @@ add_library(esr_core STATIC
   esr/pipeline/delaunay_flips.cpp
   esr/pipeline/vertex_count.cpp
   esr/pipeline/area_remeshing.cpp
+  esr/pipeline/redistribution.cpp
+  esr/pipeline/count_tolerance.cpp
   esr/pipeline/regularization.cpp
   esr/pipeline/angle_smoothing.cpp
   esr/pipeline/final_repair.cpp

@@ -22,7 +22,6 @@
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;  // the cylinder's segments
 constexpr std::int64_t kMaxTarget = 60;  // vertices: a run takes a few milliseconds (a second under ASan)
 
 [[noreturn]] void bug(const std::string& what)
@@ -39,26 +38,6 @@ void outcome(const char* how, const std::string& detail = "")
     if (verbose) std::fprintf(stderr, "fuzz_remesh: %s%s%s\n", how, detail.empty() ? "" : ": ", detail.c_str());
 }
 
-// A closed cylinder of `n` segments, quads split on the sides, each cap fanned from one of its
-// vertices as Blender triangulates an n-gon.
-esr::TriangleSoup capped_cylinder(int n)
-{
-    esr::TriangleSoup s;
-    for (int ring = 0; ring < 2; ++ring)
-        for (int k = 0; k < n; ++k)
-            s.vertices.push_back({std::cos(2 * kPi * k / n), std::sin(2 * kPi * k / n), ring ? 1.0 : -1.0});
-    for (int k = 0; k < n; ++k) {
-        const std::int64_t a = k, b = (k + 1) % n, c = n + (k + 1) % n, d = n + k;
-        s.triangles.push_back({a, b, c});
-        s.triangles.push_back({a, c, d});
-    }
-    for (int k = 1; k + 1 < n; ++k) {
-        s.triangles.push_back({0, k + 1, k});
-        s.triangles.push_back({n, n + k, n + k + 1});
-    }
-    return s;
-}
-
 esr::TriangleSoup shape(esr::fuzz::Bytes& in)
 {
     using namespace esr::test;
@@ -70,7 +49,7 @@ esr::TriangleSoup shape(esr::fuzz::Bytes& in)
     case 4: return torus(4 + static_cast<int>(in.below(5)), 3 + static_cast<int>(in.below(4)));
     case 5: return cube_grid(1 + static_cast<int>(in.below(3)));
     case 6: return fan(3 + static_cast<int>(in.below(10)));
-    default: return capped_cylinder(3 + static_cast<int>(in.below(30)));
+    default: return ngon_cylinder(3 + static_cast<int>(in.below(30)));
     }
 }
 

@@ -82,6 +82,25 @@ struct Tuning {
     /// Stage 1's queue keys are scaled by 1 +- this / 2 per edge and seed, so that seeds sample
     /// its close calls. docs/DESIGN.md#stage-1-orders
     double order_jitter = 0.02;
+    /// Stage 1 redistributes the input when a region between creases holds less than this share
+    /// of the free vertices the size field asks for there, which relocation cannot bring in (at
+    /// their own counts the paper models' regions hold 0.69 or more, n-gon-capped cylinders 0).
+    /// docs/DESIGN.md#uneven-sampling
+    double undersampled_share = 0.5;
+    /// ... and asks for at least this many: a CAD facet a few target edges wide is well meshed
+    /// by its border alone. docs/DESIGN.md#uneven-sampling
+    double undersampled_min_wanted = 4.0;
+    /// Redistribution first collapses edges shorter than this times the size field's length:
+    /// merging two such edges of a curve leaves one still shorter than the target, so the
+    /// collapses make no long edges (CGAL's 0.8 measured the same). docs/DESIGN.md#uneven-sampling
+    double short_edge_ratio = 0.5;
+    /// Around each of its splits, a link edge with a face angle under this is flipped if that
+    /// raises the angle: a fan's spokes split again and again kept faces of 1e-9 deg.
+    /// docs/DESIGN.md#uneven-sampling
+    double split_repair_angle_deg = 1.0;
+    /// Those flips around one split, at most (each adds an edge to the new vertex).
+    /// docs/DESIGN.md#uneven-sampling
+    int split_repair_flips = 64;
 
     // --- stage 3, regularization (paper §5), docs/DESIGN.md#regularization
     /// Depth of the flip search that finishes walks. docs/DESIGN.md#flip-search
@@ -142,6 +161,13 @@ struct Tuning {
     /// A sliver move refused for fidelity gets a second try if the star's gap to M_O stays under
     /// this fraction of its mean radius. docs/DESIGN.md#frozen-stars
     double sliver_gap_fraction = 0.1;
+    /// When the repairs took the vertex count out of tolerance, rounds of independent splits or
+    /// collapses bring it back: at most this many (a round applies at least one; the cylinders
+    /// needed 3). docs/DESIGN.md#uneven-sampling
+    int restore_rounds = 20;
+    /// Sweeps of R-lowering flips around the vertices a round touched, at most (a split's new
+    /// vertex of valence 4 became regular within 3). docs/DESIGN.md#uneven-sampling
+    int restore_flip_sweeps = 8;
 
     // --- the result check, docs/DESIGN.md#result-check
     /// The count promise: the result has the target's vertex count within this fraction of it,
@@ -177,6 +203,11 @@ void for_each_tuning(Visitor&& visit)
     visit("tiny_edge_ratio", &T::tiny_edge_ratio);
     visit("long_edge_ratio", &T::long_edge_ratio);
     visit("order_jitter", &T::order_jitter);
+    visit("undersampled_share", &T::undersampled_share);
+    visit("undersampled_min_wanted", &T::undersampled_min_wanted);
+    visit("short_edge_ratio", &T::short_edge_ratio);
+    visit("split_repair_angle_deg", &T::split_repair_angle_deg);
+    visit("split_repair_flips", &T::split_repair_flips);
     visit("flip_search_depth", &T::flip_search_depth);
     visit("flip_search_budget", &T::flip_search_budget);
     visit("corner_fan_angle_deg", &T::corner_fan_angle_deg);
@@ -196,6 +227,8 @@ void for_each_tuning(Visitor&& visit)
     visit("sliver_worsening_tolerance", &T::sliver_worsening_tolerance);
     visit("sliver_error_budget", &T::sliver_error_budget);
     visit("sliver_gap_fraction", &T::sliver_gap_fraction);
+    visit("restore_rounds", &T::restore_rounds);
+    visit("restore_flip_sweeps", &T::restore_flip_sweeps);
     visit("vertex_count_tolerance", &T::vertex_count_tolerance);
 }
 

@@ -28,6 +28,11 @@ void compare(std::vector<std::string>& out, const char* what, T result, T input)
 
 }  // namespace
 
+std::int64_t vertex_count_tolerance(std::int64_t target, double fraction)
+{
+    return static_cast<std::int64_t>(std::floor(fraction * static_cast<double>(target)));
+}
+
 std::vector<std::string> broken_promises(const TriMesh& result, const ResultPromise& promise)
 {
     std::vector<std::string> broken;
@@ -73,8 +78,8 @@ std::vector<std::string> broken_promises(const TriMesh& result, const ResultProm
         ++count;
     }
     const std::int64_t target = promise.target_vertex_count;
-    const double allowed = std::max(1.0, promise.vertex_count_tolerance * static_cast<double>(target));
-    if (static_cast<double>(std::llabs(count - target)) > allowed) {
+    const std::int64_t allowed = std::max<std::int64_t>(1, vertex_count_tolerance(target, promise.vertex_count_tolerance));
+    if (std::llabs(count - target) > allowed) {
         std::ostringstream s;
         s << count << " vertices for a target of " << target << " (" << std::showpos << std::fixed
           << std::setprecision(1) << 100.0 * static_cast<double>(count - target) / static_cast<double>(target)

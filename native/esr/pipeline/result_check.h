@@ -20,6 +20,11 @@ struct ResultPromise {
     double vertex_count_tolerance = Tuning{}.vertex_count_tolerance;  // a fraction of the target
 };
 
+/// How far a vertex count may be from `target` before the count is brought back
+/// (restore_vertex_count): `fraction` of it, rounded down, so exact below 1 / fraction. The
+/// result check allows one vertex where that is less.
+std::int64_t vertex_count_tolerance(std::int64_t target, double fraction);
+
 /// Every promise `result` breaks, one readable sentence each (empty when it keeps them all):
 /// a non-finite coordinate, a vertex in no face, a non-manifold vertex (its faces form several
 /// fans), components, boundary loops or genus other than the input's, a vertex count farther

@@ -38,6 +38,14 @@ TriangleSoup without_last_face(TriangleSoup soup)
 
 }  // namespace
 
+TEST(ResultCheck, CountToleranceIsTheFractionRoundedDown)
+{
+    EXPECT_EQ(vertex_count_tolerance(64, 0.01), 0);
+    EXPECT_EQ(vertex_count_tolerance(99, 0.01), 0);
+    EXPECT_EQ(vertex_count_tolerance(100, 0.01), 1);
+    EXPECT_EQ(vertex_count_tolerance(2000, 0.01), 20);
+}
+
 TEST(ResultCheck, AResultThatKeepsEveryPromisePasses)
 {
     for (const TriangleSoup& soup : {tetrahedron(), icosphere(2), torus(12, 8), grid(4, 3)}) {
