@@ -8,7 +8,9 @@
 #   - the add-on tests (tests/blender) in four Blenders, each installing the same zip: both
 #     Debian releases' Blender programs (3.4 and 4.3, `blender -b`) and PyPI's bpy modules
 #     (4.5 LTS on CPython 3.11, 5.2 LTS on CPython 3.13); the programs also open their window
-#     on a virtual X server and are clicked through the samples (test_window.py).
+#     on a virtual X server and are clicked through the samples (test_window.py);
+#   - the unit tests and a fixed-seed fuzz run of the readers and the remesher under ASan and
+#     UBSan (scripts/sanitize.sh, clang, build-asan/).
 # Every Blender suite runs even when one before it failed; the last lines name each Blender
 # with its counts. Exits non-zero when any suite fails or is empty.
 set -euo pipefail
@@ -63,4 +65,8 @@ if [ ${#failed[@]} -gt 0 ] || [ "$runs" -ne 4 ]; then
   exit 1
 fi
 versions=$(awk '{print $2}' "$ESR_MATRIX_SUMMARY" | paste -sd, | sed 's/,/, /g')
+
+echo "== Sanitizers: unit tests and fuzz corpus under ASan and UBSan (build-asan/)"
+bash scripts/sanitize.sh
+
 echo "test.sh: all suites passed in $(( $(date +%s) - start )) s (Blender $versions)"

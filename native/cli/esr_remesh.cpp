@@ -5,18 +5,25 @@
 //                                         as one JSON object on stdout
 //   esr-remesh --check [...]              check the remeshing options, remesh nothing
 //
-// Exit status: 0 success, 2 bad input or usage (message on stderr), 1 internal error.
+// Exit status: 0 success, 2 bad input or usage (message on stderr), 1 remeshing failed. Every
+// path is checked before the work starts, and the outputs are written all or nothing.
 #include "esr/core/angles.h"
 #include "esr/core/errors.h"
+#include "esr/io/files.h"
 #include "esr/io/mesh_io.h"
 #include "esr/pipeline/remesh.h"
 #include "esr/metrics/stats_report.h"
+#include "terminal_progress.h"
+
+#include <unistd.h>
 
 #include <cmath>
 #include <type_traits>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -71,7 +78,7 @@ std::string usage()
     return "usage: esr-remesh INPUT OUTPUT --target-vertices N [--feature-angle DEG] [--contrast G]\n"
            "                  [--density-weights FILE] [--stats-json FILE] [--seed S] [--no-regularize]\n"
            "                  [--features-out FILE.obj] [--constraint-edges FILE] [--map-out FILE]\n"
-           "                  [--set NAME=VALUE ...]\n"
+           "                  [--progress] [--set NAME=VALUE ...]\n"
            "       esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
            "       esr-remesh --check --target-vertices N [...]\n"
            "\n"
@@ -102,11 +109,13 @@ std::string usage()
            "                            docs/DESIGN.md#result-map)\n"
            "  --set NAME=VALUE          any option below (angles in radians), e.g. --set angle_iterations=10,\n"
            "                            or a tuning value of esr/core/tuning.h (angles in degrees)\n"
+           "  --progress                show the stage and time on stderr (on by itself on a terminal)\n"
            "\n"
            "  --stats ORIGINAL [OTHER]  print the quality of ORIGINAL, or of OTHER against ORIGINAL\n"
            "                            (with Hausdorff and RMS distances over ORIGINAL's bbox diagonal)\n"
            "                            as one JSON object on stdout\n"
-           "  --samples N               at least N area samples per direction for distances (" +
+           "  --samples N               at least N area samples per direction for distances, at most\n"
+           "                            " + std::to_string(esr::kMaxAreaSamples) + " (" +
            std::to_string(esr::DistanceOptions{}.min_area_samples) +
            ")\n"
            "  --seed S                  seed of the distance sampling (" +
@@ -122,7 +131,8 @@ std::string usage()
            "Options (NAME=default, range):\n" +
            option_list() +
            "\n"
-           "Files: OFF, OBJ, PLY, STL. Exit status: 0 ok, 2 bad input or usage, 1 internal error.\n";
+           "Files: OFF, OBJ, PLY, STL (binary, float32). Exit status: 0 ok, 2 bad input or usage,\n"
+           "1 remeshing failed; the output files are written all together or not at all.\n";
 }
 
 struct UsageError : std::invalid_argument {
@@ -233,12 +243,10 @@ void set_option(esr::RemeshOptions& options, esr::Tuning& tuning, const std::str
 
 // The features remesh() will keep, for the eye: every vertex of the input as read, each feature
 // edge as an OBJ line, each corner as an OBJ point.
-void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options, const esr::Tuning& tuning,
-                    const std::string& path)
+std::string features_text(const esr::TriMesh& mesh, const esr::RemeshOptions& options, const esr::Tuning& tuning)
 {
     const esr::Features features = esr::detect_features(mesh, esr::feature_options(options, mesh, tuning));
-    std::ofstream out(path);
-    if (!out) throw esr::RemeshError("cannot write '" + path + "'");
+    std::ostringstream out;
     out << "# esr-remesh features: " << features.feature_edge_count << " feature edges, " << features.corner_count
         << " corners, " << features.curves.size() << " curves\n";
     out.precision(17);
@@ -253,18 +261,35 @@ void write_features(const esr::TriMesh& mesh, const esr::RemeshOptions& options,
     }
     for (auto v : mesh.vertices())
         if (features.type(v) == esr::VertexType::Corner) out << "p " << v.idx() + 1 << "\n";
-    if (!out) throw esr::RemeshError("cannot write '" + path + "'");
+    return out.str();
+}
+
+// Every file the run reads or writes, checked before any work: a bad path is found in a
+// second, not after minutes of remeshing, and no output is written beside another's failure.
+// `outputs`: (role, path) of each file to write.
+void check_paths(const std::vector<std::pair<std::string, std::string>>& inputs,
+                 const std::vector<std::pair<std::string, std::string>>& outputs)
+{
+    for (const auto& [role, path] : inputs) esr::check_readable_file(path, role);
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+        const auto& [role, path] = outputs[i];
+        esr::check_writable_file(path, role);
+        std::error_code ec;
+        const auto here = std::filesystem::weakly_canonical(path, ec);
+        for (std::size_t j = 0; j < i; ++j)
+            if (!ec && here == std::filesystem::weakly_canonical(outputs[j].second, ec))
+                throw esr::InvalidInputError(outputs[j].first + " and " + role + " name the same file '" + path + "'");
+    }
 }
 
 // The result's map as text (docs/DESIGN.md#result-map): a header, INPUT's triangles (corners as
 // INPUT's vertex indices, polygons fanned in order), then one line per output vertex and one per
 // output face. Full double precision, so a reader recovers the barycentrics exactly.
-void write_map(const esr::InputMesh& input, const esr::RemeshResult& result, const std::string& path)
+std::string map_text(const esr::InputMesh& input, const esr::RemeshResult& result)
 {
     const esr::TriMesh& o = input.mesh;
     const esr::ResultMap& map = result.map;
-    std::ofstream out(path);
-    if (!out) throw esr::RemeshError("cannot write '" + path + "'");
+    std::ostringstream out;
     out.precision(17);
     out << "esr-remesh map 1\n"
         << "input_triangles " << o.n_faces() << "\n"
@@ -289,7 +314,7 @@ void write_map(const esr::InputMesh& input, const esr::RemeshResult& result, con
         }
         out << "\n";
     }
-    if (!out) throw esr::RemeshError("cannot write '" + path + "'");
+    return out.str();
 }
 
 // The checks of the options a run makes before it reads anything (--check makes only these).
@@ -304,12 +329,21 @@ void check_remesh_options(const esr::RemeshOptions& options, const esr::Tuning& 
 
 int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options, const esr::Tuning& tuning,
                bool target_given, const std::string& weights_path, const std::string& stats_path,
-               const std::string& features_path, const std::string& constraints_path, const std::string& map_path)
+               const std::string& features_path, const std::string& constraints_path, const std::string& map_path,
+               esr::Progress* progress)
 {
     if (files.size() != 2) throw UsageError("remeshing takes INPUT and OUTPUT");
     check_remesh_options(options, tuning, target_given);
+    std::vector<std::pair<std::string, std::string>> inputs{{"INPUT", files[0]}}, outputs{{"OUTPUT", files[1]}};
+    if (!weights_path.empty()) inputs.emplace_back("--density-weights", weights_path);
+    if (!stats_path.empty()) outputs.emplace_back("--stats-json", stats_path);
+    if (!features_path.empty()) outputs.emplace_back("--features-out", features_path);
+    if (!constraints_path.empty()) inputs.emplace_back("--constraint-edges", constraints_path);
+    if (!map_path.empty()) outputs.emplace_back("--map-out", map_path);
+    check_paths(inputs, outputs);
+    esr::check_mesh_file_type(files[1], "OUTPUT");
+
     const esr::InputMesh input = esr::read_mesh(files[0]);
-    if (!features_path.empty()) write_features(input.mesh, options, tuning, features_path);
     std::vector<double> weights;
     if (!weights_path.empty()) {
         const std::vector<double> given = read_weights(weights_path);
@@ -319,18 +353,16 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
                                          " input vertices");
         weights = esr::per_mesh_vertex(input, given);
     }
+    std::vector<std::pair<std::string, std::string>> contents;  // every output, complete, before any is written
+    if (!features_path.empty()) contents.emplace_back(features_path, features_text(input.mesh, options, tuning));
     const std::vector<std::pair<int, int>> constraints =
         constraints_path.empty() ? std::vector<std::pair<int, int>>()
                                  : esr::mesh_edges(input, read_vertex_pairs(constraints_path), "constraint edge");
-    const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights, nullptr, tuning, constraints);
-    esr::write_mesh(result.mesh, files[1]);
-    if (!map_path.empty()) write_map(input, result, map_path);
-    const esr::Record record = esr::remesh_stats_record(result.stats);
-    if (!stats_path.empty()) {
-        std::ofstream out(stats_path);
-        if (!out) throw esr::RemeshError("cannot write '" + stats_path + "'");
-        out << record.to_json(2) << "\n";
-    }
+    const esr::RemeshResult result = esr::remesh(input.mesh, options, {}, weights, progress, tuning, constraints);
+    contents.emplace_back(files[1], esr::mesh_file_bytes(result.mesh, files[1]));
+    if (!map_path.empty()) contents.emplace_back(map_path, map_text(input, result));
+    if (!stats_path.empty()) contents.emplace_back(stats_path, esr::remesh_stats_record(result.stats).to_json(2) + "\n");
+    esr::write_files_atomically(contents);
     const auto& q = result.stats.quality_after;
     std::cout << "esr-remesh: " << files[1] << ": " << q.vertex_count << " vertices, " << q.irregular_vertex_percent
               << " % irregular, min angle " << q.min_angle_deg << ", mean min angle " << q.mean_min_angle_deg
@@ -341,7 +373,7 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
 int run(const std::vector<std::string>& args)
 {
     std::vector<std::string> files;
-    bool stats = false, compact = false, target_given = false, check = false;
+    bool stats = false, compact = false, target_given = false, check = false, show_progress = false;
     esr::DistanceOptions distance;
     esr::RemeshOptions options;
     esr::Tuning tuning;
@@ -396,6 +428,8 @@ int run(const std::vector<std::string>& args)
             set_option(options, tuning, value());
         } else if (a == "--compact") {
             compact = true;
+        } else if (a == "--progress") {
+            show_progress = true;
         } else if (!a.empty() && a[0] == '-') {
             throw UsageError("unknown option '" + a + "'");
         } else {
@@ -407,9 +441,16 @@ int run(const std::vector<std::string>& args)
         check_remesh_options(options, tuning, target_given);
         return kExitOk;
     }
-    if (!stats) return run_remesh(files, options, tuning, target_given, weights_path, stats_path, features_path,
-                                      constraints_path, map_path);
+    if (!stats) {
+        // progress on a terminal, or when asked for (a log)
+        std::optional<esr::cli::TerminalProgress> progress;
+        if (show_progress || ::isatty(STDERR_FILENO)) progress.emplace(stderr, ::isatty(STDERR_FILENO) != 0);
+        return run_remesh(files, options, tuning, target_given, weights_path, stats_path, features_path,
+                          constraints_path, map_path, progress ? &*progress : nullptr);
+    }
     if (files.empty() || files.size() > 2) throw UsageError("--stats takes one or two mesh files");
+    esr::validate(distance);
+    for (std::size_t i = 0; i < files.size(); ++i) esr::check_readable_file(files[i], i == 0 ? "ORIGINAL" : "OTHER");
 
     const esr::InputMesh original = esr::read_mesh(files[0]);
     esr::Record report;
@@ -435,6 +476,9 @@ int main(int argc, char** argv)
     } catch (const esr::InvalidInputError& e) {
         std::cerr << "esr-remesh: bad input: " << e.what() << "\n";
         return kExitBadInput;
+    } catch (const esr::RemeshError& e) {  // the method failed or its result broke a promise
+        std::cerr << "esr-remesh: remeshing failed: " << e.what() << "\n";
+        return kExitInternal;
     } catch (const std::exception& e) {
         std::cerr << "esr-remesh: internal error: " << e.what() << "\n";
         return kExitInternal;

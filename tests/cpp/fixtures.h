@@ -2,6 +2,7 @@
 // oriented with outward (or +z) normals.
 #pragma once
 
+#include "esr/core/errors.h"
 #include "esr/core/mesh.h"
 
 #include <string>
@@ -26,6 +27,11 @@ TriangleSoup cube_grid(int n);
 /// Centre vertex 0 at the origin and `valence` rim vertices on the unit circle: an open fan.
 TriangleSoup fan(int valence);
 
+/// A closed cylinder of radius 1 from z = -1 to 1 as Blender's primitive and CAD exports make it:
+/// `segments` quads around the side (each split by a diagonal) and one n-gon per cap, fanned
+/// from its first vertex. All 2 n vertices lie on the two rims, which are creases.
+TriangleSoup ngon_cylinder(int segments);
+
 /// build_mesh(soup).mesh
 TriMesh mesh_of(const TriangleSoup& soup);
 
@@ -34,5 +40,17 @@ std::string scratch_dir(const std::string& test_name);
 
 /// Writes `text` to `path` and returns path.
 std::string write_text(const std::string& path, const std::string& text);
+
+/// The message of the InvalidInputError that `f` throws, or "" when it throws nothing.
+template <class F>
+std::string error_of(F&& f)
+{
+    try {
+        f();
+    } catch (const InvalidInputError& e) {
+        return e.what();
+    }
+    return "";
+}
 
 }  // namespace esr::test

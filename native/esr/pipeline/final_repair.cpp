@@ -1,6 +1,7 @@
 #include "esr/pipeline/final_repair.h"
 
 #include "esr/pipeline/angle_smoothing.h"
+#include "esr/pipeline/count_tolerance.h"
 
 #include <algorithm>
 #include <cmath>
@@ -140,14 +141,19 @@ std::size_t improve_slivers(StageContext& ctx, double max_angle_rad, int rounds,
     return stats.moved;
 }
 
-void final_repair(StageContext& ctx)
+void final_repair(StageContext& ctx, std::int64_t target, VertexCountStats& stats)
 {
     // valence-3 vertices that fidelity kept through regularization, then the slivers that
     // smoothing and flips left
     const Tuning& tuning = ctx.tuning;
     const KeepRegularity repair_flips{radians(tuning.final_repair_angle_deg)};
     const std::size_t threes = remove_valence_three(ctx);
-    if (remove_slivers(ctx, radians(tuning.sliver_angle_deg)) + threes > 0) {
+    const std::size_t slivers = remove_slivers(ctx, radians(tuning.sliver_angle_deg));
+    // the repairs collapse: if they took the count out of tolerance, it is brought back
+    // (docs/DESIGN.md#uneven-sampling)
+    const SizeField size(ctx.map.original(), ctx.density, target);
+    const std::size_t restored = restore_vertex_count(ctx, size, target, stats);
+    if (threes + slivers + restored > 0) {
         ctx.work.mesh.garbage_collection();
         angle_based_smoothing(ctx, tuning.final_smoothing_passes, StarAngles::NeverFall, repair_flips);
     } else {

@@ -5,16 +5,19 @@
 #pragma once
 
 #include "esr/pipeline/stage_context.h"
+#include "esr/pipeline/vertex_count.h"
 
 #include <cstddef>
+#include <cstdint>
 
 namespace esr {
 
-/// The whole repair, in order: valence-3 vertices and slivers removed (then two monotone
-/// smoothing passes, or a flip pass when there was nothing to remove), the best-angle passes,
-/// then the sliver moves, strict and then with a worsening tolerance. Collects M's garbage
-/// when it removed vertices.
-void final_repair(StageContext& ctx);
+/// The whole repair, in order: valence-3 vertices and slivers removed, the vertex count brought
+/// back to `target` if that took it out of tolerance (restore_vertex_count, counted in `stats`),
+/// then two monotone smoothing passes (or a flip pass when there was nothing to remove or
+/// restore), the best-angle passes, then the sliver moves, strict and then with a worsening
+/// tolerance. Collects M's garbage when it removed vertices.
+void final_repair(StageContext& ctx, std::int64_t target, VertexCountStats& stats);
 
 /// Collapses every smooth interior vertex of valence 3 into one of its neighbours (repair mode):
 /// its three faces always hold a small angle, and R drops. Returns the number removed.

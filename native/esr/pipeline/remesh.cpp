@@ -3,8 +3,11 @@
 #include "esr/core/errors.h"
 #include "esr/pipeline/angle_smoothing.h"
 #include "esr/pipeline/area_remeshing.h"
+#include "esr/pipeline/count_tolerance.h"
 #include "esr/pipeline/final_repair.h"
 #include "esr/pipeline/memory_guard.h"
+#include "esr/pipeline/redistribution.h"
+#include "esr/pipeline/result_check.h"
 #include "esr/surface/density.h"
 #include "esr/surface/pn_triangles.h"
 
@@ -80,13 +83,16 @@ DensityOptions density_options(const RemeshOptions& options, const Tuning& tunin
     return density;
 }
 
+// Refuses a target below what the features and the topology allow (check_target_reachable)
+// before the PN surface is built.
 Reference prepare_reference(const TriMesh& original, const RemeshOptions& options, const Tuning& tuning,
-                            const std::vector<std::pair<int, int>>& marked_edges,
+                            std::int64_t target, const std::vector<std::pair<int, int>>& marked_edges,
                             const std::vector<std::pair<int, int>>& constraint_edges,
                             const std::vector<double>& density_weights, Progress& progress)
 {
     Features features = detect_features(original, feature_options(options, original, tuning), marked_edges, &progress,
                                         constraint_edges);
+    check_target_reachable(original, features, target);
     PnSurface pn(original, features, pn_options(tuning), &progress);
     Density density(original, features, density_options(options, tuning), density_weights);
     progress.poll(Stage::Preparation);
@@ -152,8 +158,14 @@ void reach_vertex_count(StageContext& ctx, std::int64_t target, VertexCountStats
     // Decimation alone would keep the input's long edges, so where the input has more vertices
     // than the target those over Tuning::long_edge_ratio of the size field are split first, and
     // decimation takes the extra vertices away where edges are short; when refining, the splits
-    // are the count's own (docs/DESIGN.md#long-edges).
-    if (static_cast<std::int64_t>(ctx.work.live_vertex_count()) > target)
+    // are the count's own (docs/DESIGN.md#long-edges). Where a region between creases holds far
+    // fewer free vertices than the size field asks for (a cylinder with n-gon caps has them all
+    // on its rims), no area step can fill it, so the input is redistributed whatever its count
+    // (docs/DESIGN.md#uneven-sampling); evenly sampled inputs run as before.
+    const auto live = static_cast<std::int64_t>(ctx.work.live_vertex_count());
+    if (regions_undersampled(ctx.work, SizeField(ctx.map.original(), ctx.density, live), ctx.tuning))
+        redistribute(ctx, size, stats);
+    else if (live > target)
         split_long_edges(ctx, size, ctx.tuning.long_edge_ratio, stats);
     adjust_vertex_count(ctx, size, target, stats);
     ctx.work.mesh.garbage_collection();
@@ -255,7 +267,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     clock.start(Stage::Preparation);
     stats.quality_before = measure_quality(original, &progress);
     progress.poll(Stage::Preparation);
-    const Reference reference = prepare_reference(original, options, tuning, marked_edges, constraint_edges,
+    const Reference reference = prepare_reference(original, options, tuning, target, marked_edges, constraint_edges,
                                                   density_weights, progress);
     stats.features.feature_edges = reference.features.feature_edge_count;
     stats.features.corners = reference.features.corner_count;
@@ -270,10 +282,11 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     area_based_remeshing(ctx, options.area_steps);
     regularize_and_smooth(ctx, target, stats.regularization, clock);
     begin(Stage::AngleSmoothing, clock, ctx);
-    final_repair(ctx);
+    final_repair(ctx, target, stats.vertex_count);
 
     begin(Stage::Output, clock, ctx);
     result.mesh = extract(tracking.work.mesh);
+    check_result(result.mesh, {stats.quality_before.topology, target, tuning.vertex_count_tolerance});
     stats.quality_after = measure_quality(result.mesh);
     count_work(tracking, ctx, stats);
     result.map = map_result(tracking.work, tracking.map);

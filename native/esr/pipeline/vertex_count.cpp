@@ -1,11 +1,14 @@
 #include "esr/pipeline/vertex_count.h"
 
-#include "esr/pipeline/area_remeshing.h"
+#include "esr/core/angles.h"
 #include "esr/core/random.h"
+#include "esr/core/units.h"
+#include "esr/pipeline/area_remeshing.h"
 
 #include <algorithm>
 #include <queue>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace esr {
@@ -25,13 +28,13 @@ double order_jitter(const StageContext& ctx, int element)
 }  // namespace
 
 SizeField::SizeField(const TriMesh& original, const Density& density, std::int64_t target)
-    : original_(original), density_(density)
+    : original_(original), density_(density), target_(static_cast<std::size_t>(std::max<std::int64_t>(target, 1)))
 {
     // sum over faces of area / Psi = number of target triangles x s
     double weighted_area = 0.0;
     const Bary centre{1.0 / 3, 1.0 / 3, 1.0 / 3};
     for (auto f : original.faces()) weighted_area += original.calc_face_area(f) / density.at(original, f, centre);
-    const double faces = 2.0 * static_cast<double>(std::max<std::int64_t>(target, 1));
+    const double faces = 2.0 * static_cast<double>(target_);
     scale_ = weighted_area / faces;
 }
 
@@ -113,8 +116,9 @@ namespace {
 // the edges of its link only if they were refused before (a link edge still queued keeps its
 // length, so its entry stays right). Every edge has one live entry: the others are stale by
 // their stamp. Half-edge collapses keep every vertex where it is on M_O, so no lift is needed;
-// stage 2 then redistributes the vertices.
-void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
+// stage 2 then redistributes the vertices. Stops at `target` vertices, or when the shortest
+// edge left is at least `stop_ratio` x its target length.
+void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, double stop_ratio, VertexCountStats& stats)
 {
     TriMesh& m = ctx.work.mesh;
     struct Entry {
@@ -150,6 +154,7 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
     for (std::size_t pops = 0; live > target && !queue.empty() && pops < max_pops; ++pops) {
         if ((pops & 63) == 0) ctx.progress.poll(ctx.stage);  // a collapse: up to a millisecond on a million faces
         const Entry top = queue.top();
+        if (top.key >= stop_ratio) break;
         queue.pop();
         const TriMesh::EdgeHandle e(top.edge);
         if (m.status(e).deleted() || stamp[e.idx()] != top.stamp) continue;
@@ -174,7 +179,47 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, Ver
 
 }  // namespace
 
-void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats)
+void collapse_short_edges(StageContext& ctx, const SizeField& size, double min_ratio, VertexCountStats& stats)
+{
+    decimate(ctx, size, 0, min_ratio, stats);
+}
+
+namespace {
+
+// Repair flips around the vertex v a split made, as in the incremental insertion of a point:
+// an edge of v's link whose faces hold an angle under Tuning::split_repair_angle_deg is flipped
+// if that raises their smallest angle, and the two link edges the flip makes are tried in turn.
+// Splitting the spokes of a fan halves its faces' angles at the apex again and again: an n-gon
+// cap split to the target length kept faces of 1e-9 deg, which no later stage could move or
+// flip (docs/DESIGN.md#uneven-sampling).
+void flip_around(StageContext& ctx, TriMesh::VertexHandle v)
+{
+    TriMesh& m = ctx.work.mesh;
+    const double repair_tan = min_angle_tan_bound(radians(ctx.tuning.split_repair_angle_deg));
+    const double min_gain = ctx.tuning.delaunay_min_gain_rad;
+    std::vector<TriMesh::EdgeHandle> link;
+    auto push_link = [&](TriMesh::FaceHandle f) {
+        for (auto h : m.fh_range(f))
+            if (m.from_vertex_handle(h) != v && m.to_vertex_handle(h) != v) link.push_back(m.edge_handle(h));
+    };
+    for (auto f : m.vf_range(v)) push_link(f);
+    for (int flips = 0; !link.empty() && flips < ctx.tuning.split_repair_flips;) {
+        const auto e = link.back();
+        link.pop_back();
+        if (m.status(e).deleted() || m.is_boundary(e) || !flip_ok(m, e)) continue;
+        double before_tan = 0.0;
+        if (!flip_raises_min_angle(m, e, min_gain, &before_tan) || before_tan >= repair_tan) continue;
+        if (ctx.ops.flip(e, FlipRule::RaisesMinAngle) != OpRefusal::None) continue;
+        ++flips;
+        // e now joins v to the vertex that was across it
+        for (int i = 0; i < 2; ++i) push_link(m.face_handle(m.halfedge_handle(e, i)));
+    }
+}
+
+}  // namespace
+
+void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio, VertexCountStats& stats,
+                      AfterSplit after)
 {
     TriMesh& m = ctx.work.mesh;
     auto ratio = [&](TriMesh::EdgeHandle e) { return size.length_ratio(ctx.work, e); };
@@ -185,7 +230,8 @@ void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio
         const double r = ratio(e);
         if (r > max_ratio) queue.push({key(e, r), e.idx()});
     }
-    const std::size_t max_splits = 4 * m.n_vertices() + 1000;
+    // an input far coarser than the target needs about as many splits as the target has vertices
+    const std::size_t max_splits = 4 * std::max<std::size_t>(m.n_vertices(), size.target_vertex_count()) + 1000;
     std::vector<TriMesh::EdgeHandle> around;
     for (std::size_t pops = 0; !queue.empty() && pops < 8 * max_splits && stats.long_splits < max_splits; ++pops) {
         if ((pops & 63) == 0) ctx.progress.poll(ctx.stage);
@@ -196,6 +242,7 @@ void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio
         TriMesh::VertexHandle created;
         if (ctx.ops.split(e, &created) != OpRefusal::None) continue;
         ++stats.long_splits;
+        if (after == AfterSplit::RepairNeedles) flip_around(ctx, created);
         around.clear();
         for (auto g : m.voh_range(created)) around.push_back(m.edge_handle(g));
         for (auto x : around) {
@@ -205,17 +252,70 @@ void split_long_edges(StageContext& ctx, const SizeField& size, double max_ratio
     }
 }
 
+std::size_t count_round(StageContext& ctx, const SizeField& size, std::int64_t delta,
+                        std::vector<TriMesh::VertexHandle>& touched, VertexCountStats& stats)
+{
+    TriMesh& m = ctx.work.mesh;
+    std::vector<std::pair<double, TriMesh::EdgeHandle>> candidates;
+    std::vector<char> lock(m.n_vertices(), 0);
+    auto locked = [&](TriMesh::VertexHandle v) { return lock[v.idx()] != 0; };
+    // candidates by length relative to the size field: longest first for splits,
+    // shortest first for collapses
+    for (auto e : m.edges()) {
+        const double ratio = size.length_ratio(ctx.work, e);
+        candidates.emplace_back(delta > 0 ? -ratio : ratio, e);
+    }
+    std::sort(candidates.begin(), candidates.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first || (x.first == y.first && x.second < y.second); });
+    const std::size_t wanted = static_cast<std::size_t>(std::llabs(delta));
+    std::size_t applied = 0;
+    for (const auto& [key, e] : candidates) {
+        if (applied >= wanted) break;
+        if (m.status(e).deleted()) continue;
+        const auto h = m.halfedge_handle(e, 0);
+        const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
+        if (delta > 0) {
+            // split lock set: the vertices of the two faces of e
+            std::vector<TriMesh::VertexHandle> ring{a, b};
+            for (auto g : {h, m.halfedge_handle(e, 1)})
+                if (m.face_handle(g).is_valid()) ring.push_back(m.to_vertex_handle(m.next_halfedge_handle(g)));
+            if (std::any_of(ring.begin(), ring.end(), locked)) continue;
+            TriMesh::VertexHandle created;
+            if (ctx.ops.split(e, &created) != OpRefusal::None) continue;
+            for (auto v : ring) lock[v.idx()] = 1;
+            if (lock.size() < m.n_vertices()) lock.resize(m.n_vertices(), 0);
+            lock[created.idx()] = 1;
+            touched.insert(touched.end(), ring.begin(), ring.end());
+            touched.push_back(created);
+            ++stats.splits;
+        } else {
+            // collapse lock set: the closed 1-rings of both ends
+            bool busy = locked(a) || locked(b);
+            for (auto v : {a, b})
+                for (auto w : m.vv_range(v)) busy = busy || locked(w);
+            if (busy) continue;
+            std::vector<TriMesh::VertexHandle> ring;
+            for (auto v : {a, b}) {
+                ring.push_back(v);
+                for (auto w : m.vv_range(v)) ring.push_back(w);
+            }
+            if (ctx.ops.collapse_edge(e) != OpRefusal::None) continue;
+            for (auto v : ring) lock[v.idx()] = 1;
+            touched.insert(touched.end(), ring.begin(), ring.end());
+            ++stats.collapses;
+        }
+        ++applied;
+    }
+    return applied;
+}
+
 void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
 {
     if (static_cast<std::int64_t>(ctx.work.live_vertex_count()) > target) {
-        decimate(ctx, size, target, stats);
+        decimate(ctx, size, target, std::numeric_limits<double>::infinity(), stats);
         delaunay_flip_pass(ctx);
     }
-    TriMesh& m = ctx.work.mesh;
     constexpr int kMaxRounds = 200;
-    std::vector<std::pair<double, TriMesh::EdgeHandle>> candidates;
-    std::vector<std::uint32_t> lock(m.n_vertices(), 0);
-    std::uint32_t stamp = 0;
     // The area step before each round relaxes the whole mesh the first time, and afterwards
     // the neighbourhoods of the last round's operations: elsewhere nothing changed.
     std::vector<TriMesh::VertexHandle> touched;
@@ -239,58 +339,8 @@ void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t 
         touched.clear();
         ++stats.rounds;
 
-        // candidates by length relative to the size field: longest first for splits,
-        // shortest first for collapses
-        candidates.clear();
-        for (auto e : m.edges()) {
-            const double ratio = size.length_ratio(ctx.work, e);
-            candidates.emplace_back(delta > 0 ? -ratio : ratio, e);
-        }
-        std::sort(candidates.begin(), candidates.end(),
-                  [](const auto& x, const auto& y) { return x.first < y.first || (x.first == y.first && x.second < y.second); });
-        if (lock.size() < m.n_vertices()) lock.resize(m.n_vertices(), 0);
-        ++stamp;
-        auto locked = [&](TriMesh::VertexHandle v) { return lock[v.idx()] == stamp; };
-        const std::size_t wanted = static_cast<std::size_t>(std::llabs(delta));
-        std::size_t applied = 0;
-        for (const auto& [key, e] : candidates) {
-            if (applied >= wanted) break;
-            if (m.status(e).deleted()) continue;
-            const auto h = m.halfedge_handle(e, 0);
-            const auto a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
-            if (delta > 0) {
-                // split lock set: the vertices of the two faces of e
-                std::vector<TriMesh::VertexHandle> ring{a, b};
-                for (auto g : {h, m.halfedge_handle(e, 1)})
-                    if (m.face_handle(g).is_valid()) ring.push_back(m.to_vertex_handle(m.next_halfedge_handle(g)));
-                if (std::any_of(ring.begin(), ring.end(), locked)) continue;
-                TriMesh::VertexHandle created;
-                if (ctx.ops.split(e, &created) != OpRefusal::None) continue;
-                for (auto v : ring) lock[v.idx()] = stamp;
-                if (lock.size() < m.n_vertices()) lock.resize(m.n_vertices(), 0);
-                lock[created.idx()] = stamp;
-                touched.insert(touched.end(), ring.begin(), ring.end());
-                touched.push_back(created);
-                ++stats.splits;
-            } else {
-                // collapse lock set: the closed 1-rings of both ends
-                bool busy = locked(a) || locked(b);
-                for (auto v : {a, b})
-                    for (auto w : m.vv_range(v)) busy = busy || locked(w);
-                if (busy) continue;
-                std::vector<TriMesh::VertexHandle> ring;
-                for (auto v : {a, b}) {
-                    ring.push_back(v);
-                    for (auto w : m.vv_range(v)) ring.push_back(w);
-                }
-                if (ctx.ops.collapse_edge(e) != OpRefusal::None) continue;
-                for (auto v : ring) lock[v.idx()] = stamp;
-                touched.insert(touched.end(), ring.begin(), ring.end());
-                ++stats.collapses;
-            }
-            ++applied;
-        }
-        if (applied == 0) break;  // the target is not reachable under the fidelity constraints
+        // the target is not reachable under the fidelity constraints
+        if (count_round(ctx, size, delta, touched, stats) == 0) break;
     }
     stats.reached = static_cast<std::int64_t>(ctx.work.live_vertex_count()) == target;
 }

@@ -8,24 +8,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 
 using namespace esr;
 using namespace esr::test;
 
 namespace {
-
-// The message of the InvalidInputError that `f` throws, or "" when it throws nothing.
-template <class F>
-std::string error_of(F&& f)
-{
-    try {
-        f();
-    } catch (const InvalidInputError& e) {
-        return e.what();
-    }
-    return "";
-}
 
 std::string build_error(const TriangleSoup& soup)
 {
@@ -431,4 +420,8 @@ TEST(MeshIO, BadPathsAreInvalidInput)
     EXPECT_NE(error_of([] { read_mesh("/nonexistent/x.off"); }).find("does not exist"), std::string::npos);
     EXPECT_NE(error_of([] { read_mesh("/tmp/x.blend"); }).find("unsupported file type 'blend'"), std::string::npos);
     EXPECT_NE(error_of([] { read_mesh("/tmp/noextension"); }).find("unsupported"), std::string::npos);
+    // a folder named like a mesh (it once failed inside std::string with "basic_string::_M_create")
+    const std::string folder = scratch_dir("folder_input") + "/meshes.off";
+    std::filesystem::create_directory(folder);
+    EXPECT_EQ(error_of([&] { read_mesh(folder); }), "cannot read: '" + folder + "' is a folder, not a file");
 }
