@@ -1,6 +1,7 @@
-"""The textured cow remeshed with Keep Attributes renders like the original: its checker, read
-through the carried UV map, matches the original's from three views (Cycles on the CPU, small
-images), away from the silhouettes, where the two surfaces differ by the remeshing error."""
+"""The textured cow remeshed with Keep Attributes and Keep Island Borders renders like the
+original: its checker, read through the carried UV map, matches the original's from three
+views (Cycles on the CPU, small images), away from the silhouettes, where the two surfaces
+differ by the remeshing error."""
 import math
 
 import bpy
@@ -13,9 +14,9 @@ from test_samples import addon  # noqa: F401  (the staged add-on, reused when re
 RESOLUTION = 96          # pixels per side
 SAMPLES = 4              # Cycles samples per pixel: an emission shader needs few
 SILHOUETTE_PIXELS = 2    # pixels within this of either silhouette are left out
-# Mean absolute difference per pixel over the colour range. Measured (Blender 3.4, without
-# constraint curves): 0.0071, 0.0080 and 0.0115 for the three views; 0.34-0.35 when the result
-# carries no UV map.
+# Mean absolute difference per pixel over the colour range. Measured (Blender 3.4): 0.0078,
+# 0.0085 and 0.0116 for the three views with the UV seam kept as a constraint curve (0.0071,
+# 0.0080 and 0.0115 without); 0.34-0.35 when the result carries no UV map.
 MEAN_DIFFERENCE = 0.02
 # (azimuth, elevation) about the bounding box's centre: both sides and from above the head
 VIEWS = ((math.radians(90), math.radians(10)), (math.radians(270), math.radians(-10)),
@@ -90,7 +91,7 @@ def inside(alpha, margin):
 def test_textured_cow_renders_like_the_original_from_three_views(addon, api, tmp_path):
     _open_sample("textured_cow")
     obj = bpy.data.objects["cow"]
-    new_obj = api.remesh_object(obj, apply_modifiers=False)
+    new_obj = api.remesh_object(obj, apply_modifiers=False, keep_borders=True)
     emission_only(obj.material_slots[0].material)
     scene = bpy.context.scene
     camera = render_setup(scene)
