@@ -31,6 +31,11 @@ RIG_ERROR_RATIO = 1.5
 # PN surface), over the bbox diagonal. Measured (Blender 3.4): 705 sharp edges of total length
 # 13.0351 against 706 of 13.0396 (-0.04 %), midpoints within 1.4e-3; 72 edges when only an
 # output edge with both ends on one input edge is marked.
+# The textured cow's irregular share with Keep Island Borders on against off, in points, mean
+# over seeds 1-3 (bench/island_borders_cost.py). Measured (Blender 3.4): 10.07 % on, 10.08 %
+# off with the cylindrical map's seam; Smart UV Project's 347 islands cost 15.1 points.
+BORDER_IRREGULAR_POINTS = 1.5
+BORDER_SEEDS = (1, 2, 3)
 SHARP_LENGTH_TOLERANCE = 0.05
 SHARP_MIDPOINT_TOLERANCE = 0.01
 
@@ -483,6 +488,23 @@ def test_real_map_keeps_every_face_in_one_uv_island_and_material(addon, api, nat
     face_islands = island[np.asarray(result["corner_face"])]
     assert np.all(face_islands == face_islands[:, :1]), "a face has corners in two islands"
     assert np.all(island[np.asarray(result["face_source"])] == face_islands[:, 0])
+
+
+@requires_constraints
+def test_keeping_the_cylindrical_seam_costs_little_regularity(addon, api):
+    """The seam of a few-island UV map as a constraint curve: the irregular share within
+    BORDER_IRREGULAR_POINTS of the same runs without it."""
+    irregular = {}
+    for keep_borders in (True, False):
+        shares = []
+        for seed in BORDER_SEEDS:
+            _open_sample("textured_cow")
+            obj = bpy.data.objects["cow"]
+            new_obj = api.remesh_object(obj, apply_modifiers=False, keep_borders=keep_borders,
+                                        random_seed=seed)
+            shares.append(api.stored_stats(new_obj)["quality_after"]["irregular_percent"])
+        irregular[keep_borders] = float(np.mean(shares))
+    assert abs(irregular[True] - irregular[False]) <= BORDER_IRREGULAR_POINTS, irregular
 
 
 def evaluated_triangles(obj):
