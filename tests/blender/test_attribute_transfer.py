@@ -23,8 +23,8 @@ from test_samples import addon  # noqa: F401  (the staged add-on, reused when re
 # offsets on the cow and the fandisk: the float32 Blender stores.
 EXACT = 1e-6
 # Posed distance to the posed original over the rest-pose distance (both Hausdorff over the
-# bbox diagonal). Measured on the rigged limb (986 -> 2010 vertices, the lower bone turned
-# 60 degrees): 2.78e-3 at rest, 3.11e-3 posed, a ratio of 1.12.
+# bbox diagonal). Measured on the rigged limb (986 -> 2007 vertices, the lower bone turned
+# 60 degrees): 2.40e-3 at rest, 3.43e-3 posed, a ratio of 1.43.
 RIG_ERROR_RATIO = 1.5
 # The fandisk's sharp edges carried: their total length against the original's, and how far
 # an output sharp edge's midpoint may lie from a marked edge (a chord of a curved chain, on the
