@@ -7,12 +7,12 @@ off, with its own cylindrical UV map (few islands) and with Smart UV Project's (
 Each run is api.remesh_object at the input's vertex count, Apply Modifiers off, the given
 random seed; the numbers are the result's own stats (quality_after). One line per UV map,
 option and seed (the map's islands, the constraint edges sent, irregular vertices %, min
-angle, mean min angle), then per UV map the means over the seeds and the difference of the irregular share.
-The add-on is staged from addon/ with build/python's module, as scripts/render_pictures.py does.
+angle, mean min angle), then per UV map the means over the seeds and the difference of the
+irregular share. The add-on is staged from addon/ with build/python's module
+(scripts/render_pictures.py's staged_addon).
 """
 import argparse
 import pathlib
-import shutil
 import sys
 
 import bpy
@@ -20,20 +20,10 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
-from render_pictures import SAMPLES, load_addon  # noqa: E402  (scripts/ is on the path)
+from render_pictures import open_sample, run_script, staged_addon  # noqa: E402  (scripts/)
 
 SAMPLE, OBJECT = "textured_cow", "cow"
 COLUMNS = ("irregular_percent", "min_angle_deg", "mean_min_angle_deg")
-
-
-def open_cow():
-    bpy.ops.wm.open_mainfile(filepath=str(SAMPLES / f"{SAMPLE}.blend"))
-    obj = bpy.data.objects[OBJECT]
-    for other in list(bpy.context.view_layer.objects.selected):
-        other.select_set(False)
-    obj.select_set(True)
-    bpy.context.view_layer.objects.active = obj
-    return obj
 
 
 def smart_project(obj):
@@ -71,7 +61,7 @@ def island_count(faces, constraint_edges):
 
 
 def measure(api, layout, keep_borders, seed):
-    obj = open_cow()
+    obj = open_sample(SAMPLE, OBJECT)
     if layout == "smart_uv_project":
         smart_project(obj)
     settings = dict(target_vertices=len(obj.data.vertices), apply_modifiers=False,
@@ -84,45 +74,47 @@ def measure(api, layout, keep_borders, seed):
                 **{c: float(after[c]) for c in COLUMNS})
 
 
+LAYOUTS = ("cylindrical", "smart_uv_project")
+
+
+def measure_all(api, seeds):
+    """Prints a line per run; returns {(layout, keep_borders): means over the seeds}."""
+    means = {}
+    for layout in LAYOUTS:
+        for keep in (True, False):
+            rows = [measure(api, layout, keep, seed) for seed in seeds]
+            for seed, row in zip(seeds, rows):
+                print(f"{layout:17s} keep_borders={'on ' if keep else 'off'} seed {seed}: "
+                      f"{row['islands']} islands, {row['edges']} constraint edges, "
+                      f"irregular {row['irregular_percent']:.2f} %, "
+                      f"min angle {row['min_angle_deg']:.2f}, "
+                      f"mean min angle {row['mean_min_angle_deg']:.2f}", flush=True)
+            means[layout, keep] = {c: float(np.mean([r[c] for r in rows])) for c in COLUMNS}
+            means[layout, keep]["worst_min_angle"] = min(r["min_angle_deg"] for r in rows)
+    return means
+
+
+def print_means(means, seeds):
+    print(f"means over seeds {','.join(map(str, seeds))}:")
+    for layout in LAYOUTS:
+        on, off = means[layout, True], means[layout, False]
+        for keep, m in ((True, on), (False, off)):
+            print(f"  {layout:17s} keep_borders={'on ' if keep else 'off'}: "
+                  f"irregular {m['irregular_percent']:.2f} %, min angle (worst seed) "
+                  f"{m['worst_min_angle']:.2f}, mean min angle {m['mean_min_angle_deg']:.2f}")
+        print(f"  {layout:17s} irregular on - off: "
+              f"{on['irregular_percent'] - off['irregular_percent']:+.2f} points")
+
+
 def main():
     parser = argparse.ArgumentParser(prog="island_borders_cost.py")
     parser.add_argument("--seeds", default="1,2,3")
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     seeds = [int(s) for s in parser.parse_args(argv).seeds.split(",")]
-    package, _native, staged = load_addon()
-    from explicit_remesh import api
-    try:
-        means = {}
-        for layout in ("cylindrical", "smart_uv_project"):
-            for keep in (True, False):
-                rows = [measure(api, layout, keep, seed) for seed in seeds]
-                for seed, row in zip(seeds, rows):
-                    print(f"{layout:17s} keep_borders={'on ' if keep else 'off'} seed {seed}: "
-                          f"{row['islands']} islands, {row['edges']} constraint edges, "
-                          f"irregular {row['irregular_percent']:.2f} %, "
-                          f"min angle {row['min_angle_deg']:.2f}, "
-                          f"mean min angle {row['mean_min_angle_deg']:.2f}", flush=True)
-                means[layout, keep] = {c: float(np.mean([r[c] for r in rows])) for c in COLUMNS}
-                means[layout, keep]["worst_min_angle"] = min(r["min_angle_deg"] for r in rows)
-        print(f"means over seeds {','.join(map(str, seeds))}:")
-        for layout in ("cylindrical", "smart_uv_project"):
-            on, off = means[layout, True], means[layout, False]
-            for keep, m in ((True, on), (False, off)):
-                print(f"  {layout:17s} keep_borders={'on ' if keep else 'off'}: "
-                      f"irregular {m['irregular_percent']:.2f} %, min angle (worst seed) "
-                      f"{m['worst_min_angle']:.2f}, mean min angle {m['mean_min_angle_deg']:.2f}")
-            print(f"  {layout:17s} irregular on - off: "
-                  f"{on['irregular_percent'] - off['irregular_percent']:+.2f} points")
-    finally:
-        package.unregister()
-        shutil.rmtree(staged, ignore_errors=True)
+    with staged_addon():
+        from explicit_remesh import api
+        print_means(measure_all(api, seeds), seeds)
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except Exception as exc:  # Blender would exit 0 on an exception in -P
-        import traceback
-        traceback.print_exc()
-        print(f"island_borders_cost: error: {exc}", file=sys.stderr)
-        sys.exit(1)
+    run_script(main, "island_borders_cost")

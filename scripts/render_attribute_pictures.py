@@ -12,29 +12,18 @@ staged from addon/ with build/python's module.
 """
 import math
 import pathlib
-import shutil
 import sys
 
 import bpy
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from render_pictures import (ROOT, SAMPLES, SURFACE, frame_camera,  # noqa: E402
-                             headlight_material, load_addon, render, setup_render)
+from render_pictures import (ROOT, SURFACE, frame_camera, headlight_material,  # noqa: E402
+                             open_sample, render, run_script, setup_render, staged_addon)
 
 RESOLUTION = (400, 300)        # small: the four pictures together stay a few hundred KB
 COW_VIEW = (0.45, -1.0, 0.35)  # as render_pictures.py's cow
 LIMB_VIEW = (0.25, -0.45, 1.0)  # from above the plane the joint bends in
 LIMB_BEND = math.radians(60)   # the lower bone turned about z, as the Blender rig test poses it
-
-
-def open_sample(sample, object_name):
-    bpy.ops.wm.open_mainfile(filepath=str(SAMPLES / f"{sample}.blend"))
-    obj = bpy.data.objects[object_name]
-    for other in list(bpy.context.view_layer.objects.selected):
-        other.select_set(False)
-    obj.select_set(True)
-    bpy.context.view_layer.objects.active = obj
-    return obj
 
 
 def remeshed(api, obj):
@@ -54,9 +43,17 @@ def textured_material(image, key):
     return material
 
 
-def draw(obj, material):
-    obj.data.materials.clear()
-    obj.data.materials.append(material)
+def render_pair(scene, original, result, material, stem):
+    """Renders each of the two alone in `material` to STEM_before.png and STEM_after.png;
+    returns them as (path, vertex count)."""
+    pictures = []
+    for label, obj in (("before", original), ("after", result)):
+        obj.data.materials.clear()
+        obj.data.materials.append(material)
+        path = stem.with_name(f"{stem.name}_{label}.png")
+        render(scene, path, [obj])
+        pictures.append((path, len(obj.data.vertices)))
+    return pictures
 
 
 def start_render(scene, camera):
@@ -80,12 +77,7 @@ def picture_textured_cow(api, conversion, out_dir):
     camera = new_camera(scene)
     material = textured_material(image, frame_camera(camera, obj, COW_VIEW, conversion))
     start_render(scene, camera)
-    paths = []
-    for label, mesh_obj in (("before", obj), ("after", new)):
-        draw(mesh_obj, material)
-        paths.append((out_dir / f"textured_cow_{label}.png", len(mesh_obj.data.vertices)))
-        render(scene, paths[-1][0], [mesh_obj])
-    return paths
+    return render_pair(scene, obj, new, material, out_dir / "textured_cow")
 
 
 def posed_frame(obj):
@@ -117,36 +109,21 @@ def picture_posed_limb(api, native, conversion, out_dir):
     material = headlight_material("esr_surface", SURFACE,
                                   frame_camera(camera, frame, LIMB_VIEW, conversion), wire=True)
     start_render(scene, camera)
-    paths = []
-    for label, mesh_obj in (("before", obj), ("after", new)):
-        draw(mesh_obj, material)
-        paths.append((out_dir / f"rigged_limb_posed_{label}.png", len(mesh_obj.data.vertices)))
-        render(scene, paths[-1][0], [mesh_obj])
-    return paths
+    return render_pair(scene, obj, new, material, out_dir / "rigged_limb_posed")
 
 
 def main():
     args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     out_dir = pathlib.Path(args[0]).resolve() if args else ROOT / "docs" / "images"
     out_dir.mkdir(parents=True, exist_ok=True)
-    package, native, staged = load_addon()
-    from explicit_remesh import api, conversion
-    try:
+    with staged_addon() as native:
+        from explicit_remesh import api, conversion
         paths = [*picture_textured_cow(api, conversion, out_dir),
                  *picture_posed_limb(api, native, conversion, out_dir)]
-    finally:
-        package.unregister()
-        shutil.rmtree(staged, ignore_errors=True)
     for path, vertices in paths:
         print(f"render_attribute_pictures: {path} ({path.stat().st_size / 1024:.0f} KiB): "
               f"{vertices} vertices")
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except Exception as exc:  # Blender would exit 0 on an exception in -P
-        import traceback
-        traceback.print_exc()
-        print(f"render_attribute_pictures: error: {exc}", file=sys.stderr)
-        sys.exit(1)
+    run_script(main, "render_attribute_pictures")

@@ -13,6 +13,7 @@ The add-on is staged from addon/ with the module of build/python (ESR_BUILD_DIR 
 as the Blender tests do; nothing is built. Shading is emission only (a headlight computed in
 the material), so a few samples per pixel give clean antialiased lines.
 """
+import contextlib
 import os
 import pathlib
 import shutil
@@ -64,6 +65,29 @@ def load_addon():
     import explicit_remesh
     explicit_remesh.register()
     return explicit_remesh, esr_native, root
+
+
+@contextlib.contextmanager
+def staged_addon():
+    """load_addon() for a with block, which gets esr_native; the add-on is unregistered and
+    its staged copy removed after it, whatever happened."""
+    package, native, root = load_addon()
+    try:
+        yield native
+    finally:
+        package.unregister()
+        shutil.rmtree(root, ignore_errors=True)
+
+
+def run_script(main, name):
+    """Runs main(); an exception is printed and exits 1 (Blender would exit 0 on one in -P)."""
+    try:
+        main()
+    except Exception as exc:
+        import traceback
+        traceback.print_exc()
+        print(f"{name}: error: {exc}", file=sys.stderr)
+        sys.exit(1)
 
 
 # -- materials --------------------------------------------------------------------------------
@@ -235,14 +259,20 @@ def caption(stats):
             f"mean min angle {stats['mean_min_angle_deg']:.1f}°")
 
 
-def picture_sample(sample, object_name, direction, out_dir, native, conversion):
+def open_sample(sample, object_name):
+    """Opens blend_samples/SAMPLE.blend with `object_name` alone selected and active; returns it."""
     bpy.ops.wm.open_mainfile(filepath=str(SAMPLES / f"{sample}.blend"))
-    scene = bpy.context.scene
     obj = bpy.data.objects[object_name]
-    for other in bpy.context.view_layer.objects.selected:
+    for other in list(bpy.context.view_layer.objects.selected):
         other.select_set(False)
     obj.select_set(True)
     bpy.context.view_layer.objects.active = obj
+    return obj
+
+
+def picture_sample(sample, object_name, direction, out_dir, native, conversion):
+    obj = open_sample(sample, object_name)
+    scene = bpy.context.scene
     settings = scene.esr_settings
     settings.target_mode = 'COUNT'
     settings.target_vertices = len(obj.data.vertices)
@@ -278,24 +308,14 @@ def main():
     args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     out_dir = pathlib.Path(args[0]).resolve() if args else ROOT / "docs" / "images"
     out_dir.mkdir(parents=True, exist_ok=True)
-    package, native, staged = load_addon()
-    from explicit_remesh import conversion
-    try:
+    with staged_addon() as native:
+        from explicit_remesh import conversion
         table = [(sample, picture_sample(sample, name, direction, out_dir, native, conversion))
                  for sample, name, direction in SCENES]
-    finally:
-        package.unregister()
-        shutil.rmtree(staged, ignore_errors=True)
     print("render_pictures: captions")
     for sample, rows in table:
         print(f"  {sample}: " + " | ".join(f"{label}: {caption(s)}" for label, _, s in rows))
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except Exception as exc:  # Blender would exit 0 on an exception in -P
-        import traceback
-        traceback.print_exc()
-        print(f"render_pictures: error: {exc}", file=sys.stderr)
-        sys.exit(1)
+    run_script(main, "render_pictures")
