@@ -82,7 +82,8 @@ def read_map(path):
 def write_off(path, v, f):
     with open(path, "w") as out:
         out.write(f"OFF\n{len(v)} {len(f)} 0\n")
-        out.writelines(f"{x!r} {y!r} {z!r}\n" for x, y, z in v)
+        # repr of a Python float reads back exactly; numpy 2 writes its own scalars as np.float64(x)
+        out.writelines(f"{float(x)!r} {float(y)!r} {float(z)!r}\n" for x, y, z in v)
         out.writelines(f"3 {a} {b} {c}\n" for a, b, c in f)
 
 
