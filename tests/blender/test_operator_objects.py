@@ -188,13 +188,15 @@ def test_edge_length_is_in_world_units(addon, slow_remesh):
 @requires_remesh
 def test_an_edge_length_target_gives_edges_of_that_length(addon):
     """On a closed smooth surface the result's mean edge is the length asked for, in world
-    units (the sphere is scaled by 3)."""
+    units (the sphere is scaled by 3). The UV sphere's UV seam is not kept here: as a constraint
+    curve it lengthens the mean edge by 2-3 % (0.309 in Blender 3.4), which is the seam's cost,
+    not the target's."""
     from explicit_remesh import conversion
     bpy.ops.mesh.primitive_uv_sphere_add(radius=1.0)
     sphere = bpy.context.active_object
     sphere.scale = (3.0, 3.0, 3.0)
     bpy.context.view_layer.update()
-    assert bpy.ops.object.explicit_remesh(target_edge_length=0.3) == {'FINISHED'}
+    assert bpy.ops.object.explicit_remesh(target_edge_length=0.3, keep_borders=False) == {'FINISHED'}
     new = bpy.context.view_layer.objects.active
     v = conversion.read_positions(new.data) * 3.0
     edges = conversion.read_edges(new.data)
