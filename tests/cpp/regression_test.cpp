@@ -2,6 +2,7 @@
 // topology matches models/SOURCES.md, and where the paper's Table 1 lists the original mesh
 // our metrics reproduce its numbers.
 #include "esr/surface/density.h"
+#include "esr/core/errors.h"
 #include "esr/io/mesh_io.h"
 #include "esr/surface/features.h"
 #include "esr/metrics/metrics.h"
@@ -190,6 +191,63 @@ TEST(RemeshModels, TopologyCountQualityAndErrorOnEveryModel)
         DistanceOptions fast;
         fast.min_area_samples = 50000;
         EXPECT_LE(surface_distance(original, r.mesh, fast).hausdorff, c.max_hausdorff);
+    }
+}
+
+// Strong decimation (docs/DESIGN.md#stalled-decimation): at 200 vertices the cow's and the
+// elephant's legs, ears and tails stop the collapses under the paper's thresholds (at 379-400
+// and 345-363 vertices, seeds 1-3 and 42); relaxed, the count is reached at 1.5 to 4 times
+// the error those models have at 500. Error bounds: the worst of those four seeds (cow 0.102,
+// elephant 0.060; the default seed 0.056 and 0.039) with a margin.
+struct StalledCase {
+    const char* name;
+    std::int64_t target;
+    double max_hausdorff;
+};
+
+TEST(RemeshModels, StrongDecimationReachesTheCountByRelaxingTheFidelityTest)
+{
+    const StalledCase cases[] = {{"cow", 200, 0.11}, {"elephant", 200, 0.075}};
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.name);
+        if (!std::filesystem::exists(model_path(c.name))) GTEST_SKIP() << "models not found";
+        const TriMesh original = read_mesh(model_path(c.name)).mesh;
+        RemeshOptions options;
+        options.target_vertex_count = c.target;
+        const RemeshResult r = remesh(original, options);
+        const Topology before = measure_topology(original), after = measure_topology(r.mesh);
+        EXPECT_EQ(after.components, before.components);
+        EXPECT_EQ(after.boundary_loops, before.boundary_loops);
+        EXPECT_EQ(after.genus, before.genus);
+        EXPECT_NEAR(static_cast<double>(r.mesh.n_vertices()), static_cast<double>(c.target), 0.01 * c.target);
+        const VertexCountStats& s = r.stats.vertex_count;
+        EXPECT_GT(s.stalled_vertices, static_cast<std::size_t>(c.target) * 3 / 2);
+        EXPECT_GE(s.fidelity_relaxation_step, 1);
+        EXPECT_EQ(r.stats.warnings.size(), 1u);
+        DistanceOptions fast;
+        fast.min_area_samples = 50000;
+        const double hausdorff = surface_distance(original, r.mesh, fast).hausdorff;
+        EXPECT_LE(hausdorff, c.max_hausdorff);
+    }
+}
+
+TEST(RemeshModels, WithoutRelaxationTheCowsRefusalNamesItsCornersAndCurves)
+{
+    REQUIRE_MODEL("cow");
+    const TriMesh original = read_mesh(model_path("cow")).mesh;
+    RemeshOptions options;
+    options.target_vertex_count = 200;
+    Tuning no_relaxation;
+    no_relaxation.fidelity_relaxation_steps = 0;
+    try {
+        remesh(original, options, {}, {}, nullptr, no_relaxation);
+        FAIL() << "the cow reached 200 vertices under the paper's thresholds";
+    } catch (const RemeshError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("for a target of 200"), std::string::npos) << what;
+        EXPECT_NE(what.find("collapses stopped at "), std::string::npos) << what;
+        EXPECT_NE(what.find(" are corners, which are never removed, and "), std::string::npos) << what;
+        EXPECT_NE(what.find("a larger feature angle"), std::string::npos) << what;
     }
 }
 

@@ -107,6 +107,14 @@ struct Tuning {
     /// Those flips around one split, at most (each adds an edge to the new vertex).
     /// docs/DESIGN.md#uneven-sampling
     int split_repair_flips = 64;
+    /// When stage 1 ends above the target under the fidelity thresholds of the options (thin
+    /// parts, where every collapse tilts a face past theta_smth), both thresholds are relaxed in
+    /// this many equal steps up to the loosest values below, stage 1's collapses running again
+    /// after each step, until the count is reached (0: never relaxed). The paper's 54/72 deg go
+    /// 66/88, 78/104, 90/120. docs/DESIGN.md#stalled-decimation
+    int fidelity_relaxation_steps = 3;
+    double loosest_smoothness_deg = 90.0;
+    double loosest_distance_deg = 120.0;
 
     // --- stage 3, regularization (paper §5), docs/DESIGN.md#regularization
     /// Depth of the flip search that finishes walks. docs/DESIGN.md#flip-search
@@ -215,6 +223,9 @@ void for_each_tuning(Visitor&& visit)
     visit("short_edge_ratio", &T::short_edge_ratio);
     visit("split_repair_angle_deg", &T::split_repair_angle_deg);
     visit("split_repair_flips", &T::split_repair_flips);
+    visit("fidelity_relaxation_steps", &T::fidelity_relaxation_steps);
+    visit("loosest_smoothness_deg", &T::loosest_smoothness_deg);
+    visit("loosest_distance_deg", &T::loosest_distance_deg);
     visit("flip_search_depth", &T::flip_search_depth);
     visit("flip_search_budget", &T::flip_search_budget);
     visit("corner_fan_angle_deg", &T::corner_fan_angle_deg);

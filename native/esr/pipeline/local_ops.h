@@ -119,6 +119,8 @@ public:
 
     const LocalOpStats& stats() const { return stats_; }
     FidelityThresholds fidelity() const { return fidelity_; }
+    /// Stage 1 relaxes the thresholds where the count stalls (docs/DESIGN.md#stalled-decimation).
+    void set_fidelity(const FidelityThresholds& fidelity) { fidelity_ = fidelity; }
 
 private:
     /// The two halves of check_collapse.

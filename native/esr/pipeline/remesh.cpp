@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <utility>
 
 namespace esr {
@@ -161,13 +162,16 @@ void reach_vertex_count(StageContext& ctx, std::int64_t target, VertexCountStats
     // are the count's own (docs/DESIGN.md#long-edges). Where a region between creases holds far
     // fewer free vertices than the size field asks for (a cylinder with n-gon caps has them all
     // on its rims), no area step can fill it, so the input is redistributed whatever its count
-    // (docs/DESIGN.md#uneven-sampling); evenly sampled inputs run as before.
+    // (docs/DESIGN.md#uneven-sampling); evenly sampled inputs run as before. Where thin parts
+    // stop the collapses above the target, the fidelity test is relaxed until the count is
+    // reached (docs/DESIGN.md#stalled-decimation).
     const auto live = static_cast<std::int64_t>(ctx.work.live_vertex_count());
     if (regions_undersampled(ctx.work, SizeField(ctx.map.original(), ctx.density, live), ctx.tuning))
         redistribute(ctx, size, stats);
     else if (live > target)
         split_long_edges(ctx, size, ctx.tuning.long_edge_ratio, stats);
     adjust_vertex_count(ctx, size, target, stats);
+    relax_stalled_count(ctx, size, target, stats);
     ctx.work.mesh.garbage_collection();
 }
 
@@ -286,7 +290,10 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
 
     begin(Stage::Output, clock, ctx);
     result.mesh = extract(tracking.work.mesh);
-    check_result(result.mesh, {stats.quality_before.topology, target, tuning.vertex_count_tolerance});
+    check_result(result.mesh, {stats.quality_before.topology, target, tuning.vertex_count_tolerance,
+                               count_stop_reason(stats.vertex_count)});
+    if (std::string relaxed = relaxation_warning(stats.vertex_count, options); !relaxed.empty())
+        stats.warnings.push_back(std::move(relaxed));
     stats.quality_after = measure_quality(result.mesh);
     count_work(tracking, ctx, stats);
     result.map = map_result(tracking.work, tracking.map);

@@ -35,6 +35,9 @@ Record remesh_stats_record(const RemeshStats& s)
     Record tracking = stats_record(s.tracking);
     add_fields(tracking, s.patches);
     r.set("tracking", std::move(tracking));
+    Record warnings = Record::list();
+    for (const auto& w : s.warnings) warnings.push(w);
+    r.set("warnings", std::move(warnings));
     return r;
 }
 

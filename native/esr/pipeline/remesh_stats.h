@@ -15,6 +15,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace esr {
 
@@ -63,6 +65,9 @@ struct RemeshStats {
     PatchPoolStats patches;  // both lanes
     double seconds = 0.0;
     StageSeconds stage_seconds;
+    /// What the caller must be told about a result that is returned (one sentence each): the
+    /// CLI prints them on stderr, the add-on reports them as warnings.
+    std::vector<std::string> warnings;
 };
 
 /// The statistics as a report: quality before and after, the target, the times, then one object

@@ -85,6 +85,7 @@ std::vector<std::string> broken_promises(const TriMesh& result, const ResultProm
           << std::setprecision(1) << 100.0 * static_cast<double>(count - target) / static_cast<double>(target)
           << std::noshowpos << " %; the promise is within " << std::defaultfloat
           << 100.0 * promise.vertex_count_tolerance << " % or one vertex)";
+        if (count > target && !promise.count_stop_reason.empty()) s << ": " << promise.count_stop_reason;
         broken.push_back(s.str());
     }
     return broken;

@@ -18,6 +18,7 @@ struct ResultPromise {
     Topology topology;              // components, boundary loops and genus of the input
     std::int64_t target_vertex_count = 0;
     double vertex_count_tolerance = Tuning{}.vertex_count_tolerance;  // a fraction of the target
+    std::string count_stop_reason;  // why the count was missed above the target, when known
 };
 
 /// How far a vertex count may be from `target` before the count is brought back
@@ -28,7 +29,8 @@ std::int64_t vertex_count_tolerance(std::int64_t target, double fraction);
 /// Every promise `result` breaks, one readable sentence each (empty when it keeps them all):
 /// a non-finite coordinate, a vertex in no face, a non-manifold vertex (its faces form several
 /// fans), components, boundary loops or genus other than the input's, a vertex count farther
-/// from the target than the tolerance (and than one vertex).
+/// from the target than the tolerance (and than one vertex), followed by the count's stop reason
+/// when the count is above the target.
 std::vector<std::string> broken_promises(const TriMesh& result, const ResultPromise& promise);
 
 /// Throws RemeshError naming every broken promise ("the result is not what was asked: ...").

@@ -4,9 +4,11 @@
 #include "esr/core/random.h"
 #include "esr/core/units.h"
 #include "esr/pipeline/area_remeshing.h"
+#include "esr/pipeline/result_check.h"
 
 #include <algorithm>
 #include <queue>
+#include <sstream>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -343,6 +345,90 @@ void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t 
         if (count_round(ctx, size, delta, touched, stats) == 0) break;
     }
     stats.reached = static_cast<std::int64_t>(ctx.work.live_vertex_count()) == target;
+}
+
+FidelityThresholds relaxed_fidelity(const RemeshOptions& options, const Tuning& tuning, int step)
+{
+    const int steps = tuning.fidelity_relaxation_steps;
+    const double t = steps > 0 ? std::clamp(static_cast<double>(step) / steps, 0.0, 1.0) : 0.0;
+    auto towards = [t](double own_rad, double loosest_deg) {
+        const double loosest = std::max(own_rad, radians(loosest_deg));
+        return own_rad + t * (loosest - own_rad);
+    };
+    return FidelityThresholds::from_angles(towards(options.smoothness_angle_rad, tuning.loosest_smoothness_deg),
+                                           towards(options.distance_angle_rad, tuning.loosest_distance_deg));
+}
+
+// A thin part (a tail, a leg, an ear) keeps vertices the fidelity test will not let go: every
+// collapse there tilts a face past theta_smth against the normals at its corners (paper §2.2),
+// so decimation stops above the target whatever the area steps do (paper §3.4 assumes the
+// count is reachable). The smallest relaxation that reaches the count is taken; the count is
+// what the caller asked for, and the run says what it cost (RemeshStats::warnings).
+void relax_stalled_count(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats)
+{
+    const std::int64_t allowed =
+        std::max<std::int64_t>(1, vertex_count_tolerance(target, ctx.tuning.vertex_count_tolerance));
+    auto above = [&] { return static_cast<std::int64_t>(ctx.work.live_vertex_count()) - target > allowed; };
+    if (!above()) return;
+    stats.stalled_vertices = ctx.work.live_vertex_count();
+    for (int step = 1; step <= ctx.tuning.fidelity_relaxation_steps && above(); ++step) {
+        const FidelityThresholds relaxed = relaxed_fidelity(ctx.options, ctx.tuning, step);
+        ctx.ops.set_fidelity(relaxed);
+        ctx.move.fidelity = relaxed;
+        stats.fidelity_relaxation_step = step;
+        stats.fidelity_relaxed_smoothness_deg = degrees(relaxed.theta_smoothness_rad);
+        stats.fidelity_relaxed_distance_deg = degrees(relaxed.theta_distance_rad);
+        adjust_vertex_count(ctx, size, target, stats);
+    }
+    if (!above()) return;
+    const TriMesh& m = ctx.work.mesh;
+    stats.stopped_vertices = ctx.work.live_vertex_count();
+    for (auto v : m.vertices()) {
+        if (m.status(v).deleted()) continue;
+        stats.stopped_corners += ctx.work.type(v) == VertexType::Corner;
+        stats.stopped_curve_vertices += ctx.work.type(v) == VertexType::Curve;
+    }
+}
+
+namespace {
+
+std::string angle_pair(double smoothness_deg, double distance_deg)
+{
+    std::ostringstream s;
+    s << std::lround(smoothness_deg) << "/" << std::lround(distance_deg) << " deg";
+    return s.str();
+}
+
+}  // namespace
+
+std::string relaxation_warning(const VertexCountStats& stats, const RemeshOptions& options)
+{
+    if (stats.fidelity_relaxation_step == 0 || stats.stopped_vertices > 0) return {};
+    std::ostringstream s;
+    const std::string own = angle_pair(degrees(options.smoothness_angle_rad), degrees(options.distance_angle_rad));
+    s << "the vertex count was reached only by relaxing the surface-fidelity test from " << own << " to "
+      << angle_pair(stats.fidelity_relaxed_smoothness_deg, stats.fidelity_relaxed_distance_deg) << " (under " << own
+      << " the collapses stopped at " << stats.stalled_vertices
+      << " vertices): thin parts may be flattened or lost; ask for more vertices to keep them";
+    return s.str();
+}
+
+std::string count_stop_reason(const VertexCountStats& stats)
+{
+    if (stats.stopped_vertices == 0) return {};
+    std::ostringstream s;
+    s << "collapses stopped at " << stats.stalled_vertices << " vertices under the surface-fidelity test";
+    if (stats.fidelity_relaxation_step > 0)
+        s << " and at " << stats.stopped_vertices << " with it relaxed to its loosest step, "
+          << angle_pair(stats.fidelity_relaxed_smoothness_deg, stats.fidelity_relaxed_distance_deg);
+    if (stats.stopped_corners + stats.stopped_curve_vertices == 0) {
+        s << "; ask for more vertices";
+        return s.str();
+    }
+    s << " (of those, " << stats.stopped_corners << " are corners, which are never removed, and "
+      << stats.stopped_curve_vertices << " lie on feature curves); ask for more vertices, or a larger feature angle "
+      << "for fewer corners and curves";
+    return s.str();
 }
 
 }  // namespace esr

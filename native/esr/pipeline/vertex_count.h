@@ -3,11 +3,13 @@
 // collapses on independent edge sets, with one area-remeshing step before every round.
 #pragma once
 
+#include "esr/core/stats_fields.h"
 #include "esr/pipeline/stage_context.h"
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace esr {
@@ -43,6 +45,15 @@ struct VertexCountStats {
     bool reached = false;
     bool redistributed = false;  // redistribute ran (the input was unevenly sampled)
     std::size_t restore_splits = 0, restore_collapses = 0;  // restore_vertex_count, after the repairs
+    // Where the count stalled above the target under the options' fidelity thresholds
+    // (docs/DESIGN.md#stalled-decimation): |V| then, 0 when it did not stall; the relaxation
+    // step stage 1 ended at and its thresholds, 0 when not relaxed.
+    std::size_t stalled_vertices = 0;
+    int fidelity_relaxation_step = 0;
+    double fidelity_relaxed_smoothness_deg = 0.0, fidelity_relaxed_distance_deg = 0.0;
+    // When stage 1 ends above the target even so: |V| then, and how many of those are corners
+    // (never removed) and curve vertices; 0 otherwise.
+    std::size_t stopped_vertices = 0, stopped_corners = 0, stopped_curve_vertices = 0;
 
     template <class Visit>
     static void for_each_field(Visit&& visit)
@@ -59,6 +70,13 @@ struct VertexCountStats {
         visit("redistributed", &S::redistributed);
         visit("restore_splits", &S::restore_splits);
         visit("restore_collapses", &S::restore_collapses);
+        visit("stalled_vertices", &S::stalled_vertices, Combine::Last);
+        visit("fidelity_relaxation_step", &S::fidelity_relaxation_step, Combine::Last);
+        visit("fidelity_relaxed_smoothness_deg", &S::fidelity_relaxed_smoothness_deg, Combine::Last);
+        visit("fidelity_relaxed_distance_deg", &S::fidelity_relaxed_distance_deg, Combine::Last);
+        visit("stopped_vertices", &S::stopped_vertices, Combine::Last);
+        visit("stopped_corners", &S::stopped_corners, Combine::Last);
+        visit("stopped_curve_vertices", &S::stopped_curve_vertices, Combine::Last);
     }
 };
 
@@ -95,5 +113,26 @@ std::size_t count_round(StageContext& ctx, const SizeField& size, std::int64_t d
 /// Splits or collapses until |V| = target (or no operation is possible); longest edges
 /// relative to the size field are split first, shortest collapsed first.
 void adjust_vertex_count(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats);
+
+/// The fidelity thresholds of relaxation step `step` (0: the options' own) of
+/// Tuning::fidelity_relaxation_steps equal steps up to Tuning::loosest_smoothness_deg and
+/// loosest_distance_deg (never tighter than the options').
+FidelityThresholds relaxed_fidelity(const RemeshOptions& options, const Tuning& tuning, int step);
+
+/// When adjust_vertex_count ended above the target by more than the count tolerance: the
+/// fidelity thresholds of ctx.ops and ctx.move are relaxed one step at a time (relaxed_fidelity),
+/// adjust_vertex_count running again after each, until the count is within tolerance or the
+/// last step is spent; the thresholds reached stay for the rest of the run. Records the stall
+/// and the step in `stats` (docs/DESIGN.md#stalled-decimation). Does nothing where the count was
+/// reached: those runs are unchanged.
+void relax_stalled_count(StageContext& ctx, const SizeField& size, std::int64_t target, VertexCountStats& stats);
+
+/// The warning for a run that reached its count only with relaxed thresholds, naming them and
+/// what they cost; empty when stage 1 did not relax them or still stopped above the target.
+std::string relaxation_warning(const VertexCountStats& stats, const RemeshOptions& options);
+
+/// Why stage 1 stopped above the target even at the last step: the fidelity test at that step
+/// and the corners and curve vertices left, and what to ask for instead; empty when it did not.
+std::string count_stop_reason(const VertexCountStats& stats);
 
 }  // namespace esr

@@ -19,7 +19,7 @@ TEST(Tuning, DefaultsAreValidAndEveryValueHasItsOwnName)
         ++count;
     });
     EXPECT_EQ(static_cast<std::size_t>(count), names.size());
-    EXPECT_EQ(count, 48);  // a new Tuning field must be added to for_each_tuning too
+    EXPECT_EQ(count, 51);  // a new Tuning field must be added to for_each_tuning too
 }
 
 TEST(Tuning, ValidateNamesTheValueOutOfRange)
