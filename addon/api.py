@@ -286,6 +286,12 @@ def input_warnings(stats):
             + list(stats.get("kept_warnings", [])))
 
 
+def run_warnings(stats):
+    """What the run had to give up to return its result (e.g. the surface-fidelity test relaxed
+    to reach the vertex count), found in a result's stats."""
+    return list(stats.get("warnings", []))
+
+
 def summary(stats):
     """One line about a result's stats: vertex counts, irregular %, angles, time."""
     before, after = stats.get("quality_before", {}), stats.get("quality_after", {})

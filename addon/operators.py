@@ -275,7 +275,7 @@ class OBJECT_OT_esr_remesh(bpy.types.Operator):
 
     def _report_done(self, name, new_obj):
         stats = api.stored_stats(new_obj)
-        for warning in api.input_warnings(stats):
+        for warning in api.input_warnings(stats) + api.run_warnings(stats):
             self.report({'WARNING'}, f"'{name}': {warning}")
         self.report({'INFO'}, f"Remeshed '{name}' into '{new_obj.name}': {api.summary(stats)}")
 

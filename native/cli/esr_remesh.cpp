@@ -367,6 +367,7 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
     std::cout << "esr-remesh: " << files[1] << ": " << q.vertex_count << " vertices, " << q.irregular_vertex_percent
               << " % irregular, min angle " << q.min_angle_deg << ", mean min angle " << q.mean_min_angle_deg
               << ", " << result.stats.seconds << " s\n";
+    for (const std::string& warning : result.stats.warnings) std::cerr << "esr-remesh: warning: " << warning << "\n";
     return kExitOk;
 }
 

@@ -204,6 +204,28 @@ def test_an_edge_length_target_gives_edges_of_that_length(addon):
     assert mean == pytest.approx(0.3, rel=0.03), mean  # measured 0.302 over 1444 vertices
 
 
+@requires_remesh
+def test_a_count_reached_by_relaxing_the_fidelity_test_is_reported_as_a_warning(addon):
+    """A thin torus (tube a tenth of its ring) at 100 vertices stalls under the paper's
+    fidelity thresholds; the core relaxes them to reach the count (docs/DESIGN.md#stalled-decimation)
+    and the operator says so in the Info, beside its result."""
+    from explicit_remesh import operators
+    n, m = 96, 12
+    u, w = np.meshgrid(2 * np.pi * np.arange(n) / n, 2 * np.pi * np.arange(m) / m, indexing="ij")
+    vertices = np.column_stack([((1 + 0.1 * np.cos(w)) * np.cos(u)).ravel(),
+                                ((1 + 0.1 * np.cos(w)) * np.sin(u)).ravel(), (0.1 * np.sin(w)).ravel()])
+    quads = [(i * m + j, (i + 1) % n * m + j, (i + 1) % n * m + (j + 1) % m, i * m + (j + 1) % m)
+             for i in range(n) for j in range(m)]
+    add_mesh_object("thin_torus", vertices, quads)
+    op = _fake_operator(operators, target_mode='COUNT', target_vertices=100, keep_borders=False)
+    assert op.execute(_FakeContext()) == {'FINISHED'}
+    warnings = [text for kinds, text in op.reports if 'WARNING' in kinds]
+    assert len(warnings) == 1, op.reports
+    assert warnings[0].startswith("'thin_torus': the vertex count was reached only by relaxing "
+                                  "the surface-fidelity test from 54/72 deg to "), warnings
+    assert abs(len(bpy.data.objects["thin_torus_remeshed"].data.vertices) - 100) <= 1
+
+
 # -- remesh_object from the package --------------------------------------------------------
 
 def test_remesh_object_is_importable_from_the_package(addon, slow_remesh):

@@ -13,8 +13,9 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "bench"))
 import subdivide_off as subdivide  # noqa: E402  (its OFF reader and midpoint subdivision)
 # Every good file must keep the count promise at TARGET (esr-remesh refuses a result that does
-# not, docs/DESIGN.md#result-check): at 200 the cow, elephant, triceratops and
-# elephant-with-holes could not be decimated that far, at 1000 anchor and elephant-with-holes.
+# not, docs/DESIGN.md#result-check), without relaxing the fidelity test
+# (docs/DESIGN.md#stalled-decimation): at 200 the cow, elephant and triceratops need it, and
+# elephant-with-holes needs 876 vertices at least and at 1000 the relaxation too.
 TARGET = 1500
 TIME_LIMIT_S = 20.0
 MODELS = ("anchor", "blobby_3cc", "cow", "elephant", "elephant-with-holes", "fandisk", "helmet",

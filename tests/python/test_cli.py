@@ -2,6 +2,7 @@
 bad path, before any work; outputs written all or nothing; STL refused where it would change the
 surface; progress on a terminal."""
 import json
+import math
 import pathlib
 import subprocess
 
@@ -127,6 +128,43 @@ def test_a_result_that_breaks_a_promise_is_not_written(cli, tmp_path):
     r = run(cli, write(tmp_path, "tet.off", "OFF\n4 4 0\n" + TETRA + TETRA_FACES), out, "--target-vertices", 3)
     assert r.returncode in (1, 2), (r.stdout, r.stderr)
     assert "3" in r.stderr and not out.exists()
+
+
+def thin_torus_off(n=96, m=12, ring=1.0, tube=0.1):
+    """A torus of n x m quads, each split by a diagonal, whose tube is a tenth of its ring."""
+    points = [((ring + tube * math.cos(2 * math.pi * j / m)) * math.cos(2 * math.pi * i / n),
+               (ring + tube * math.cos(2 * math.pi * j / m)) * math.sin(2 * math.pi * i / n),
+               tube * math.sin(2 * math.pi * j / m)) for i in range(n) for j in range(m)]
+    faces = []
+    for i in range(n):
+        for j in range(m):
+            a, b = i * m + j, (i + 1) % n * m + j
+            c, d = (i + 1) % n * m + (j + 1) % m, i * m + (j + 1) % m
+            faces += [(a, b, c), (a, c, d)]
+    return (f"OFF\n{len(points)} {len(faces)} 0\n" + "".join("%.17g %.17g %.17g\n" % p for p in points)
+            + "".join("3 %d %d %d\n" % f for f in faces))
+
+
+def test_a_count_reached_only_by_relaxing_the_fidelity_test_is_one_warning_line(cli, tmp_path):
+    # at 100 vertices a few edges span the thin torus' tube: under the paper's 54/72 deg the
+    # collapses stop above the count (docs/DESIGN.md#stalled-decimation)
+    torus = write(tmp_path, "torus.off", thin_torus_off())
+    out, stats = tmp_path / "out.off", tmp_path / "stats.json"
+    r = run(cli, torus, out, "--target-vertices", 100, "--stats-json", stats)
+    assert r.returncode == 0, r.stderr
+    warnings = [line for line in r.stderr.splitlines() if line.startswith("esr-remesh: warning: ")]
+    assert len(warnings) == 1, r.stderr
+    assert "relaxing the surface-fidelity test from 54/72 deg to " in warnings[0]
+    assert "ask for more vertices" in warnings[0]
+    s = json.loads(stats.read_text())
+    assert s["warnings"] == [warnings[0][len("esr-remesh: warning: "):]]
+    assert s["vertex_count"]["fidelity_relaxation_step"] >= 1
+    assert s["vertex_count"]["fidelity_relaxed_smoothness_deg"] > 54
+    assert abs(s["quality_after"]["vertices"] - 100) <= 1
+    # at 200 the paper's thresholds reach the count: nothing to say
+    r = run(cli, torus, out, "--target-vertices", 200, "--stats-json", stats)
+    assert r.returncode == 0 and "warning" not in r.stderr, r.stderr
+    assert json.loads(stats.read_text())["warnings"] == []
 
 
 # -- paths: checked before any work, exit 2 naming the path, and no file written -------------

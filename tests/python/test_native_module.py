@@ -228,6 +228,32 @@ def test_a_result_that_breaks_a_promise_is_not_returned(native):
         native.remesh(*tetrahedron(), options=options)
 
 
+def thin_torus(n=96, m=12, ring=1.0, tube=0.1):
+    u, w = np.meshgrid(2 * np.pi * np.arange(n) / n, 2 * np.pi * np.arange(m) / m, indexing="ij")
+    v = np.column_stack([((ring + tube * np.cos(w)) * np.cos(u)).ravel(),
+                         ((ring + tube * np.cos(w)) * np.sin(u)).ravel(), (tube * np.sin(w)).ravel()])
+    i, j = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
+    a, b = (i * m + j).ravel(), ((i + 1) % n * m + j).ravel()
+    c, d = ((i + 1) % n * m + (j + 1) % m).ravel(), (i * m + (j + 1) % m).ravel()
+    return v, np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
+
+
+def test_a_count_reached_by_relaxing_the_fidelity_test_is_a_warning_of_the_result(native):
+    # a thin torus at 100 vertices stalls under the paper's thresholds
+    # (docs/DESIGN.md#stalled-decimation); at 200 it does not
+    options = native.RemeshOptions()
+    options.target_vertex_count = 100
+    result = native.remesh(*thin_torus(), options=options)
+    stats = result["stats"]
+    assert abs(len(result["vertices"]) - 100) <= 1
+    assert len(stats["warnings"]) == 1 and "relaxing the surface-fidelity test" in stats["warnings"][0]
+    assert stats["vertex_count"]["fidelity_relaxation_step"] >= 1
+    assert stats["vertex_count"]["stalled_vertices"] > 101
+    options.target_vertex_count = 200
+    stats = native.remesh(*thin_torus(), options=options)["stats"]
+    assert stats["warnings"] == [] and stats["vertex_count"]["fidelity_relaxation_step"] == 0
+
+
 def test_distance_samples_have_a_bound(native):
     v, f = tetrahedron()
     with pytest.raises(ValueError, match=r"samples must be in \[0, 100000000\], got 1000000000"):
