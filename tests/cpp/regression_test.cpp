@@ -168,6 +168,19 @@ const RemeshCase kRemeshCases[] = {
     {"elephant-with-holes", 2798, 38.0, 43.5, 7.5e-3, 8.0},
 };
 
+// `original` remeshed to `target` with the default options; the result's topology must be its.
+RemeshResult remesh_checking_topology(const TriMesh& original, std::int64_t target)
+{
+    RemeshOptions options;
+    options.target_vertex_count = target;
+    RemeshResult r = remesh(original, options);
+    const Topology before = measure_topology(original), after = measure_topology(r.mesh);
+    EXPECT_EQ(after.components, before.components);
+    EXPECT_EQ(after.boundary_loops, before.boundary_loops);
+    EXPECT_EQ(after.genus, before.genus);
+    return r;
+}
+
 }  // namespace
 
 TEST(RemeshModels, TopologyCountQualityAndErrorOnEveryModel)
@@ -176,13 +189,7 @@ TEST(RemeshModels, TopologyCountQualityAndErrorOnEveryModel)
         SCOPED_TRACE(c.name);
         if (!std::filesystem::exists(model_path(c.name))) GTEST_SKIP() << "models not found";
         const TriMesh original = read_mesh(model_path(c.name)).mesh;
-        RemeshOptions options;
-        options.target_vertex_count = c.target;
-        const RemeshResult r = remesh(original, options);
-        const Topology before = measure_topology(original), after = measure_topology(r.mesh);
-        EXPECT_EQ(after.components, before.components);
-        EXPECT_EQ(after.boundary_loops, before.boundary_loops);
-        EXPECT_EQ(after.genus, before.genus);
+        const RemeshResult r = remesh_checking_topology(original, c.target);
         EXPECT_NEAR(static_cast<double>(r.mesh.n_vertices()), static_cast<double>(c.target), 0.015 * c.target);
         const MeshQuality q = measure_quality(r.mesh);
         EXPECT_LE(q.irregular_vertex_percent, c.max_irregular_percent);
@@ -212,13 +219,7 @@ TEST(RemeshModels, StrongDecimationReachesTheCountByRelaxingTheFidelityTest)
         SCOPED_TRACE(c.name);
         if (!std::filesystem::exists(model_path(c.name))) GTEST_SKIP() << "models not found";
         const TriMesh original = read_mesh(model_path(c.name)).mesh;
-        RemeshOptions options;
-        options.target_vertex_count = c.target;
-        const RemeshResult r = remesh(original, options);
-        const Topology before = measure_topology(original), after = measure_topology(r.mesh);
-        EXPECT_EQ(after.components, before.components);
-        EXPECT_EQ(after.boundary_loops, before.boundary_loops);
-        EXPECT_EQ(after.genus, before.genus);
+        const RemeshResult r = remesh_checking_topology(original, c.target);
         EXPECT_NEAR(static_cast<double>(r.mesh.n_vertices()), static_cast<double>(c.target), 0.01 * c.target);
         const VertexCountStats& s = r.stats.vertex_count;
         EXPECT_GT(s.stalled_vertices, static_cast<std::size_t>(c.target) * 3 / 2);

@@ -76,6 +76,17 @@ RemeshResult remesh_thin_torus(std::int64_t target, const Tuning& tuning = {})
     return remesh(thin_torus(), options, {}, {}, nullptr, tuning);
 }
 
+// The RemeshError message of the thin torus at `target`, or "" when it is remeshed.
+std::string refusal_of_thin_torus(std::int64_t target, const Tuning& tuning)
+{
+    try {
+        remesh_thin_torus(target, tuning);
+    } catch (const RemeshError& e) {
+        return e.what();
+    }
+    return "";
+}
+
 }  // namespace
 
 TEST(StalledCount, AThinTorusReachesItsCountByRelaxingTheFidelityTestAndSaysSo)
@@ -113,29 +124,19 @@ TEST(StalledCount, WithoutRelaxationTheRefusalSaysWhereTheCollapsesStoppedAndWha
 {
     Tuning no_relaxation;
     no_relaxation.fidelity_relaxation_steps = 0;
-    try {
-        remesh_thin_torus(50, no_relaxation);
-        FAIL() << "a thin torus at 50 vertices reached its count without relaxing the fidelity test";
-    } catch (const RemeshError& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find("for a target of 50"), std::string::npos) << what;
-        EXPECT_NE(what.find("collapses stopped at "), std::string::npos) << what;
-        EXPECT_NE(what.find("under the surface-fidelity test; ask for more vertices"), std::string::npos) << what;
-    }
+    const std::string what = refusal_of_thin_torus(50, no_relaxation);
+    EXPECT_NE(what.find("for a target of 50"), std::string::npos) << what;
+    EXPECT_NE(what.find("collapses stopped at "), std::string::npos) << what;
+    EXPECT_NE(what.find("under the surface-fidelity test; ask for more vertices"), std::string::npos) << what;
 }
 
 TEST(StalledCount, WhenTheLoosestStepIsNotEnoughTheRefusalNamesIt)
 {
-    // one step to 60/80 deg takes the thin torus to about 110 vertices, far from 25
-    Tuning one_step;
+    Tuning one_step;  // 54/72 deg, then 60/80 deg: not enough for 25 vertices
     one_step.fidelity_relaxation_steps = 1;
     one_step.loosest_smoothness_deg = 60.0;
     one_step.loosest_distance_deg = 80.0;
-    try {
-        remesh_thin_torus(25, one_step);
-        FAIL() << "a thin torus at 25 vertices reached its count with the test relaxed to 60/80 deg";
-    } catch (const RemeshError& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find("with it relaxed to its loosest step, 60/80 deg"), std::string::npos) << what;
-    }
+    const std::string what = refusal_of_thin_torus(25, one_step);
+    EXPECT_NE(what.find("for a target of 25"), std::string::npos) << what;
+    EXPECT_NE(what.find("with it relaxed to its loosest step, 60/80 deg"), std::string::npos) << what;
 }
