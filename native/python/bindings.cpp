@@ -412,7 +412,9 @@ PYBIND11_MODULE(esr_native, m)
         py::arg("density_weights") = py::none(), py::arg("options") = py::none(), py::arg("progress") = py::none(),
         py::arg("constraint_edges") = py::none(),
         "Remesh a triangle mesh (paper 3): returns {'vertices': (N,3) float64, 'faces': (M,3) int64, "
-        "'stats': dict} and the result's map onto the input (docs/DESIGN.md#result-map):\n"
+        "'stats': dict, its 'warnings' a list of what the run gave up to reach the count, e.g. a "
+        "relaxed fidelity test, docs/DESIGN.md#stalled-decimation} and the result's map onto the input "
+        "(docs/DESIGN.md#result-map):\n"
         "  'vertex_face' (N,) int32: the row of `faces` on which output vertex i's tracked point lies\n"
         "  'vertex_barycentric' (N,3) float64: that point's barycentrics w.r.t. faces[vertex_face[i]]\n"
         "     in the row's corner order (sum 1, each >= 0)\n"
