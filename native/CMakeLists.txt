@@ -4,6 +4,7 @@ add_library(esr_core STATIC
   # core: the mesh type, options, errors, progress, records
   esr/core/options.cpp
   esr/core/tuning.cpp
+  esr/core/quality.cpp
   esr/core/record.cpp
   # io: reading, validating and writing meshes
   esr/io/mesh_io.cpp

@@ -9,6 +9,7 @@ target_include_directories(esr_test_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 add_executable(esr_unit_tests
   cpp/core/options_test.cpp
   cpp/core/tuning_test.cpp
+  cpp/core/quality_test.cpp
   cpp/core/stats_fields_test.cpp
   cpp/core/record_test.cpp
   cpp/io/mesh_io_test.cpp

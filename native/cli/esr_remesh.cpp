@@ -9,6 +9,7 @@
 // path is checked before the work starts, and the outputs are written all or nothing.
 #include "esr/core/angles.h"
 #include "esr/core/errors.h"
+#include "esr/core/quality.h"
 #include "esr/io/files.h"
 #include "esr/io/mesh_io.h"
 #include "esr/pipeline/remesh.h"
@@ -72,13 +73,24 @@ std::string option_list()
     return out;
 }
 
+// The presets' lines of the usage text, from their table (esr/core/quality.h).
+std::string quality_list()
+{
+    std::string out;
+    for (const esr::QualityPreset& p : esr::quality_presets())
+        out += wrapped(std::string(p.name) + (p.name == std::string(esr::kDefaultQuality) ? " (default): " : ": ") +
+                           p.description,
+                       "                              ", 96);
+    return out;
+}
+
 std::string usage()
 {
     const esr::RemeshOptions d;
     return "usage: esr-remesh INPUT OUTPUT --target-vertices N [--feature-angle DEG] [--contrast G]\n"
            "                  [--density-weights FILE] [--stats-json FILE] [--seed S] [--no-regularize]\n"
            "                  [--features-out FILE.obj] [--constraint-edges FILE] [--map-out FILE]\n"
-           "                  [--progress] [--set NAME=VALUE ...]\n"
+           "                  [--progress] [--quality draft|balanced|best] [--set NAME=VALUE ...]\n"
            "       esr-remesh --stats ORIGINAL [OTHER] [--samples N] [--seed S] [--compact]\n"
            "       esr-remesh --check --target-vertices N [...]\n"
            "\n"
@@ -107,6 +119,9 @@ std::string usage()
            "  --map-out FILE            write where each output vertex, face corner and face lies on\n"
            "                            INPUT (input triangles and barycentrics; format in\n"
            "                            docs/DESIGN.md#result-map)\n"
+           "  --quality NAME            a preset of the sweep counts, applied before the other options\n"
+           "                            (which override it):\n" +
+           quality_list() +
            "  --set NAME=VALUE          any option below (angles in radians), e.g. --set angle_iterations=10,\n"
            "                            or a tuning value of esr/core/tuning.h (angles in degrees)\n"
            "  --progress                show the stage and time on stderr (on by itself on a terminal)\n"
@@ -370,12 +385,29 @@ int run_remesh(const std::vector<std::string>& files, esr::RemeshOptions options
     return kExitOk;
 }
 
+// The options of --quality NAME's preset, wherever the flag stands, so that --set and the other
+// flags override it.
+esr::RemeshOptions preset_options(const std::vector<std::string>& args)
+{
+    esr::RemeshOptions options;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (args[i] != "--quality") continue;
+        if (i + 1 >= args.size()) throw UsageError("--quality needs a value");
+        try {
+            esr::apply_quality(esr::quality_preset(args[i + 1]), options);
+        } catch (const esr::InvalidInputError& e) {
+            throw UsageError(std::string("--") + e.what());
+        }
+    }
+    return options;
+}
+
 int run(const std::vector<std::string>& args)
 {
     std::vector<std::string> files;
     bool stats = false, compact = false, target_given = false, check = false, show_progress = false;
     esr::DistanceOptions distance;
-    esr::RemeshOptions options;
+    esr::RemeshOptions options = preset_options(args);
     esr::Tuning tuning;
     std::string weights_path, stats_path, features_path, constraints_path, map_path;
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -424,6 +456,8 @@ int run(const std::vector<std::string>& args)
             map_path = value();
         } else if (a == "--no-regularize") {
             options.regularize = false;
+        } else if (a == "--quality") {
+            value();  // applied first, by preset_options
         } else if (a == "--set") {
             set_option(options, tuning, value());
         } else if (a == "--compact") {

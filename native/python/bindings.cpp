@@ -9,6 +9,7 @@
 #include "esr/core/options.h"
 #include "esr/core/progress.h"
 #include "esr/pipeline/memory_guard.h"
+#include "esr/core/quality.h"
 #include "esr/pipeline/remesh.h"
 #include "esr/metrics/stats_report.h"
 
@@ -287,14 +288,26 @@ std::vector<double> input_weights(const std::optional<py::array>& density_weight
     return weights;
 }
 
+// The name of the RemeshOptions field `member` (its definition in esr::for_each_option).
+std::string option_name(int esr::RemeshOptions::*member)
+{
+    std::string name;
+    esr::for_each_option([&](const auto& spec) {
+        if constexpr (std::is_same_v<decltype(spec.member), int esr::RemeshOptions::*>)
+            if (spec.member == member) name = spec.name;
+    });
+    return name;
+}
+
 // esr_native.remesh: the arrays checked and copied with the GIL held, the remesh without it.
 py::dict remesh_arrays(const py::array& vertices, const py::array& faces, const std::optional<py::array>& feature_edges,
                        const std::optional<py::array>& density_weights,
                        const std::optional<esr::RemeshOptions>& options, const py::object& progress,
-                       const std::optional<py::array>& constraint_edges)
+                       const std::optional<py::array>& constraint_edges, const std::string& quality)
 {
     const esr::TriangleSoup soup = soup_from_arrays(vertices, faces, "vertices", "faces");
-    const esr::RemeshOptions opts = options.value_or(esr::RemeshOptions{});
+    const esr::RemeshOptions opts =
+        esr::with_quality(esr::quality_preset(quality), options.value_or(esr::RemeshOptions{}));
     const auto marked = vertex_pairs(feature_edges, "feature_edges");
     const auto constraints = vertex_pairs(constraint_edges, "constraint_edges");
     const std::vector<double> weights = input_weights(density_weights, soup.vertices.size());
@@ -364,6 +377,34 @@ PYBIND11_MODULE(esr_native, m)
         "'float'), unit ('plain', 'count', 'angle': radians), level ('basic', 'advanced'), "
         "default, and min, max (the range validate() accepts) and soft_min, soft_max (the usual "
         "range, a slider's ends); None for a bool's bounds.");
+    options.def(
+        "with_quality",
+        [](const esr::RemeshOptions& o, const std::string& quality) {
+            return esr::with_quality(esr::quality_preset(quality), o);
+        },
+        py::arg("quality"),
+        "A copy with the preset `quality` ('draft', 'balanced', 'best') applied first: its sweep "
+        "counts, except those of this object that differ from their defaults. ValueError names "
+        "an unknown preset.");
+    m.def(
+        "quality_presets",
+        []() {
+            py::list out;
+            for (const esr::QualityPreset& p : esr::quality_presets()) {
+                py::dict values;
+                esr::for_each_preset_field([&](auto option, auto value) { values[py::str(option_name(option))] = p.*value; });
+                py::dict d;
+                d["name"] = p.name;
+                d["label"] = p.label;
+                d["description"] = p.description;
+                d["default"] = std::string(p.name) == esr::kDefaultQuality;
+                d["options"] = values;
+                out.append(d);
+            }
+            return out;
+        },
+        "The quality presets, fastest first: dicts with name, label, description, default (True "
+        "for the default preset, 'balanced') and options ({RemeshOptions field: value}).");
     options.def("validate", [](const esr::RemeshOptions& o) { esr::validate(o); },
                 "Raise ValueError naming the first field out of range.");
     options.def("__repr__", [](const esr::RemeshOptions& o) {
@@ -410,7 +451,7 @@ PYBIND11_MODULE(esr_native, m)
         "remesh", &remesh_arrays,
         py::arg("vertices"), py::arg("faces"), py::kw_only(), py::arg("feature_edges") = py::none(),
         py::arg("density_weights") = py::none(), py::arg("options") = py::none(), py::arg("progress") = py::none(),
-        py::arg("constraint_edges") = py::none(),
+        py::arg("constraint_edges") = py::none(), py::arg("quality") = esr::kDefaultQuality,
         "Remesh a triangle mesh (paper 3): returns {'vertices': (N,3) float64, 'faces': (M,3) int64, "
         "'stats': dict} and the result's map onto the input (docs/DESIGN.md#result-map):\n"
         "  'vertex_face' (N,) int32: the row of `faces` on which output vertex i's tracked point lies\n"
@@ -428,6 +469,8 @@ PYBIND11_MODULE(esr_native, m)
         "change no normal and no fidelity test. density_weights: optional per-vertex weights in [0,1]; weight 1 asks for "
         "options.painted_density_ratio times the vertex density. progress: optional "
         "callable(stage: str, fraction: float) -> bool, called with the GIL held; returning True "
-        "cancels (raises esr_native.Cancelled). Raises ValueError on bad input and RemeshError "
+        "cancels (raises esr_native.Cancelled). quality: 'draft', 'balanced' (the default: "
+        "`options` as given) or 'best', a preset of the sweep counts applied first; the fields of "
+        "`options` that differ from their defaults override it (RemeshOptions.with_quality). Raises ValueError on bad input and RemeshError "
         "when the method fails; the GIL is released while it works.");
 }
