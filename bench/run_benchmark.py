@@ -135,8 +135,10 @@ def run_best_of(cmd, timeout_s, repeats):
 
 
 def set_arguments(args):
-    """--set NAME=VALUE for every --set given to the benchmark (options and tuning values)."""
-    return [a for item in args.set for a in ("--set", item)]
+    """--quality NAME when given, and --set NAME=VALUE for every --set given to the benchmark
+    (options and tuning values, which override the preset's)."""
+    quality = ["--quality", args.quality] if args.quality else []
+    return quality + [a for item in args.set for a in ("--set", item)]
 
 
 def first_line(text, fallback="no message"):
@@ -492,6 +494,9 @@ def parse_args(argv):
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="passed to every run of ours: an option or a tuning value "
                              "(native/esr/core/tuning.h), e.g. --set best_angle_passes=3")
+    parser.add_argument("--quality", metavar="NAME",
+                        help="passed to every run of ours: a preset of the sweep counts, draft, "
+                             "balanced (the default) or best (esr-remesh --help)")
     parser.add_argument("--seeds", default="1,2,3,4,5,6,7,8",
                         help="our runs, one per seed; quality is their mean (default 1-8: a run "
                              "depends on its visiting order, which the seed picks, by up to a "
@@ -529,7 +534,7 @@ def main(argv=None):
     if not args.esr.exists():
         print(f"warning: {args.esr} not found: no metrics and no 'ours' column", file=sys.stderr)
 
-    print(f"ours: {args.esr} ({tool_version(args.esr)})")
+    print(f"ours: {args.esr} ({tool_version(args.esr)}), quality {args.quality or 'balanced'}")
     print(f"CGAL: {args.cgal} ({tool_version(args.cgal)}), {args.cgal_iterations} iterations, "
           f"feature angle {args.cgal_feature_angle:g} deg, borders and sharp edges protected")
     print(f"models: {args.models_dir}; seconds = wall clock of one whole process "
@@ -559,6 +564,7 @@ def main(argv=None):
              "cgal": str(args.cgal), "cgal_version": tool_version(args.cgal),
              "cgal_iterations": args.cgal_iterations,
              "cgal_feature_angle_deg": args.cgal_feature_angle,
+             "quality": args.quality or "balanced",
              "repeats": args.repeats, "cpu_count": os.cpu_count(),
              "load_average_at_start": load,
              "rows": rows}, indent=2) + "\n")
