@@ -12,7 +12,7 @@ own), every mesh of it is remeshed in place (a .blend keeps its objects, names, 
 everything else; an imported file is written back in its format, .gltf as .glb) and
 --stats-json writes {"objects": {name: stats}}. esr-remesh's own options are understood too,
 so esr-batch passes the same ones to both: --feature-angle DEG, --contrast G, --seed S,
---no-regularize, and --set with a RemeshOptions field name (feature_angle_rad=...).
+--no-regularize, --quality NAME, and --set with a RemeshOptions field name (feature_angle_rad=...).
 
 Each file is imported, each of its mesh objects remeshed with api.remesh_object (the target
 shared out by vertex count), and the results written to OUT_DIR under the same file name and
@@ -217,6 +217,8 @@ def parse_args(argv, defaults, fields):
     parser.add_argument("--seed", type=int, metavar="S", help="random seed")
     parser.add_argument("--no-regularize", action="store_true",
                         help="skip the connectivity regularization")
+    parser.add_argument("--quality", metavar="NAME",
+                        help="draft, balanced or best: a preset of the sweep counts")
     parser.add_argument("--stats-json", type=pathlib.Path, metavar="FILE",
                         help="with IN_FILE: write the stats of each object as JSON")
     args = parser.parse_args(argv)
@@ -228,6 +230,8 @@ def parse_args(argv, defaults, fields):
     for field, value in flags.items():
         if value is not None:
             settings[fields[field]] = value
+    if args.quality is not None:
+        settings["quality"] = args.quality.upper()  # the add-on's enum item
     for item in args.set:
         name, sep, value = item.partition("=")
         name = fields.get(name, name)

@@ -54,6 +54,7 @@ def draw_stats(layout, text):
 # option of the core) after them; the advanced ones are shown in their definition order.
 TARGET_EXTRA = {'RATIO': ("min_vertices",)}  # shown below the mode's own value
 BASIC_GROUPS = (
+    ("quality",),
     ("feature_angle", "use_sharp_edges", "keep_boundaries", "apply_modifiers"),  # the input
     ("density_group", "density_strength", "painted_density_ratio", "density_contrast"),
     ("keep_attributes", "keep_borders"),  # what the result keeps of the input

@@ -23,7 +23,7 @@ native = native_loader.load()
 if native is None:  # only imported once the module loaded; say why if not
     raise ImportError(f"esr_native is unavailable: {native_loader.error}")
 
-SETTINGS = spec.all_settings(native.RemeshOptions.field_info())
+SETTINGS = spec.all_settings(native.RemeshOptions.field_info(), native.quality_presets())
 BY_KEYWORD = {s["keyword"]: s for s in SETTINGS}
 KEYWORDS = tuple(BY_KEYWORD)
 OPTIONS = tuple(s for s in SETTINGS if "name" in s)  # the RemeshOptions fields
@@ -64,12 +64,14 @@ def checked_settings(settings):
 def options_from_settings(settings, input_vertex_count, area=0.0):
     """A validated native RemeshOptions from a {keyword: value} dict for an input of
     `input_vertex_count` used vertices and world-space surface `area` (for an edge-length
-    target). ValueError names the setting when a value is out of range."""
+    target), with the Quality preset applied first (the options changed from their defaults
+    override it). ValueError names the setting when a value is out of range."""
     settings = checked_settings(settings)
     options = native.RemeshOptions()
     for option in OPTIONS:
         setattr(options, option["name"], settings[option["keyword"]])
     options.target_vertex_count = spec.target_vertex_count(settings, input_vertex_count, area)
+    options = options.with_quality(spec.quality_name(settings))
     options.validate()
     return options
 

@@ -103,12 +103,32 @@ KEEP_SETTINGS = (
 ADDON_SETTINGS = TARGET_SETTINGS + INPUT_SETTINGS + KEEP_SETTINGS + OUTPUT_SETTINGS
 
 
-def all_settings(field_info):
-    """Every setting: how the target is given, the core's options (`field_info`:
+def quality_setting(presets, field_info):
+    """The Quality enum over the core's presets (`presets`: esr_native.quality_presets(),
+    defined once in native/esr/core/quality.h); items are the preset names in capitals."""
+    items = tuple((p["name"].upper(), p["label"], p["description"]) for p in presets)
+    default = next(p["name"].upper() for p in presets if p["default"])
+    label = {info["name"]: info["label"] for info in field_info}
+    swept = ", ".join(label[name] for name in presets[0]["options"])
+    return dict(keyword="quality", label="Quality", type="enum", unit="plain", level="basic",
+                items=items, default=default,
+                description="Few sweeps and fast, or more sweeps for better triangles: a preset "
+                            f"of {swept}; any of these changed from its default under Advanced "
+                            "overrides it")
+
+
+def all_settings(field_info, presets):
+    """Every setting: how the target is given, the quality preset (`presets`:
+    esr_native.quality_presets()), the core's options (`field_info`:
     RemeshOptions.field_info()), the Blender data that feed the remesher, what the result
     keeps of the input, then what is done with the result."""
-    return [dict(s) for s in (*TARGET_SETTINGS, *field_info, *INPUT_SETTINGS, *KEEP_SETTINGS,
-                              *OUTPUT_SETTINGS)]
+    return [dict(s) for s in (*TARGET_SETTINGS, quality_setting(presets, field_info), *field_info,
+                              *INPUT_SETTINGS, *KEEP_SETTINGS, *OUTPUT_SETTINGS)]
+
+
+def quality_name(settings):
+    """The core's name of the chosen preset (settings["quality"] is its enum item)."""
+    return settings["quality"].lower()
 
 
 def target_mode_of(given, mode=None):

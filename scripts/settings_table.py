@@ -4,7 +4,8 @@
     python3 scripts/settings_table.py            # prints the tables
     python3 scripts/settings_table.py --write    # puts them into README.md
 
-The core's options come from esr_native.RemeshOptions.field_info() (the module in
+The core's options and quality presets come from esr_native.RemeshOptions.field_info() and
+esr_native.quality_presets() (the module in
 build/python, or in $ESR_BUILD_DIR/python), the add-on's own settings from addon/settings.py.
 Run it with the Python the module was built for (scripts/blender_python.sh names it).
 tests/python/test_settings.py fails when README.md holds other tables than these.
@@ -69,14 +70,15 @@ def _cell(text):
     return str(text).replace("|", "\\|")
 
 
-def tables(field_info, settings_module):
-    """The Markdown tables, one per level, in the panels' order of definition."""
+def tables(field_info, presets, settings_module):
+    """The Markdown tables, one per level, in the panels' order of definition (`presets`:
+    esr_native.quality_presets())."""
     lines = []
     for level, title in LEVELS:
         lines += [f"**{title}**", "",
                   "| Setting | Keyword | Default | Range | What it does |",
                   "|---|---|---|---|---|"]
-        for s in settings_module.all_settings(field_info):
+        for s in settings_module.all_settings(field_info, presets):
             if s["level"] != level:
                 continue
             keyword = f"`{s['keyword']}`"
@@ -88,11 +90,11 @@ def tables(field_info, settings_module):
     return "\n".join(lines).rstrip("\n") + "\n"
 
 
-def native_field_info():
+def native_module():
     build = pathlib.Path(os.environ.get("ESR_BUILD_DIR", ROOT / "build"))
     sys.path.insert(0, str(build / "python"))
     import esr_native
-    return esr_native.RemeshOptions.field_info()
+    return esr_native
 
 
 def replaced(readme_text, table_text):
@@ -104,7 +106,8 @@ def replaced(readme_text, table_text):
 
 
 def main(argv):
-    text = tables(native_field_info(), load_settings_module())
+    native = native_module()
+    text = tables(native.RemeshOptions.field_info(), native.quality_presets(), load_settings_module())
     if argv == ["--write"]:
         README.write_text(replaced(README.read_text(encoding="utf-8"), text), encoding="utf-8")
         print(f"settings_table: wrote the tables into {README}")

@@ -153,7 +153,7 @@ def test_property_names_are_the_settings_keywords_one_to_one(addon, native):
     scene = _names(properties.ESR_PG_settings)
     per_object = _names(properties.ESR_PG_object_settings)
     core = [info["keyword"] for info in native.RemeshOptions.field_info()]
-    own = [s["keyword"] for s in settings.ADDON_SETTINGS]
+    own = [s["keyword"] for s in settings.ADDON_SETTINGS] + ["quality"]  # the preset of the core's
     assert per_object == ["density_group"] == list(properties.OBJECT_KEYWORDS)
     assert scene == list(properties.SCENE_KEYWORDS)
     assert sorted(scene + per_object) == sorted(properties.KEYWORDS) == sorted(core + own)

@@ -26,14 +26,14 @@ def table_script():
 
 
 def _by_keyword(settings, native):
-    return {s["keyword"]: s for s in settings.all_settings(native.RemeshOptions.field_info())}
+    return {s["keyword"]: s for s in settings.all_settings(native.RemeshOptions.field_info(), native.quality_presets())}
 
 
 def test_every_setting_has_one_keyword_and_the_same_fields(settings, native):
     info = native.RemeshOptions.field_info()
-    every = settings.all_settings(info)
+    every = settings.all_settings(info, native.quality_presets())
     keywords = [s["keyword"] for s in every]
-    assert len(keywords) == len(set(keywords)) == len(info) + len(settings.ADDON_SETTINGS)
+    assert len(keywords) == len(set(keywords)) == len(info) + len(settings.ADDON_SETTINGS) + 1  # + quality
     required = {"keyword", "label", "description", "type", "unit", "level", "default"}
     for s in every:
         assert required <= set(s), s["keyword"]
@@ -50,7 +50,7 @@ def test_every_setting_has_one_keyword_and_the_same_fields(settings, native):
 
 def test_targets_by_ratio_count_and_edge_length(settings, native):
     base = {s["keyword"]: s["default"] for s in
-            settings.all_settings(native.RemeshOptions.field_info())}
+            settings.all_settings(native.RemeshOptions.field_info(), native.quality_presets())}
     ratio = dict(base, target_mode='RATIO', target_ratio=0.5)
     assert settings.target_vertex_count(ratio, 10_000, 0.0) == 5000
     assert settings.target_vertex_count(ratio, 8, 0.0) == settings.DEFAULT_MIN_VERTICES
@@ -90,9 +90,9 @@ def test_checked_value_names_the_keyword_and_says_degrees(settings, native):
 
 
 def test_readme_settings_table_is_the_one_the_definitions_make(table_script, settings, native):
-    made = table_script.tables(native.RemeshOptions.field_info(), settings)
+    made = table_script.tables(native.RemeshOptions.field_info(), native.quality_presets(), settings)
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     assert table_script.replaced(readme, made) == readme, \
         "README.md's settings table is out of date: run scripts/settings_table.py --write"
-    for s in settings.all_settings(native.RemeshOptions.field_info()):
+    for s in settings.all_settings(native.RemeshOptions.field_info(), native.quality_presets()):
         assert f"`{s['keyword']}`" in made and s["description"] in made.replace("\\|", "|")
