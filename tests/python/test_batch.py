@@ -236,6 +236,8 @@ def test_a_dask_worker_killed_in_the_middle_loses_no_file(good_only, folder, ref
     (("{lib}", "{out}", "--target-vertices", "0"), "--target-vertices must be > 0"),
     (("{lib}", "{out}", "--contrast", "1"), "give --target-vertices N"),
     (("{lib}", "{out}", *OPTIONS, "--bogus"), "unknown option '--bogus'"),
+    (("{lib}", "{out}", *OPTIONS, "--quality", "fast"),
+     "--quality must be one of draft, balanced, best, got 'fast'"),
     (("{lib}", "{out}", *OPTIONS, "--stats-json", "s.json"), "--stats-json names one file"),
     (("{lib}", "{out}", *OPTIONS, "--workers", "0"), "--workers needs a number >= 1"),
     (("{lib}", "{out}", *OPTIONS, "--time-limit", "0"), "--time-limit needs seconds > 0"),
@@ -252,6 +254,19 @@ def test_bad_arguments_exit_2_before_anything_runs(tmp_path, folder, args, messa
     proc = batch(*[a.format(**{k: str(v) for k, v in places.items()}) for a in args])
     assert proc.returncode == 2 and message in proc.stderr, proc.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_the_quality_preset_reaches_every_run(folder, references, tmp_path):
+    helmet = folder["root"] / "helmet.off"
+    draft = tmp_path / "draft_by_cli.off"
+    r = subprocess.run([str(BUILD / "bin" / "esr-remesh"), str(helmet), str(draft), *OPTIONS,
+                        "--quality", "draft"], capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "out"
+    proc = batch(helmet, out, *OPTIONS, "--quality", "draft")
+    assert proc.returncode == 0, proc.stderr
+    made = (out / "helmet.off").read_bytes()
+    assert made == draft.read_bytes() and made != references[helmet]
 
 
 def test_globs_and_list_files_choose_the_inputs(folder, references, tmp_path):
