@@ -392,7 +392,8 @@ PYBIND11_MODULE(esr_native, m)
             py::list out;
             for (const esr::QualityPreset& p : esr::quality_presets()) {
                 py::dict values;
-                esr::for_each_preset_field([&](auto option, auto value) { values[py::str(option_name(option))] = p.*value; });
+                esr::for_each_preset_field(
+                    [&](auto option, auto value) { values[py::str(option_name(option))] = p.*value; });
                 py::dict d;
                 d["name"] = p.name;
                 d["label"] = p.label;
@@ -471,6 +472,7 @@ PYBIND11_MODULE(esr_native, m)
         "callable(stage: str, fraction: float) -> bool, called with the GIL held; returning True "
         "cancels (raises esr_native.Cancelled). quality: 'draft', 'balanced' (the default: "
         "`options` as given) or 'best', a preset of the sweep counts applied first; the fields of "
-        "`options` that differ from their defaults override it (RemeshOptions.with_quality). Raises ValueError on bad input and RemeshError "
+        "`options` that differ from their defaults override it (RemeshOptions.with_quality). "
+        "Raises ValueError on bad input and RemeshError "
         "when the method fails; the GIL is released while it works.");
 }
