@@ -8,6 +8,7 @@
 #include "esr/core/tuning.h"
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace esr {
@@ -39,7 +40,10 @@ public:
     /// Builds the patches from the corner (sector) normals of `features`. Feature and boundary
     /// edges get straight control points, so both faces of a crease meet on the original edge
     /// (no PN crack) and a point on a feature edge is the same for either face.
-    /// `progress`, when given, is polled for cancellation as it goes.
+    /// `original` and `features` must outlive the surface: a patch is evaluated from its face's
+    /// corners and corner normals and the six stored tangent offsets, the rest of its control
+    /// points are not stored (docs/DESIGN.md#pn-surface). `progress`, when given, is polled for
+    /// cancellation as it goes.
     PnSurface(const TriMesh& original, const Features& features, const PnOptions& options = {},
               Progress* progress = nullptr);
 
@@ -48,14 +52,18 @@ public:
     Vec3 normal(TriMesh::FaceHandle f, const Bary& b) const;
 
 private:
-    struct Patch {
-        // cubic control points b300 b030 b003 b210 b120 b021 b012 b102 b201 b111
-        std::array<Vec3, 10> b;
-        // quadratic normal coefficients n200 n020 n002 n110 n011 n101, and the flat normal
-        std::array<Vec3, 6> n;
-        Vec3 flat;
+    // Face f's corner points P and corner normals N in canonical order.
+    struct Corners {
+        Vec3 P[3], N[3];
     };
-    std::vector<Patch> patches_;
+    Corners corners(TriMesh::FaceHandle f) const;
+
+    const TriMesh& mesh_;
+    const std::vector<Vec3>& corner_normal_;  // Features::corner_normal, per original halfedge
+    // Per face, the clamped tangent offset w of its six edge control points in the order
+    // b210 b120 b021 b012 b102 b201, and which of the six lie on a straight edge (bit k).
+    std::vector<std::array<double, 6>> offset_;
+    std::vector<std::uint8_t> straight_;
 };
 
 }  // namespace esr
