@@ -21,6 +21,7 @@ add_executable(esr_unit_tests
   cpp/surface/density_test.cpp
   cpp/tracking/parameterization_test.cpp
   cpp/tracking/patch_pool_test.cpp
+  cpp/tracking/work_mesh_test.cpp
   cpp/pipeline/local_ops_test.cpp
   cpp/pipeline/relocation_test.cpp
   cpp/pipeline/relocation_lanes_test.cpp

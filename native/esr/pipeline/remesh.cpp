@@ -168,7 +168,7 @@ void reach_vertex_count(StageContext& ctx, std::int64_t target, VertexCountStats
     else if (live > target)
         split_long_edges(ctx, size, ctx.tuning.long_edge_ratio, stats);
     adjust_vertex_count(ctx, size, target, stats);
-    ctx.work.mesh.garbage_collection();
+    ctx.work.compact();
 }
 
 // Stages 3 and 4: connectivity regularization, then angle-based smoothing. A second round finds

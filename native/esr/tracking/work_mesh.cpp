@@ -63,4 +63,16 @@ std::size_t WorkMesh::live_vertex_count() const
     return n;
 }
 
+void WorkMesh::compact()
+{
+    mesh.garbage_collection();
+    // The copy's arrays hold only the live elements; clean() deallocates M's own before the
+    // copy is assigned back (a plain assignment would keep their capacity). Decimating the
+    // 1.6-million-face feline to 50,000 vertices left about 0.24 GB of capacity that the later
+    // stages' patches could not reuse (docs/DESIGN.md#memory-guard).
+    const TriMesh live(mesh);
+    mesh.clean();
+    mesh = live;
+}
+
 }  // namespace esr

@@ -67,6 +67,10 @@ public:
     void set_edge_curve(TriMesh::EdgeHandle e, int c) { mesh.property(edge_curve_, e) = c; }
     /// Number of vertices not deleted (n_vertices() counts deleted ones until garbage collection).
     std::size_t live_vertex_count() const;
+    /// Removes the deleted elements and frees the arrays' unused capacity: garbage_collection()
+    /// alone keeps M sized for M_O's element counts. Handles are renumbered as by
+    /// garbage_collection(); properties and status flags are kept.
+    void compact();
 
 private:
     OpenMesh::VPropHandleT<SurfacePoint> surface_;
