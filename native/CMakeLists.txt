@@ -24,10 +24,11 @@ add_library(esr_core STATIC
   esr/tracking/patch_pool.cpp
   esr/tracking/work_mesh.cpp
   esr/tracking/surface_map.cpp
-  # pipeline: local operations, relocation and its lanes, the four stages, the final repair and
+  # pipeline: local operations, relocation and its slabs, the four stages, the final repair and
   # the driver
   esr/pipeline/local_ops.cpp
   esr/pipeline/relocation.cpp
+  esr/pipeline/parallel_tasks.cpp
   esr/pipeline/relocation_lanes.cpp
   esr/pipeline/delaunay_flips.cpp
   esr/pipeline/vertex_count.cpp

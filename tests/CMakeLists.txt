@@ -23,6 +23,7 @@ add_executable(esr_unit_tests
   cpp/tracking/patch_pool_test.cpp
   cpp/pipeline/local_ops_test.cpp
   cpp/pipeline/relocation_test.cpp
+  cpp/pipeline/parallel_tasks_test.cpp
   cpp/pipeline/relocation_lanes_test.cpp
   cpp/pipeline/delaunay_flips_test.cpp
   cpp/pipeline/vertex_count_test.cpp

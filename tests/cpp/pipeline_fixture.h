@@ -39,7 +39,7 @@ struct Pipeline {
         ops = std::make_unique<LocalOps>(*work, *map, fidelity);
         MoveOptions move;
         move.fidelity = fidelity;
-        ctx = std::make_unique<StageContext>(StageContext{*work, *map, *density, *ops, move, options, tuning, progress, {}, Stage::Preparation, {}, true});
+        ctx = std::make_unique<StageContext>(StageContext{*work, *map, *density, *ops, move, options, tuning, progress, {}, Stage::Preparation, {}, 2});
     }
 };
 

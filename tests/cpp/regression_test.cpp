@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -336,6 +337,28 @@ std::vector<std::pair<int, int>> quadrant_borders(const TriMesh& m, std::vector<
     return borders;
 }
 }  // namespace
+
+// Relocation cuts M into a fixed number of slabs, each moved with its own surface map, on
+// however many threads there are (docs/DESIGN.md#slabs): the cow's result file is the same
+// byte for byte on 1, 2, 3, 8 and 16 threads.
+TEST(RemeshModels, TheCowIsTheSameOnAnyNumberOfThreads)
+{
+    REQUIRE_MODEL("cow");
+    const TriMesh original = read_mesh(model_path("cow")).mesh;
+    RemeshOptions options;
+    options.target_vertex_count = 4551;
+    options.random_seed = 1;
+    const char* saved = std::getenv("ESR_THREADS");
+    const std::string before = saved ? saved : "";
+    std::vector<std::string> files;
+    for (const char* threads : {"1", "2", "3", "8", "16"}) {
+        setenv("ESR_THREADS", threads, 1);
+        files.push_back(mesh_file_bytes(remesh(original, options).mesh, "cow.off"));
+    }
+    if (saved) setenv("ESR_THREADS", before.c_str(), 1);
+    else unsetenv("ESR_THREADS");
+    for (std::size_t i = 1; i < files.size(); ++i) EXPECT_TRUE(files[i] == files[0]) << "run " << i;
+}
 
 // The result's map on the cow (docs/DESIGN.md#result-map): each vertex's reported point on the
 // flat input lies within the run's Hausdorff error of the vertex. Then the cow cut by two planes

@@ -29,6 +29,10 @@ void validate(const Tuning& tuning)
         if (ends_with(n, "_deg")) high = 180.0;
         if (ends_with(n, "_percentile")) high = 1.0;
         if (n == "density_max_ratio" || n == "patch_max_faces") low = 1.0;
+        if (n == "relocation_slabs") {
+            low = 1.0;
+            high = 64.0;
+        }
         if (std::isfinite(value) && value >= low && value <= high) return;
         std::ostringstream s;
         s << "tuning value " << n << " must be in [" << low << ", " << high << "], got " << value;

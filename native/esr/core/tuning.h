@@ -71,6 +71,10 @@ struct Tuning {
     /// A curve edge may pass at most this fraction of its length from its input curve (a circular
     /// arc turning 45 deg, the corner angle, has 0.1). docs/DESIGN.md#curve-chords
     double curve_chord_gap = 0.1;
+    /// Relocation passes cut M into at most this many slabs, each moved with its own surface
+    /// map, on however many threads there are: a fixed count, so the result is the same on any
+    /// machine (fewer where slabs would be thinner than M's edges). docs/DESIGN.md#slabs
+    std::size_t relocation_slabs = 8;
 
     // --- local operations, docs/DESIGN.md#local-operations
     /// A Delaunay flip must raise the smallest of its six angles by more than this (radians), so
@@ -206,6 +210,7 @@ void for_each_tuning(Visitor&& visit)
     visit("kernel_halvings", &T::kernel_halvings);
     visit("refused_step_halvings", &T::refused_step_halvings);
     visit("curve_chord_gap", &T::curve_chord_gap);
+    visit("relocation_slabs", &T::relocation_slabs);
     visit("delaunay_min_gain_rad", &T::delaunay_min_gain_rad);
     visit("tiny_edge_ratio", &T::tiny_edge_ratio);
     visit("long_edge_ratio", &T::long_edge_ratio);
@@ -241,7 +246,7 @@ void for_each_tuning(Visitor&& visit)
 
 /// Throws InvalidInputError naming the first value out of range: every value finite and not
 /// negative, counts at most a million, angles at most 180 degrees, percentiles at most 1, the
-/// density ratio and the patch size at least 1.
+/// density ratio and the patch size at least 1, the slabs from 1 to 64 (a surface map each).
 void validate(const Tuning& tuning);
 
 }  // namespace esr

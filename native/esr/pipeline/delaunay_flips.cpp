@@ -37,7 +37,7 @@ std::size_t flip_pass(StageContext& ctx, const KeepRegularity* keep)
         }
     };
     const std::size_t n_edges = m.n_edges();
-    if (ctx.use_threads && std::thread::hardware_concurrency() > 1) {
+    if (ctx.threads > 1) {
         std::thread other(rule_range, n_edges / 2, n_edges);  // pure arithmetic: nothing throws
         rule_range(0, n_edges / 2);
         other.join();

@@ -2,13 +2,12 @@
 
 #include "esr/core/random.h"
 
+#include "esr/pipeline/parallel_tasks.h"
+
 #include <algorithm>
 #include <atomic>
-#include <chrono>
-#include <condition_variable>
-#include <exception>
-#include <mutex>
-#include <thread>
+#include <cmath>
+#include <optional>
 #include <vector>
 
 namespace esr {
@@ -49,27 +48,78 @@ void relocate_vertex(StageContext& ctx, SurfaceMap& map, TriMesh::VertexHandle v
     if (ok) move_vertex(ctx.work, map, star, target, options, stats);
 }
 
-// Each lane starts its sweep at a place the seed picks. The outcome of a run depends on the
+// Each slab starts its sweep at a place the seed picks. The outcome of a run depends on the
 // visiting order far more than on the walks' random starts (the horse's irregular share spans
 // 6.4-7.0 % over five starting points), so only this makes seeds sample it
 // (docs/DESIGN.md#visiting-order).
 void start_where_the_seed_says(RelocationSplit& split, std::uint64_t seed)
 {
-    for (std::size_t lane = 0; lane < split.lanes.size(); ++lane) {
-        auto& list = split.lanes[lane];
-        const auto start = static_cast<std::size_t>(unit_hash(seed, lane + 0x632BE59BD9B4E019ull) * list.size());
+    for (std::size_t slab = 0; slab < split.slabs.size(); ++slab) {
+        auto& list = split.slabs[slab];
+        const auto start = static_cast<std::size_t>(unit_hash(seed, slab + 0x632BE59BD9B4E019ull) * list.size());
         std::rotate(list.begin(), list.begin() + std::min(start, list.size()), list.end());
     }
 }
 
+// The slab of every movable vertex of M when the ranks along `axis` are cut into n_slabs equal
+// parts: slab i holds the ranks r with floor(r n_slabs / n) = i, i.e. up to
+// ceil((i + 1) n / n_slabs), found by partitioning, not sorting (ties by index: the same split on
+// any machine). Corners stay -1: they never move.
+std::vector<int> slab_of_vertices(const TriMesh& m, const std::vector<TriMesh::VertexHandle>& movable, int axis,
+                                  std::size_t n_slabs)
+{
+    std::vector<TriMesh::VertexHandle> ranked = movable;
+    auto before = [&](auto a, auto b) {
+        const double xa = m.point(a)[axis], xb = m.point(b)[axis];
+        return xa < xb || (xa == xb && a.idx() < b.idx());
+    };
+    std::vector<int> slab(m.n_vertices(), -1);
+    auto from = ranked.begin();
+    for (std::size_t i = 0; i < n_slabs; ++i) {
+        const auto to = ranked.begin() + static_cast<std::ptrdiff_t>(((i + 1) * ranked.size() + n_slabs - 1) / n_slabs);
+        if (i + 1 < n_slabs) std::nth_element(from, to, ranked.end(), before);
+        for (auto it = from; it != to; ++it) slab[it->idx()] = static_cast<int>(i);
+        from = to;
+    }
+    return slab;
+}
+
+// The split by `slab` (see RelocationSplit), or nothing when a border vertex has neighbours
+// beyond its cut's two slabs or touches another cut's border.
+std::optional<RelocationSplit> split_by_slabs(const TriMesh& m, const std::vector<TriMesh::VertexHandle>& movable,
+                                              const std::vector<int>& slab, std::size_t n_slabs)
+{
+    RelocationSplit split;
+    split.slabs.resize(n_slabs);
+    split.borders.resize(n_slabs - 1);
+    std::vector<int> cut(m.n_vertices(), -1);
+    for (auto v : movable) {
+        int lo = slab[v.idx()], hi = lo;
+        for (auto w : m.vv_range(v))
+            if (slab[w.idx()] >= 0) {
+                lo = std::min(lo, slab[w.idx()]);
+                hi = std::max(hi, slab[w.idx()]);
+            }
+        if (hi - lo > 1) return std::nullopt;
+        if (lo == hi) {
+            split.slabs[lo].push_back(v);
+        } else {
+            cut[v.idx()] = lo;
+            split.borders[lo].push_back(v);
+        }
+    }
+    for (const auto& border : split.borders)
+        for (auto v : border)
+            for (auto w : m.vv_range(v))
+                if (cut[w.idx()] >= 0 && cut[w.idx()] != cut[v.idx()]) return std::nullopt;
+    return split;
+}
+
 }  // namespace
 
-RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes)
+RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t most_slabs)
 {
     const TriMesh& m = work.mesh;
-    RelocationSplit split;
-    n_lanes = std::max<std::size_t>(n_lanes, 1);
-    split.lanes.resize(n_lanes);
     std::vector<TriMesh::VertexHandle> movable;
     Vec3 lo(HUGE_VAL, HUGE_VAL, HUGE_VAL), hi(-HUGE_VAL, -HUGE_VAL, -HUGE_VAL);
     for (auto v : m.vertices()) {
@@ -78,32 +128,13 @@ RelocationSplit split_for_relocation(const WorkMesh& work, std::size_t n_lanes)
         lo.minimize(m.point(v));
         hi.maximize(m.point(v));
     }
-    if (movable.empty()) return split;
+    if (movable.empty()) return RelocationSplit{{{}}, {}};
     const Vec3 extent = hi - lo;
     const int axis = extent[0] >= extent[1] && extent[0] >= extent[2] ? 0 : (extent[1] >= extent[2] ? 1 : 2);
-    // slab of every vertex by rank along the axis (ties by index: the same split on any machine);
-    // slab i holds the ranks r with floor(r lanes / n) = i, i.e. up to ceil((i + 1) n / lanes),
-    // found by partitioning, not sorting
-    std::vector<TriMesh::VertexHandle> ranked = movable;
-    auto before = [&](auto a, auto b) {
-        const double xa = m.point(a)[axis], xb = m.point(b)[axis];
-        return xa < xb || (xa == xb && a.idx() < b.idx());
-    };
-    std::vector<int> slab(m.n_vertices(), -1);  // corners stay -1: they never move
-    auto from = ranked.begin();
-    for (std::size_t lane = 0; lane < n_lanes; ++lane) {
-        const auto to = ranked.begin() + static_cast<std::ptrdiff_t>(((lane + 1) * ranked.size() + n_lanes - 1) / n_lanes);
-        if (lane + 1 < n_lanes) std::nth_element(from, to, ranked.end(), before);
-        for (auto it = from; it != to; ++it) slab[it->idx()] = static_cast<int>(lane);
-        from = to;
-    }
-    for (auto v : movable) {
-        bool inner = true;
-        for (auto w : m.vv_range(v))
-            if (slab[w.idx()] >= 0 && slab[w.idx()] != slab[v.idx()]) inner = false;
-        (inner ? split.lanes[slab[v.idx()]] : split.border).push_back(v);
-    }
-    return split;
+    // at most most_slabs - 1 tries: two slabs always split (their one border touches no other)
+    for (std::size_t n = most_slabs; n > 1; --n)
+        if (auto split = split_by_slabs(m, movable, slab_of_vertices(m, movable, axis, n), n)) return std::move(*split);
+    return RelocationSplit{{movable}, {}};
 }
 
 MoveStats relocate_vertices(StageContext& ctx, const std::vector<TriMesh::VertexHandle>& vertices, RelocationMode mode,
@@ -123,76 +154,36 @@ MoveStats relocate_vertices(StageContext& ctx, const std::vector<TriMesh::Vertex
 
 MoveStats relocation_pass(StageContext& ctx, RelocationMode mode, const MoveOptions& options)
 {
-    // Lane i moves the inner vertices of slab i with its own surface map (patch pool and walk
-    // state), lane 0 then the border: the result depends on the number of lanes, never on the
-    // number of threads or their timing; with one core the lanes run one after the other.
+    // Slab i's inner vertices move with map i, then the border of cut k with map k: which map
+    // serves which vertex (its patch cache and walk state shape the result) is fixed by the
+    // split, so the result depends on the number of maps, never on the number of threads or
+    // their timing; with one thread the tasks run one after the other.
     std::vector<SurfaceMap*> maps{&ctx.map};
     maps.insert(maps.end(), ctx.lane_maps.begin(), ctx.lane_maps.end());
-    const std::size_t n_lanes = maps.size();
-    RelocationSplit split = split_for_relocation(ctx.work, n_lanes);
+    RelocationSplit split = split_for_relocation(ctx.work, maps.size());
     start_where_the_seed_says(split, ctx.options.random_seed);
     ctx.progress.poll(ctx.stage);
-    std::vector<MoveStats> stats(n_lanes);
-    std::vector<std::exception_ptr> failures(n_lanes);
-    std::atomic<bool> stop{false};
-    // Only the caller's thread may poll the progress callback (a cancel request is an exception
-    // there; it stops the other lanes too).
-    enum class Thread { Caller, Worker };
-    auto run_lane = [&](std::size_t lane, Thread thread) {
-        try {  // an exception must not leave a worker thread: std::terminate would end Blender
-            StarMap star;
-            std::vector<double> mu;
-            std::size_t visited = 0;
-            for (auto v : split.lanes[lane]) {
-                if (stop.load(std::memory_order_relaxed)) break;
-                if (thread == Thread::Caller && (++visited & 63) == 0) ctx.progress.poll(ctx.stage);
-                relocate_vertex(ctx, *maps[lane], v, mode, options, stats[lane], star, mu);
-            }
-        } catch (...) {
-            failures[lane] = std::current_exception();
-            stop = true;
-        }
+    auto move_groups = [&](const std::vector<std::vector<TriMesh::VertexHandle>>& groups) {
+        std::vector<MoveStats> stats(groups.size());
+        run_tasks(groups.size(), ctx.threads, ctx.progress, ctx.stage,
+                  [&](std::size_t group, bool on_caller, const std::atomic<bool>& stop) {
+                      StarMap star;
+                      std::vector<double> mu;
+                      std::size_t visited = 0;
+                      for (auto v : groups[group]) {
+                          if (stop.load(std::memory_order_relaxed)) break;
+                          if (on_caller && (++visited & 63) == 0) ctx.progress.poll(ctx.stage);
+                          relocate_vertex(ctx, *maps[group], v, mode, options, stats[group], star, mu);
+                      }
+                  });
+        MoveStats total;
+        for (const auto& s : stats) total += s;
+        return total;
     };
-    if (ctx.use_threads && std::thread::hardware_concurrency() > 1 && n_lanes > 1) {
-        std::mutex done_mutex;
-        std::condition_variable done;
-        std::size_t running = n_lanes - 1;
-        std::vector<std::thread> workers;
-        for (std::size_t lane = 1; lane < n_lanes; ++lane)
-            workers.emplace_back([&, lane] {
-                run_lane(lane, Thread::Worker);
-                const std::lock_guard<std::mutex> lock(done_mutex);
-                --running;
-                done.notify_one();
-            });
-        run_lane(0, Thread::Caller);
-        // The caller goes on polling while the other lanes finish (on a million faces a lane
-        // ran a second or two longer than the other): a cancel request stops them and is
-        // rethrown below as a lane's failure would be.
-        {
-            std::unique_lock<std::mutex> lock(done_mutex);
-            while (!done.wait_for(lock, std::chrono::milliseconds(50), [&] { return running == 0; })) {
-                lock.unlock();
-                try {
-                    ctx.progress.poll(ctx.stage);
-                } catch (...) {
-                    if (!failures[0]) failures[0] = std::current_exception();  // lane 0 has ended
-                    stop = true;
-                }
-                lock.lock();
-            }
-        }
-        for (auto& w : workers) w.join();
-    } else {
-        for (std::size_t lane = 0; lane < n_lanes; ++lane) run_lane(lane, Thread::Caller);
-    }
-    for (const auto& f : failures)
-        if (f) std::rethrow_exception(f);
+    MoveStats total = move_groups(split.slabs);
+    total += move_groups(split.borders);
     ctx.progress.poll(ctx.stage);
-    MoveStats total;
-    for (const auto& s : stats) total += s;
     ctx.moves += total;
-    total += relocate_vertices(ctx, split.border, mode, options);
     return total;
 }
 

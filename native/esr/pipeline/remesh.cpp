@@ -6,6 +6,7 @@
 #include "esr/pipeline/count_tolerance.h"
 #include "esr/pipeline/final_repair.h"
 #include "esr/pipeline/memory_guard.h"
+#include "esr/pipeline/parallel_tasks.h"
 #include "esr/pipeline/redistribution.h"
 #include "esr/pipeline/result_check.h"
 #include "esr/surface/density.h"
@@ -13,6 +14,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <utility>
 
 namespace esr {
@@ -110,22 +112,23 @@ FidelityThresholds fidelity_thresholds(const RemeshOptions& options)
     return FidelityThresholds::from_angles(options.smoothness_angle_rad, options.distance_angle_rad);
 }
 
-// M and its maps onto M_O (paper §3.2, §4), and the local operations on M. Two relocation lanes,
-// each with its own surface map (patch pool and walk state); a fixed number keeps results
-// machine-independent (docs/DESIGN.md#lanes).
+// M and its maps onto M_O (paper §3.2, §4), and the local operations on M. One surface map per
+// relocation slab (patch pool and walk state); a fixed number keeps results machine-independent
+// (docs/DESIGN.md#slabs).
 struct Tracking {
     Tracking(const TriMesh& original, const Reference& reference, const RemeshOptions& options, const Tuning& tuning,
              std::int64_t target, Progress& progress)
         : map(original, reference.features, reference.pn, patch_lifetime(options, target), options.random_seed,
               PatchOptions{tuning.patch_max_faces}),
-          lane_map(original, reference.features, reference.pn, patch_lifetime(options, target),
-                   options.random_seed ^ 0x9e3779b97f4a7c15ull, PatchOptions{tuning.patch_max_faces}),
           work(original, reference.features, reference.pn, &progress),
           ops(work, map, fidelity_thresholds(options), tuning)
     {
+        for (std::size_t slab = 1; slab < tuning.relocation_slabs; ++slab)
+            lane_maps.emplace_back(original, reference.features, reference.pn, patch_lifetime(options, target),
+                                   options.random_seed ^ (0x9e3779b97f4a7c15ull * slab), PatchOptions{tuning.patch_max_faces});
     }
 
-    // What the stages work on; lane 0 relocates with `map`, lane 1 with `lane_map`.
+    // What the stages work on; slab 0 relocates with `map`, slab i with lane_maps[i - 1].
     StageContext context(const Density& density, const RemeshOptions& options, const Tuning& tuning, Progress& progress)
     {
         MoveOptions move;
@@ -133,12 +136,14 @@ struct Tracking {
         move.max_halvings = tuning.kernel_halvings;
         move.refused_step_halvings = tuning.refused_step_halvings;
         move.curve_chord_gap = tuning.curve_chord_gap;
-        StageContext ctx{work, map, density, ops, move, options, tuning, progress, {}, Stage::Preparation, {}, true};
-        ctx.lane_maps.push_back(&lane_map);
+        StageContext ctx{work, map, density, ops, move, options, tuning, progress, {}, Stage::Preparation, {},
+                         available_threads()};
+        for (auto& lane : lane_maps) ctx.lane_maps.push_back(&lane);
         return ctx;
     }
 
-    SurfaceMap map, lane_map;
+    SurfaceMap map;
+    std::deque<SurfaceMap> lane_maps;  // a deque: the maps stay where the context points
     WorkMesh work;
     LocalOps ops;
 };
@@ -210,15 +215,17 @@ TriMesh extract(const TriMesh& work)
     return out;
 }
 
-// The counts of the run's operations, moves, lifts and patches, both lanes together.
+// The counts of the run's operations, moves, lifts and patches, all slabs together.
 void count_work(const Tracking& tracking, const StageContext& ctx, RemeshStats& stats)
 {
     stats.operations = tracking.ops.stats();
     stats.moves = ctx.moves;
     stats.tracking = tracking.map.stats();
-    stats.tracking += tracking.lane_map.stats();
     stats.patches = tracking.map.pool_stats();
-    stats.patches += tracking.lane_map.pool_stats();
+    for (const auto& lane : tracking.lane_maps) {
+        stats.tracking += lane.stats();
+        stats.patches += lane.pool_stats();
+    }
 }
 
 }  // namespace

@@ -59,8 +59,8 @@ struct RemeshStats {
     RegularizationStats regularization;  // all rounds
     LocalOpStats operations;
     MoveStats moves;
-    TrackingStats tracking;  // both lanes
-    PatchPoolStats patches;  // both lanes
+    TrackingStats tracking;  // all slabs
+    PatchPoolStats patches;  // all slabs
     double seconds = 0.0;
     StageSeconds stage_seconds;
 };

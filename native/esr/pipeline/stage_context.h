@@ -11,6 +11,7 @@
 #include "esr/tracking/surface_map.h"
 #include "esr/tracking/work_mesh.h"
 
+#include <cstddef>
 #include <vector>
 
 namespace esr {
@@ -26,10 +27,10 @@ struct StageContext {
     Progress& progress;
     MoveStats moves;  // every relocation of every stage
     Stage stage = Stage::Preparation;  // the stage running, for cancellation polls
-    // Surface maps of relocation lanes 1, 2, ... (lane 0 uses `map`): whole-mesh relocation
-    // passes split every independent group between the lanes and run them in parallel.
+    // Surface maps of relocation slabs 1, 2, ... (slab 0 uses `map`): whole-mesh relocation
+    // passes cut M into at most one slab per map and move the slabs in parallel.
     std::vector<SurfaceMap*> lane_maps;
-    bool use_threads = true;  // false: the lanes run one after the other (same result)
+    std::size_t threads = 1;  // threads the passes may use (1: the slabs one after the other; same result)
 };
 
 }  // namespace esr

@@ -19,7 +19,7 @@ TEST(Tuning, DefaultsAreValidAndEveryValueHasItsOwnName)
         ++count;
     });
     EXPECT_EQ(static_cast<std::size_t>(count), names.size());
-    EXPECT_EQ(count, 48);  // a new Tuning field must be added to for_each_tuning too
+    EXPECT_EQ(count, 49);  // a new Tuning field must be added to for_each_tuning too
 }
 
 TEST(Tuning, ValidateNamesTheValueOutOfRange)
@@ -44,6 +44,11 @@ TEST(Tuning, ValidateNamesTheValueOutOfRange)
     t = Tuning{};
     t.patch_max_faces = 0;
     EXPECT_NE(message(t).find("patch_max_faces"), std::string::npos);
+    t = Tuning{};
+    t.relocation_slabs = 0;
+    EXPECT_NE(message(t).find("relocation_slabs must be in [1, 64], got 0"), std::string::npos) << message(t);
+    t.relocation_slabs = 65;
+    EXPECT_NE(message(t).find("relocation_slabs"), std::string::npos);
     t = Tuning{};
     t.curve_chord_gap = std::nan("");
     EXPECT_NE(message(t).find("curve_chord_gap"), std::string::npos);

@@ -28,7 +28,7 @@ TEST(DelaunayFlips, PassEndsWithNoFlipLeftAndTheSameWithoutThreads)
     std::vector<std::array<int, 3>> faces[2];
     for (int threaded = 0; threaded < 2; ++threaded) {
         Pipeline p(mesh_of(soup));
-        p.ctx->use_threads = threaded == 1;
+        p.ctx->threads = threaded == 1 ? 2 : 1;
         EXPECT_GT(delaunay_flip_pass(*p.ctx), 20u);
         const TriMesh& m = p.work->mesh;
         int left = 0;
