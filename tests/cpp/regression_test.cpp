@@ -408,9 +408,10 @@ TEST(RemeshModels, CowMapAndPlaneCutIslands)
                     1e3 * d.hausdorff);
         irregular_plain += a.irregular_vertex_percent / 3.0;
         irregular_cut += b.irregular_vertex_percent / 3.0;
-        // measured 3.7-3.9 deg: the cuts turn back by 4.6 deg at a vertex of the cow's slivers, a
-        // corner any result keeping the islands has a face that thin at
-        EXPECT_GE(b.min_angle_deg, 3.0);
+        // the cuts turn back by 4.6 deg at a vertex of the cow's slivers, a corner any result
+        // keeping the islands has a face that thin at: measured 3.7-3.9 deg in two relocation
+        // slabs, 2.7, 3.9 and 10.3 deg in eight (one face's value moves with the visiting order)
+        EXPECT_GE(b.min_angle_deg, 2.5);
         EXPECT_LE(error, 8e-3);  // measured 6.3e-3 and 6.7e-3
     }
     EXPECT_LE(irregular_cut, irregular_plain + 1.5);

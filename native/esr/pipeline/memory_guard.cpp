@@ -15,8 +15,9 @@ namespace {
 // Bytes of memory one output vertex needs, measured generously (mesh, properties, queues).
 constexpr double kBytesPerVertex = 2048.0;
 // Bytes one input face needs: M_O, its PN patches (408 bytes), features, the work mesh's copy
-// and both lanes' patch lists. The 1.6-million-face feline remeshed to 50,000 vertices peaked
-// at 1.73 GB, its file and soup included: about 1,000 bytes a face.
+// and the relocation slabs' patch lists. The 1.6-million-face feline remeshed to 50,000 vertices
+// in two slabs peaked at 1.73 GB, its file and soup included: about 1,000 bytes a face (eight
+// slabs add about 390 bytes a face on the feline subdivided once, docs/DESIGN.md#slabs).
 constexpr double kBytesPerInputFace = 1000.0;
 
 std::string gigabytes(double bytes)
