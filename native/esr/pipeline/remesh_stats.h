@@ -61,8 +61,8 @@ struct RemeshStats {
     RegularizationStats regularization;  // all rounds
     LocalOpStats operations;
     MoveStats moves;
-    TrackingStats tracking;  // both lanes
-    PatchPoolStats patches;  // both lanes
+    TrackingStats tracking;  // all slabs
+    PatchPoolStats patches;  // all slabs
     double seconds = 0.0;
     StageSeconds stage_seconds;
     /// What the caller must be told about a result that is returned (one sentence each): the
