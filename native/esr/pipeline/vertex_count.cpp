@@ -129,13 +129,26 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, dou
         std::uint32_t stamp;
         bool operator>(const Entry& o) const { return key > o.key || (key == o.key && edge > o.edge); }
     };
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
     std::vector<std::uint32_t> stamp(m.n_edges(), 0);  // the live entry's stamp; 0: none (refused)
     std::vector<double> live_key(m.n_edges(), 0.0);    // the live entry's key
     auto ratio = [&](TriMesh::EdgeHandle e) {
         return size.length_ratio(ctx.work, e) * order_jitter(ctx, e.idx());
     };
     std::uint32_t clock = 0;
+    // The initial heap is built at once from one exactly sized vector (a doubling vector of
+    // pushes would hold up to twice the entries); the order of the pops does not depend on how
+    // the heap was built, since live entries are ordered by (key, edge) and stale ones skipped.
+    std::vector<Entry> initial;
+    initial.reserve(m.n_edges());
+    Poller poll(&ctx.progress, ctx.stage);
+    for (auto e : m.edges()) {
+        poll();
+        const double key = ratio(e);
+        stamp[e.idx()] = ++clock;
+        live_key[e.idx()] = key;
+        initial.push_back({key, e.idx(), clock});
+    }
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue(std::greater<>{}, std::move(initial));
     // An edge whose live entry already has its key is not pushed again: that entry pops where a
     // new one would (equal key and edge), so only the push and the stale pop are saved.
     auto push = [&](TriMesh::EdgeHandle e) {
@@ -145,11 +158,6 @@ void decimate(StageContext& ctx, const SizeField& size, std::int64_t target, dou
         live_key[e.idx()] = key;
         queue.push({key, e.idx(), clock});
     };
-    Poller poll(&ctx.progress, ctx.stage);
-    for (auto e : m.edges()) {
-        poll();
-        push(e);
-    }
     auto live = static_cast<std::int64_t>(ctx.work.live_vertex_count());
     const std::size_t max_pops = 20 * m.n_edges() + 1000;
     std::vector<TriMesh::EdgeHandle> spokes, link;
