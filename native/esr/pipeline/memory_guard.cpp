@@ -16,7 +16,7 @@ namespace {
 constexpr double kBytesPerVertex = 2048.0;
 // Bytes one input face needs: M_O, its PN offsets (49 bytes), features, the work mesh's copy
 // and both lanes' patches. An upper bound: the 1.6-million-face feline remeshed to 50,000
-// vertices peaks at 1.08 GB, its file and soup included, where this estimate says 1.70 GB
+// vertices peaks at 0.94 GB, its file and soup included, where this estimate says 1.70 GB
 // (docs/DESIGN.md#memory-guard).
 constexpr double kBytesPerInputFace = 1000.0;
 

@@ -13,7 +13,7 @@ namespace esr {
 double memory_needed(std::size_t input_faces, std::int64_t target);
 
 /// Throws InvalidInputError when a run cannot fit in `machine_bytes` of memory: about 1 kB per
-/// input face (the 1.6-million-face feline to 50,000 vertices peaks at 1.08 GB, estimated
+/// input face (the 1.6-million-face feline to 50,000 vertices peaks at 0.94 GB, estimated
 /// 1.70 GB) and 2 kB per target vertex.
 /// remesh() checks this against the machine's physical memory before it allocates anything large.
 void check_memory(std::size_t input_faces, std::int64_t target, double machine_bytes);

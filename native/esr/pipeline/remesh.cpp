@@ -13,8 +13,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace esr {
 
@@ -119,7 +124,7 @@ struct Tracking {
              std::int64_t target, Progress& progress)
         : map(original, reference.features, reference.pn, patch_lifetime(options, target), options.random_seed,
               PatchOptions{tuning.patch_max_faces}),
-          lane_map(original, reference.features, reference.pn, patch_lifetime(options, target),
+          lane_map(std::in_place, original, reference.features, reference.pn, patch_lifetime(options, target),
                    options.random_seed ^ 0x9e3779b97f4a7c15ull, PatchOptions{tuning.patch_max_faces}),
           work(original, reference.features, reference.pn, &progress),
           ops(work, map, fidelity_thresholds(options), tuning)
@@ -135,11 +140,13 @@ struct Tracking {
         move.refused_step_halvings = tuning.refused_step_halvings;
         move.curve_chord_gap = tuning.curve_chord_gap;
         StageContext ctx{work, map, density, ops, move, options, tuning, progress, {}, Stage::Preparation, {}, true};
-        ctx.lane_maps.push_back(&lane_map);
+        ctx.lane_maps.push_back(&*lane_map);
         return ctx;
     }
 
-    SurfaceMap map, lane_map;
+    SurfaceMap map;
+    // Lane 1's map ends with the last relocation: see release_lane_map().
+    std::optional<SurfaceMap> lane_map;
     WorkMesh work;
     LocalOps ops;
 };
@@ -214,15 +221,29 @@ TriMesh extract(const TriMesh& work)
     return out;
 }
 
+// Frees lane 1's surface map once its statistics are counted, and gives the free memory back to
+// the system, before the result map builds patches of its own on top of what the relocation
+// left (docs/DESIGN.md#memory-guard). Lane 1 ran on a worker thread: glibc keeps its patches'
+// memory in that thread's arena, which the caller's thread never reuses, and it keeps the free
+// pages inside its arenas too; malloc_trim returns both.
+void release_lane_map(Tracking& tracking, StageContext& ctx)
+{
+    ctx.lane_maps.clear();
+    tracking.lane_map.reset();
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
+}
+
 // The counts of the run's operations, moves, lifts and patches, both lanes together.
 void count_work(const Tracking& tracking, const StageContext& ctx, RemeshStats& stats)
 {
     stats.operations = tracking.ops.stats();
     stats.moves = ctx.moves;
     stats.tracking = tracking.map.stats();
-    stats.tracking += tracking.lane_map.stats();
+    stats.tracking += tracking.lane_map->stats();
     stats.patches = tracking.map.pool_stats();
-    stats.patches += tracking.lane_map.pool_stats();
+    stats.patches += tracking.lane_map->pool_stats();
 }
 
 }  // namespace
@@ -296,6 +317,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
         stats.warnings.push_back(std::move(relaxed));
     stats.quality_after = measure_quality(result.mesh);
     count_work(tracking, ctx, stats);
+    release_lane_map(tracking, ctx);
     result.map = map_result(tracking.work, tracking.map);
     clock.stop();
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
