@@ -16,7 +16,7 @@ namespace {
 constexpr double kBytesPerVertex = 2048.0;
 // Bytes one input face needs: M_O, its PN offsets (49 bytes), features, the work mesh's copy
 // and the relocation slabs' patch lists. An upper bound: the 1.6-million-face feline remeshed
-// to 50,000 vertices in two slabs peaks at 1.08 GB, its file and soup included, where this
+// to 50,000 vertices in two slabs peaks at 0.94 GB, its file and soup included, where this
 // estimate says 1.70 GB; each slab beyond two adds about 65 bytes a face (docs/DESIGN.md#memory-guard,
 // docs/DESIGN.md#slabs).
 constexpr double kBytesPerInputFace = 1000.0;

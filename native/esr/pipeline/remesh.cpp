@@ -18,6 +18,10 @@
 #include <string>
 #include <utility>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace esr {
 
 namespace {
@@ -219,6 +223,20 @@ TriMesh extract(const TriMesh& work)
     return out;
 }
 
+// Frees the extra slabs' surface maps once their statistics are counted, and gives the free
+// memory back to the system, before the result map builds patches of its own on top of what
+// the relocation left (docs/DESIGN.md#memory-guard). The slabs ran on worker threads: glibc
+// keeps their patches' memory in those threads' arenas, which the caller's thread never
+// reuses, and it keeps the free pages inside its arenas too; malloc_trim returns both.
+void release_lane_maps(Tracking& tracking, StageContext& ctx)
+{
+    ctx.lane_maps.clear();
+    tracking.lane_maps.clear();
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
+}
+
 // The counts of the run's operations, moves, lifts and patches, all slabs together.
 void count_work(const Tracking& tracking, const StageContext& ctx, RemeshStats& stats)
 {
@@ -303,6 +321,7 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
         stats.warnings.push_back(std::move(relaxed));
     stats.quality_after = measure_quality(result.mesh);
     count_work(tracking, ctx, stats);
+    release_lane_maps(tracking, ctx);
     result.map = map_result(tracking.work, tracking.map);
     clock.stop();
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
