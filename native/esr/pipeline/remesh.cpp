@@ -61,12 +61,6 @@ private:
 };
 
 // M_O as a surface (paper §2): its features, its PN triangles and the density Psi over it.
-struct Reference {
-    Features features;
-    PnSurface pn;
-    Density density;
-};
-
 PnOptions pn_options(const Tuning& tuning)
 {
     PnOptions pn;
@@ -90,21 +84,39 @@ DensityOptions density_options(const RemeshOptions& options, const Tuning& tunin
     return density;
 }
 
-// Refuses a target below what the features and the topology allow (check_target_reachable)
-// before the PN surface is built.
-Reference prepare_reference(const TriMesh& original, const RemeshOptions& options, const Tuning& tuning,
+// M_O's features, the target refused first if they and the topology do not allow it
+// (check_target_reachable), before the PN surface is built.
+Features reachable_features(const TriMesh& original, const RemeshOptions& options, const Tuning& tuning,
                             std::int64_t target, const std::vector<std::pair<int, int>>& marked_edges,
-                            const std::vector<std::pair<int, int>>& constraint_edges,
-                            const std::vector<double>& density_weights, Progress& progress)
+                            const std::vector<std::pair<int, int>>& constraint_edges, Progress& progress)
 {
     Features features = detect_features(original, feature_options(options, original, tuning), marked_edges, &progress,
                                         constraint_edges);
     check_target_reachable(original, features, target);
-    PnSurface pn(original, features, pn_options(tuning), &progress);
-    Density density(original, features, density_options(options, tuning), density_weights);
-    progress.poll(Stage::Preparation);
-    return {std::move(features), std::move(pn), std::move(density)};
+    return features;
 }
+
+// What the stages read of M_O. The PN surface reads `features`' corner normals where they are,
+// so a Reference is built in place, features first, and is never copied or moved (a Reference
+// assembled from moved parts left the surface reading a destroyed vector).
+struct Reference {
+    Reference(const TriMesh& original, const RemeshOptions& options, const Tuning& tuning, std::int64_t target,
+              const std::vector<std::pair<int, int>>& marked_edges,
+              const std::vector<std::pair<int, int>>& constraint_edges, const std::vector<double>& density_weights,
+              Progress& progress)
+        : features(reachable_features(original, options, tuning, target, marked_edges, constraint_edges, progress)),
+          pn(original, features, pn_options(tuning), &progress),
+          density(original, features, density_options(options, tuning), density_weights)
+    {
+        progress.poll(Stage::Preparation);
+    }
+    Reference(const Reference&) = delete;
+    Reference& operator=(const Reference&) = delete;
+
+    Features features;
+    PnSurface pn;
+    Density density;
+};
 
 // T = tau x the result's face count (paper §4.4)
 std::size_t patch_lifetime(const RemeshOptions& options, std::int64_t target)
@@ -296,8 +308,8 @@ RemeshResult remesh(const TriMesh& original, const RemeshOptions& options,
     clock.start(Stage::Preparation);
     stats.quality_before = measure_quality(original, &progress);
     progress.poll(Stage::Preparation);
-    const Reference reference = prepare_reference(original, options, tuning, target, marked_edges, constraint_edges,
-                                                  density_weights, progress);
+    const Reference reference(original, options, tuning, target, marked_edges, constraint_edges, density_weights,
+                              progress);
     stats.features.feature_edges = reference.features.feature_edge_count;
     stats.features.corners = reference.features.corner_count;
     stats.features.curves = reference.features.curves.size();
