@@ -1,8 +1,9 @@
 """The folder of 20 meshes that esr-batch is tested and measured on (tests/python/test_batch.py,
 bench/batch_throughput.py): eleven models of ../shared/models as they are, five scaled copies
 in the other formats (OBJ, PLY, binary STL, OFF), three bad files, and one input large enough
-to exceed TIME_LIMIT_S at TARGET (the feline subdivided once: 399k faces, 33 s of CPU at 200
-vertices on the machine it was chosen on, while the largest good file took 1.4 s)."""
+to exceed TIME_LIMIT_S at TARGET (the feline subdivided twice: 1.6 million faces, 42 s at 1500
+vertices on a 2-core machine, while the largest good file took 1.4 s; subdivided once it took
+19 s, too close to the limit)."""
 import pathlib
 import struct
 import sys
@@ -90,8 +91,9 @@ def make(folder, models_dir, slow=True):
         bad[folder / "bad" / name] = message
     slow_path = None
     if slow:
-        points, faces = subdivide.subdivide(*subdivide.read_off(
-            pathlib.Path(models_dir) / "feline.off"))
+        points, faces = subdivide.read_off(pathlib.Path(models_dir) / "feline.off")
+        for _ in range(2):
+            points, faces = subdivide.subdivide(points, faces)
         slow_path = folder / SLOW
         write_off(slow_path, points, faces)
     return {"good": good, "bad": bad, "slow": slow_path}
