@@ -212,8 +212,16 @@ class Window:
                     f"the marker key after {what}")
 
     def redrawn(self, name, what):
-        """Waits for one more draw of the region `name`, after a sync."""
+        """Waits for one more draw of the region `name`, after a sync. The region is tagged for
+        a redraw first: what came before may have been drawn already, and nothing else might
+        ask for another."""
         after = draws(name)
+        space, region_type = name.split()
+        for area in self.window.screen.areas:
+            if area.type == space:
+                for region in area.regions:
+                    if region.type == region_type:
+                        region.tag_redraw()
         yield Until(lambda: draws(name) > after, REDRAW_TIMEOUT_S, f"a redraw after {what}")
 
     def context(self, area=None, region=None):
